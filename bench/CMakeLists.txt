@@ -1,0 +1,12 @@
+# Google Benchmark cases; run by scripts/bench, not by CTest.
+if(NOT TARGET hdrive_control)
+  return()
+endif()
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${bench_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  hdrive_warnings(${name})
+  target_link_libraries(${name} PRIVATE hdrive_model hdrive_control benchmark::benchmark)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endforeach()

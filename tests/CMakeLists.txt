@@ -1,0 +1,5 @@
+foreach(component model control params log transport sim cli services)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
+    add_subdirectory(${component})
+  endif()
+endforeach()
