@@ -1,0 +1,72 @@
+// A small declarative command-line parser shared by every hdrive binary, so all of them answer
+// --help the same way and reject bad input with one clear line and exit code 2.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hdrive::cli {
+
+/// Outcome of parse(): run, or exit with `exit_code` (0 after --help, 2 after a usage error).
+struct ParseOutcome {
+  bool run = true;
+  int exit_code = 0;
+};
+
+class ArgParser {
+ public:
+  ArgParser(std::string program, std::string summary);
+
+  /// --name (no value).
+  void flag(const std::string& name, bool* out, const std::string& help);
+  /// --name VALUE, stored as text.
+  void option(const std::string& name, std::string* out, const std::string& metavar,
+              const std::string& help);
+  /// --name VALUE, parsed as a finite number; `min`/`max` bound it (inclusive).
+  void option(const std::string& name, double* out, const std::string& metavar,
+              const std::string& help, std::optional<double> min = {},
+              std::optional<double> max = {});
+  /// --name VALUE, parsed as an integer in [min, max].
+  void option(const std::string& name, int* out, const std::string& metavar,
+              const std::string& help, std::optional<int> min = {}, std::optional<int> max = {});
+  /// --name VALUE where VALUE is one of `choices`.
+  void choice(const std::string& name, std::string* out, std::vector<std::string> choices,
+              const std::string& help);
+  /// A positional argument, in declaration order.
+  void positional(const std::string& name, std::string* out, const std::string& help,
+                  bool required = true);
+  /// Free text appended to --help (examples, environment variables).
+  void epilog(const std::string& text);
+
+  /// Parses argv[first..argc). Prints help to stdout or an error to stderr.
+  [[nodiscard]] ParseOutcome parse(int argc, const char* const* argv, int first = 1);
+  [[nodiscard]] std::string help() const;
+  [[nodiscard]] const std::string& program() const { return program_; }
+
+ private:
+  struct Option {
+    std::string name;
+    std::string metavar;  // empty for flags
+    std::string help;
+    std::function<std::string(const std::string&)> set;  // returns an error text or ""
+    bool* flag = nullptr;
+  };
+  struct Positional {
+    std::string name;
+    std::string help;
+    std::string* out;
+    bool required;
+  };
+  [[nodiscard]] ParseOutcome usage_error(const std::string& message) const;
+  [[nodiscard]] const Option* find(const std::string& name) const;
+
+  std::string program_;
+  std::string summary_;
+  std::string epilog_;
+  std::vector<Option> options_;
+  std::vector<Positional> positionals_;
+};
+
+}  // namespace hdrive::cli
