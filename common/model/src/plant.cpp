@@ -10,6 +10,37 @@
 
 namespace hdrive {
 
+template <>
+struct PlantModel<Rigid3Params> {
+  static Rigid3State derivative(const Rigid3Params& p, const Rigid3State& x, const Vec2& u) {
+    return rigid3_derivative(p, x, u);
+  }
+  static Vec2 input(const MachineCurrents& u) { return rigid3_input(u); }
+  static MachinePosition position(const Rigid3Params&, const MachineGeometry& g, const Rigid3State& x) {
+    return machine_from_link(g, x.head<3>());
+  }
+  /// Rates of machine_from_link: Y1' = Y2' = r_x', X' = -r_y', encoder' = theta'.
+  static MachinePosition velocity(const Rigid3Params&, const Rigid3State& x) {
+    return MachinePosition{-x(4), x(3), x(3), x(5)};
+  }
+  static LinkState link(const Rigid3Params&, const Rigid3State& x) { return link_state_of(x); }
+  static Rigid3State from_link(const Rigid3Params&, const LinkState& s) { return rigid3_state(s); }
+};
+
+template <>
+struct PlantModel<Tilt4Params> {
+  static Tilt4State derivative(const Tilt4Params& p, const Tilt4State& x, const Vec3& u) {
+    return tilt4_derivative(p, x, u);
+  }
+  static Vec3 input(const MachineCurrents& u) { return tilt4_input(u); }
+  static MachinePosition position(const Tilt4Params& p, const MachineGeometry& g, const Tilt4State& x) {
+    return tilt4_machine_position(p, g, x);
+  }
+  static MachinePosition velocity(const Tilt4Params& p, const Tilt4State& x) { return tilt4_machine_velocity(p, x); }
+  static LinkState link(const Tilt4Params& p, const Tilt4State& x) { return tilt4_link_state(p, x); }
+  static Tilt4State from_link(const Tilt4Params& p, const LinkState& s) { return tilt4_state_from_link(p, s); }
+};
+
 namespace {
 
 int checked_substeps(int n) {
@@ -23,58 +54,48 @@ bool valid_step_input(const MachineCurrents& u, double dt) {
   return std::isfinite(u.i_x) && std::isfinite(u.i_y1) && std::isfinite(u.i_y2) && std::isfinite(dt) && dt > 0.0;
 }
 
-/// Advance x in place over dt with f and input v; keeps x when the result is not finite.
-template <int N, int M, typename F>
-PlantStatus advance(Eigen::Matrix<double, N, 1>& x, const F& f, const Eigen::Matrix<double, M, 1>& v, double dt,
-                    int substeps) {
-  const Eigen::Matrix<double, N, 1> next = rk4_steps(f, x, v, dt, substeps);
+}  // namespace
+
+template <typename Params, typename State>
+ModelPlant<Params, State>::ModelPlant(const Params& p, const MachineGeometry& g, int substeps)
+    : p_(p), g_(g), substeps_(checked_substeps(substeps)) {}
+
+template <typename Params, typename State>
+PlantStatus ModelPlant<Params, State>::step(const MachineCurrents& u, double dt) {
+  using Model = PlantModel<Params>;
+  if (!valid_step_input(u, dt)) {
+    return PlantStatus::bad_input;
+  }
+  const auto f = [this](const State& x, const auto& v) { return Model::derivative(p_, x, v); };
+  const State next = rk4_steps(f, x_, Model::input(u), dt, substeps_);
   if (!next.allFinite()) {
     return PlantStatus::diverged;
   }
-  x = next;
+  x_ = next;
   return PlantStatus::ok;
 }
 
-}  // namespace
-
-Rigid3Plant::Rigid3Plant(const Rigid3Params& p, const MachineGeometry& g, int substeps)
-    : p_(p), g_(g), substeps_(checked_substeps(substeps)) {}
-
-PlantStatus Rigid3Plant::step(const MachineCurrents& u, double dt) {
-  if (!valid_step_input(u, dt)) {
-    return PlantStatus::bad_input;
-  }
-  const auto f = [this](const Rigid3State& x, const Vec2& v) { return rigid3_derivative(p_, x, v); };
-  return advance(x_, f, rigid3_input(u), dt, substeps_);
+template <typename Params, typename State>
+MachinePosition ModelPlant<Params, State>::machine_position() const {
+  return PlantModel<Params>::position(p_, g_, x_);
 }
 
-MachinePosition Rigid3Plant::machine_position() const { return machine_from_link(g_, x_.head<3>()); }
-
-MachinePosition Rigid3Plant::machine_velocity() const {
-  return MachinePosition{-x_(4), x_(3), x_(3), x_(5)};
+template <typename Params, typename State>
+MachinePosition ModelPlant<Params, State>::machine_velocity() const {
+  return PlantModel<Params>::velocity(p_, x_);
 }
 
-LinkState Rigid3Plant::link_state() const { return link_state_of(x_); }
-
-void Rigid3Plant::reset(const LinkState& s) { x_ = rigid3_state(s); }
-
-Tilt4Plant::Tilt4Plant(const Tilt4Params& p, const MachineGeometry& g, int substeps)
-    : p_(p), g_(g), substeps_(checked_substeps(substeps)) {}
-
-PlantStatus Tilt4Plant::step(const MachineCurrents& u, double dt) {
-  if (!valid_step_input(u, dt)) {
-    return PlantStatus::bad_input;
-  }
-  const auto f = [this](const Tilt4State& x, const Vec3& v) { return tilt4_derivative(p_, x, v); };
-  return advance(x_, f, tilt4_input(u), dt, substeps_);
+template <typename Params, typename State>
+LinkState ModelPlant<Params, State>::link_state() const {
+  return PlantModel<Params>::link(p_, x_);
 }
 
-MachinePosition Tilt4Plant::machine_position() const { return tilt4_machine_position(p_, g_, x_); }
+template <typename Params, typename State>
+void ModelPlant<Params, State>::reset(const LinkState& s) {
+  x_ = PlantModel<Params>::from_link(p_, s);
+}
 
-MachinePosition Tilt4Plant::machine_velocity() const { return tilt4_machine_velocity(p_, x_); }
-
-LinkState Tilt4Plant::link_state() const { return tilt4_link_state(p_, x_); }
-
-void Tilt4Plant::reset(const LinkState& s) { x_ = tilt4_state_from_link(p_, s); }
+template class ModelPlant<Rigid3Params, Rigid3State>;
+template class ModelPlant<Tilt4Params, Tilt4State>;
 
 }  // namespace hdrive

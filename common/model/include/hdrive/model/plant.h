@@ -37,9 +37,15 @@ class Plant {
   [[nodiscard]] virtual int substeps() const = 0;
 };
 
-class Rigid3Plant final : public Plant {
+/// The model functions a ModelPlant uses (specialised for each model in plant.cpp).
+template <typename Params>
+struct PlantModel;
+
+/// One model plus its state; Rigid3Plant and Tilt4Plant below are the two instances.
+template <typename Params, typename State>
+class ModelPlant final : public Plant {
  public:
-  explicit Rigid3Plant(const Rigid3Params& p, const MachineGeometry& g = {}, int substeps = 1);
+  explicit ModelPlant(const Params& p, const MachineGeometry& g = {}, int substeps = 1);
   PlantStatus step(const MachineCurrents& u, double dt) override;
   [[nodiscard]] MachinePosition machine_position() const override;
   [[nodiscard]] MachinePosition machine_velocity() const override;
@@ -47,36 +53,24 @@ class Rigid3Plant final : public Plant {
   void reset(const LinkState& s) override;
   [[nodiscard]] int substeps() const override { return substeps_; }
 
-  void reset_state(const Rigid3State& x) { x_ = x; }
-  [[nodiscard]] const Rigid3State& state() const { return x_; }
-  [[nodiscard]] const Rigid3Params& params() const { return p_; }
+  /// Set the model's own state ((3.4) for rigid3, (B.8) for tilt4).
+  void reset_state(const State& x) { x_ = x; }
+  [[nodiscard]] const State& state() const { return x_; }
+  [[nodiscard]] const Params& params() const { return p_; }
 
  private:
-  Rigid3Params p_;
+  Params p_;
   MachineGeometry g_;
   int substeps_;
-  Rigid3State x_ = Rigid3State::Zero();
+  State x_ = State::Zero();
 };
 
-class Tilt4Plant final : public Plant {
- public:
-  explicit Tilt4Plant(const Tilt4Params& p, const MachineGeometry& g = {}, int substeps = 1);
-  PlantStatus step(const MachineCurrents& u, double dt) override;
-  [[nodiscard]] MachinePosition machine_position() const override;
-  [[nodiscard]] MachinePosition machine_velocity() const override;
-  [[nodiscard]] LinkState link_state() const override;
-  void reset(const LinkState& s) override;
-  [[nodiscard]] int substeps() const override { return substeps_; }
+/// (3.2), machine_coordinates.h mapping (Y1 = Y2 always).
+using Rigid3Plant = ModelPlant<Rigid3Params, Rigid3State>;
+/// Appendix B, tilt4_coordinates.h mapping.
+using Tilt4Plant = ModelPlant<Tilt4Params, Tilt4State>;
 
-  void reset_state(const Tilt4State& x) { x_ = x; }
-  [[nodiscard]] const Tilt4State& state() const { return x_; }
-  [[nodiscard]] const Tilt4Params& params() const { return p_; }
-
- private:
-  Tilt4Params p_;
-  MachineGeometry g_;
-  int substeps_;
-  Tilt4State x_ = Tilt4State::Zero();
-};
+extern template class ModelPlant<Rigid3Params, Rigid3State>;
+extern template class ModelPlant<Tilt4Params, Tilt4State>;
 
 }  // namespace hdrive
