@@ -1,4 +1,4 @@
-foreach(component model control params log transport sim cli services)
+foreach(component cli runtime model control params log transport sim services)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()

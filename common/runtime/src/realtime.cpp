@@ -1,0 +1,74 @@
+#include "hdrive/runtime/realtime.h"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+namespace hdrive::runtime {
+
+SchedPolicy parse_policy(const std::string& text) {
+  if (text == "other") return SchedPolicy::other;
+  if (text == "fifo") return SchedPolicy::fifo;
+  if (text == "rr") return SchedPolicy::rr;
+  throw std::invalid_argument("scheduling policy '" + text + "' is not one of other, fifo, rr");
+}
+
+const char* to_string(SchedPolicy policy) {
+  switch (policy) {
+    case SchedPolicy::fifo: return "fifo";
+    case SchedPolicy::rr: return "rr";
+    case SchedPolicy::other: break;
+  }
+  return "other";
+}
+
+void validate(const RealtimeConfig& config) {
+  if (config.policy == SchedPolicy::other && config.priority != 0) {
+    throw std::invalid_argument("priority must be 0 for policy 'other', got " +
+                                std::to_string(config.priority));
+  }
+  if (config.policy != SchedPolicy::other && (config.priority < 1 || config.priority > 99)) {
+    throw std::invalid_argument("priority must be in 1..99 for policy '" +
+                                std::string(to_string(config.policy)) + "', got " +
+                                std::to_string(config.priority));
+  }
+  for (int cpu : config.cpus) {
+    if (cpu < 0 || cpu >= CPU_SETSIZE) {
+      throw std::invalid_argument("cpu index " + std::to_string(cpu) + " is out of range");
+    }
+  }
+}
+
+std::vector<std::string> apply_realtime(const RealtimeConfig& config) {
+  validate(config);
+  std::vector<std::string> warnings;
+  if (config.policy != SchedPolicy::other) {
+    sched_param param{};
+    param.sched_priority = config.priority;
+    const int policy = config.policy == SchedPolicy::fifo ? SCHED_FIFO : SCHED_RR;
+    if (const int err = pthread_setschedparam(pthread_self(), policy, &param); err != 0) {
+      warnings.push_back(std::string("could not set scheduling policy ") + to_string(config.policy) +
+                         " priority " + std::to_string(config.priority) + ": " + std::strerror(err) +
+                         " (needs root or CAP_SYS_NICE / an rtprio limit)");
+    }
+  }
+  if (!config.cpus.empty()) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    for (int cpu : config.cpus) CPU_SET(cpu, &set);
+    if (const int err = pthread_setaffinity_np(pthread_self(), sizeof(set), &set); err != 0) {
+      warnings.push_back(std::string("could not set CPU affinity: ") + std::strerror(err));
+    }
+  }
+  if (config.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    warnings.push_back(std::string("could not lock memory (mlockall): ") + std::strerror(errno) +
+                       " (raise the memlock limit or run with CAP_IPC_LOCK)");
+  }
+  return warnings;
+}
+
+}  // namespace hdrive::runtime
