@@ -1,0 +1,28 @@
+// Periodic reference (4.1): a uniform circle in the horizontal plane,
+//   r_x_ref = R sin(2 pi f t),   r_y_ref = R cos(2 pi f t),
+// R = 0.2 m, f = 0.25 Hz in the report. Defined for every t (it never ends); duration() is the
+// length of the experiment that uses it.
+#pragma once
+
+#include "hdrive/control/trajectory.h"
+
+namespace hdrive {
+
+class CircleTrajectory final : public Trajectory {
+ public:
+  /// Throws std::invalid_argument for non-finite or non-positive radius, frequency or duration.
+  explicit CircleTrajectory(double radius = 0.2, double frequency_hz = 0.25, double duration = 20.0);
+
+  [[nodiscard]] TrajectorySample sample(double t) const override;
+  [[nodiscard]] double duration() const override { return duration_; }
+
+  [[nodiscard]] double radius() const { return radius_; }               ///< [m]
+  [[nodiscard]] double angular_rate() const { return omega_; }         ///< 2 pi f [rad/s]
+
+ private:
+  double radius_;
+  double omega_;
+  double duration_;
+};
+
+}  // namespace hdrive

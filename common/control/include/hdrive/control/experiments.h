@@ -1,0 +1,45 @@
+// The two chapter-4 experiments as named definitions.
+//
+// "periodic" (section 4.2): circle (4.1), R = 0.2 m, f = 0.25 Hz, from x0 = (0.16, 0.24, pi/2, 0, 0, 0),
+//   20 s (five periods; the link rate settles towards 2 pi 0.25 rad/s).
+// "constant" (section 4.1): the same third-order profile on both outputs from
+//   x0 = (0.2, 0.2, 0, 0, 0, 0). The report gives neither target nor bounds; chosen here: both
+//   outputs move 0.2 m -> 0 m with v = 0.5 m/s, a = 5 m/s^2, j = 100 m/s^3, starting at t = 0
+//   (t1 = 0.05 s, t2 = 0.05 s, t3 = 0.25 s, 0.55 s in all), 2 s experiment so the zero dynamics
+//   (3.16) show after the move. Peak feed-forward currents m a / k_m: 1.1 A on i_Y (m_x = 16.3 kg),
+//   0.7 A on i_X (m_y = 10.5 kg) for Table 4.1, well inside the amplifiers' few amperes.
+// Rig travel assumed |r_x|, |r_y| <= 0.3 m (kTravelLimit); both references stay inside it.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "hdrive/control/third_order_profile.h"
+#include "hdrive/control/trajectory.h"
+#include "hdrive/model/rigid3.h"
+
+namespace hdrive {
+
+/// Assumed travel of the link pivot about the centre, |r_x|, |r_y| <= kTravelLimit [m].
+inline constexpr double kTravelLimit = 0.3;
+
+struct Experiment {
+  std::string name;
+  Rigid3State x0 = Rigid3State::Zero();        ///< initial rigid3 state (3.4)
+  std::shared_ptr<const Trajectory> reference;  ///< never null
+  double duration = 0.0;                        ///< experiment length [s]
+};
+
+/// Bounds of the constant experiment's profile.
+inline constexpr MotionBounds kConstantExperimentBounds{0.5, 5.0, 100.0};
+
+/// Section 4.2; see the header comment.
+[[nodiscard]] Experiment periodic_experiment();
+/// Section 4.1; sample_period > 0 plans the discrete-time profile for that period [s].
+[[nodiscard]] Experiment constant_experiment(double sample_period = 0.0);
+/// "periodic" or "constant"; std::nullopt for any other name.
+[[nodiscard]] std::optional<Experiment> experiment_by_name(std::string_view name, double sample_period = 0.0);
+
+}  // namespace hdrive

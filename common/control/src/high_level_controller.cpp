@@ -1,0 +1,56 @@
+#include "hdrive/control/high_level_controller.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "hdrive/control/io_linearizing_law.h"
+
+namespace hdrive {
+
+namespace {
+
+bool all_finite(const TrajectorySample& r) {
+  return r.position.allFinite() && r.velocity.allFinite() && r.acceleration.allFinite();
+}
+
+/// Machine velocities for link rates (r_x', r_y', th') with Y1' = Y2' (inverse of link_rate_from_machine).
+MachinePosition machine_rate_from_link(const Vec3& q_dot) {
+  return MachinePosition{-q_dot(1), q_dot(0), q_dot(0), q_dot(2)};
+}
+
+}  // namespace
+
+HighLevelController::HighLevelController(const HighLevelConfig& config) : config_(config) {
+  if (!std::isfinite(config.sample_period) || config.sample_period <= 0.0) {
+    throw std::invalid_argument("HighLevelController: sample_period must be finite and > 0 s");
+  }
+}
+
+void HighLevelController::reset(const Rigid3State& measured) {
+  model_.seed(measured.head<2>(), measured.segment<2>(3));
+}
+
+HighLevelOutput HighLevelController::step(const Rigid3State& measured, const TrajectorySample& ref) {
+  HighLevelOutput out;
+  if (!measured.allFinite() || !all_finite(ref)) {
+    out.status = ControlStatus::invalid_input;
+    return out;
+  }
+  const bool virt = config_.feedback == FeedbackSource::virtual_model;
+  const Vec2 y = virt ? model_.position() : Vec2(measured.head<2>());
+  const Vec2 y_dot = virt ? model_.velocity() : Vec2(measured.segment<2>(3));
+
+  out.tracking_error = y - ref.position;
+  out.nu = outer_loop_acceleration(config_.gains, y, y_dot, ref);
+  out.currents = io_linearizing_currents(config_.model, measured, out.nu);
+  out.feed_forward = machine_currents(out.currents);
+  out.setpoints.position =
+      machine_from_link(config_.geometry, Vec3{model_.position()(0), model_.position()(1), measured(2)});
+  out.setpoints.velocity =
+      machine_rate_from_link(Vec3{model_.velocity()(0), model_.velocity()(1), measured(5)});
+
+  model_.advance(out.nu, config_.sample_period);
+  return out;
+}
+
+}  // namespace hdrive

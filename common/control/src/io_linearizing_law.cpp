@@ -1,0 +1,30 @@
+#include "hdrive/control/io_linearizing_law.h"
+
+#include <cmath>
+
+namespace hdrive {
+
+double io_link_acceleration(const Rigid3Params& p, const Rigid3State& x, const Vec2& nu) {
+  const double ml = p.m_3 * p.l;
+  return (ml * std::sin(x(2)) * nu(0) - ml * std::cos(x(2)) * nu(1) - p.friction.torque(x(5))) / p.I;
+}
+
+IoLawForces io_linearizing_forces(const Rigid3Params& p, const Rigid3State& x, const Vec2& nu) {
+  const double s = std::sin(x(2));
+  const double c = std::cos(x(2));
+  const double ml = p.m_3 * p.l;
+  const double w2 = x(5) * x(5);
+  const double th_dd = io_link_acceleration(p, x, nu);
+  IoLawForces f;
+  f.feed_forward = Vec2{p.m_x * nu(0), -p.m_y * nu(1)};
+  f.normal = Vec2{-0.5 * ml * c * w2, ml * s * w2};
+  f.tangential = Vec2{-0.5 * ml * s * th_dd, -ml * c * th_dd};
+  return f;
+}
+
+Vec2 io_linearizing_currents(const Rigid3Params& p, const Rigid3State& x, const Vec2& nu) {
+  const IoLawForces f = io_linearizing_forces(p, x, nu);
+  return (f.feed_forward + f.normal + f.tangential) / p.k_m;
+}
+
+}  // namespace hdrive
