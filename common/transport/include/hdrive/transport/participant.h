@@ -1,0 +1,54 @@
+#pragma once
+// Participant: one DDS domain participant with its publisher and subscriber (both in the
+// configured partition) and the topics created on demand. Construction decides whether shared
+// memory is used (ShmMode, RouDi detection) and throws TransportError when it cannot start.
+// Not thread-safe: create readers and writers from one thread at start-up.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "hdrive/transport/topics.h"
+#include "hdrive/transport/transport_config.h"
+
+namespace hdrive::transport {
+
+/// A transport that cannot start (RouDi absent with shm: on, DDS entity creation failed, ...).
+class TransportError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Middleware entity handle (a dds_entity_t for the Cyclone backend).
+using EntityHandle = std::int32_t;
+
+class Participant {
+ public:
+  explicit Participant(const TransportConfig& config);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  const TransportConfig& config() const noexcept { return config_; }
+  /// True when SHM was configured (on, or auto with RouDi running) and enabled in the domain.
+  bool shm_enabled() const noexcept { return shm_enabled_; }
+
+  // Backend internals used by Writer/Reader.
+  EntityHandle participant() const noexcept { return participant_; }
+  EntityHandle publisher() const noexcept { return publisher_; }
+  EntityHandle subscriber() const noexcept { return subscriber_; }
+  /// The topic entity of kTopics[index], created on first use.
+  EntityHandle topic(std::size_t index);
+
+ private:
+  TransportConfig config_;
+  bool shm_enabled_ = false;
+  EntityHandle participant_ = 0;
+  EntityHandle publisher_ = 0;
+  EntityHandle subscriber_ = 0;
+  std::array<EntityHandle, kTopics.size()> topics_{};
+};
+
+}  // namespace hdrive::transport

@@ -1,0 +1,59 @@
+#pragma once
+// Communication status of readers and writers: counters updated by middleware listeners into
+// atomics, read without blocking (snapshots). Use them to report "peer lost" and "no match".
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+
+namespace hdrive::transport {
+
+enum class WaitResult : std::uint8_t { data, timeout, error };
+enum class WriteResult : std::uint8_t { ok, error };
+
+struct ReaderStatus {
+  std::int32_t matched_writers = 0;      ///< writers currently matched
+  std::int32_t alive_writers = 0;        ///< matched writers whose liveliness is asserted
+  std::int32_t not_alive_writers = 0;    ///< matched writers whose lease expired
+  std::uint64_t liveliness_lost = 0;     ///< cumulative alive -> not-alive transitions
+  std::uint64_t deadline_missed = 0;     ///< cumulative requested-deadline misses
+  std::uint64_t incompatible_qos = 0;    ///< cumulative writers refused for incompatible QoS
+  std::uint64_t samples_lost = 0;        ///< cumulative samples known lost
+  /// A writer was matched once and none is alive now.
+  bool peer_lost() const noexcept { return liveliness_lost > 0 && alive_writers == 0; }
+};
+
+struct WriterStatus {
+  std::int32_t matched_readers = 0;
+  std::uint64_t deadline_missed = 0;     ///< cumulative offered-deadline misses
+  std::uint64_t incompatible_qos = 0;
+  std::uint64_t liveliness_lost = 0;
+};
+
+namespace detail {
+
+/// Listener-side storage; one per reader, written by middleware threads.
+struct ReaderCounters {
+  std::atomic<std::int32_t> matched{0};
+  std::atomic<std::int32_t> alive{0};
+  std::atomic<std::int32_t> not_alive{0};
+  std::atomic<std::uint64_t> liveliness_lost{0};
+  std::atomic<std::uint64_t> deadline_missed{0};
+  std::atomic<std::uint64_t> incompatible_qos{0};
+  std::atomic<std::uint64_t> samples_lost{0};
+  ReaderStatus snapshot() const noexcept;
+};
+
+struct WriterCounters {
+  std::atomic<std::int32_t> matched{0};
+  std::atomic<std::uint64_t> deadline_missed{0};
+  std::atomic<std::uint64_t> incompatible_qos{0};
+  std::atomic<std::uint64_t> liveliness_lost{0};
+  WriterStatus snapshot() const noexcept;
+};
+
+/// Start-up helper: polls `count` until it reaches `target`; false after `timeout`.
+bool wait_for_count(const std::atomic<std::int32_t>& count, std::int32_t target, std::chrono::nanoseconds timeout) noexcept;
+
+}  // namespace detail
+}  // namespace hdrive::transport

@@ -1,0 +1,80 @@
+#pragma once
+// Transport configuration: the `transport:` section of a YAML file, environment overrides
+// (HDRIVE_*) and command-line flags (--domain N, --shm on|off|auto, ...). Keys, defaults and
+// precedence (file < environment < flags): docs/transport.md. Errors are ConfigError exceptions
+// naming the source (file, variable or flag), the key and what is wrong; they are raised at
+// start-up only.
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hdrive/transport/qos_profile.h"
+
+namespace YAML {
+class Node;
+}
+
+namespace hdrive::transport {
+
+/// A configuration error: "<source>: <key>: <problem>".
+class ConfigError : public std::runtime_error {
+ public:
+  ConfigError(std::string source, std::string key, const std::string& problem);
+  const std::string& source() const noexcept { return source_; }
+  const std::string& key() const noexcept { return key_; }
+
+ private:
+  std::string source_;
+  std::string key_;
+};
+
+/// Whether to use iceoryx shared memory: on (RouDi required, fail fast without it), off, or
+/// auto (use it when RouDi runs, otherwise say so on stderr and use UDP only).
+enum class ShmMode : std::uint8_t { off, on, automatic };
+
+std::string_view shm_mode_name(ShmMode m) noexcept;
+
+struct TransportConfig {
+  std::uint32_t domain = 0;             ///< DDS domain id, 0..232 (UDP port range)
+  std::string partition;                ///< DDS partition of every reader/writer; "" = default
+  std::string network_interface;        ///< interface name or IP address; "" = Cyclone's choice
+  bool multicast = true;                ///< SPDP/data multicast; false = unicast discovery via peers
+  std::vector<std::string> peers;       ///< unicast discovery peers (host names or addresses)
+  ShmMode shm = ShmMode::automatic;
+  std::string roudi_socket = "/tmp/roudi";        ///< RouDi's unix socket (iceoryx 2.0 default)
+  std::string roudi_config = "deploy/roudi.toml"; ///< named in the "start RouDi" message only
+  std::string shm_log_level = "warn";             ///< iceoryx log level inside Cyclone
+  QosSettings qos;
+};
+
+/// Reads the `transport:` section of YAML file `path`. Throws ConfigError on a missing or
+/// unparsable file, a missing section, unknown keys, wrong types or out-of-range values.
+TransportConfig load_transport_config(const std::string& path);
+
+/// Parses a `transport:` node (from a larger service file); `source` names it in errors.
+TransportConfig parse_transport_section(const YAML::Node& transport, const std::string& source,
+                                        TransportConfig base = {});
+
+/// Applies HDRIVE_DOMAIN, HDRIVE_PARTITION, HDRIVE_INTERFACE, HDRIVE_PEERS (comma list),
+/// HDRIVE_MULTICAST (on|off), HDRIVE_SHM (on|off|auto), HDRIVE_ROUDI_SOCKET when set.
+void apply_transport_environment(TransportConfig& config);
+
+/// Consumes transport flags from args (--domain N, --partition P, --interface I, --peer A
+/// (repeatable), --multicast on|off, --shm on|off|auto, --roudi-socket PATH) and returns the
+/// remaining arguments in order. --transport-config is not handled here (see below).
+std::vector<std::string> apply_transport_flags(TransportConfig& config,
+                                               const std::vector<std::string>& args);
+
+/// The helper for service mains: defaults, then the file named by --transport-config FILE (or
+/// HDRIVE_TRANSPORT_CONFIG), then the environment, then the flags. Returns the configuration;
+/// `rest` receives the arguments that are not transport flags (argv[0] excluded).
+TransportConfig transport_config_from_args(int argc, const char* const* argv,
+                                           std::vector<std::string>* rest);
+
+/// Checks ranges and characters; throws ConfigError naming `source`.
+void validate(const TransportConfig& config, const std::string& source);
+
+}  // namespace hdrive::transport

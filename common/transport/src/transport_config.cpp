@@ -1,0 +1,231 @@
+// Transport configuration: YAML section, environment and flags (see transport_config.h).
+
+#include "hdrive/transport/transport_config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdlib>
+#include <set>
+#include <sstream>
+
+namespace hdrive::transport {
+
+ConfigError::ConfigError(std::string source, std::string key, const std::string& problem)
+    : std::runtime_error(source + ": " + key + ": " + problem), source_(std::move(source)), key_(std::move(key)) {}
+
+std::string_view shm_mode_name(ShmMode m) noexcept {
+  switch (m) {
+    case ShmMode::off: return "off";
+    case ShmMode::on: return "on";
+    case ShmMode::automatic: return "auto";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr std::uint32_t kMaxDomain = 232;  // highest id whose RTPS ports fit in 16 bits
+
+std::string at_line(const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  return m.line >= 0 ? " (line " + std::to_string(m.line + 1) + ")" : "";
+}
+
+std::string scalar_text(const YAML::Node& n) {
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a map";
+  return "nothing";
+}
+
+// Typed reads of YAML scalars with errors naming source and key.
+template <class V>
+V read_as(const YAML::Node& n, const std::string& source, const std::string& key, const char* expected) {
+  if (!n.IsScalar()) throw ConfigError(source, key, std::string("expected ") + expected + ", got " + scalar_text(n) + at_line(n));
+  try {
+    return n.as<V>();
+  } catch (const YAML::Exception&) {
+    throw ConfigError(source, key, std::string("expected ") + expected + ", got " + scalar_text(n) + at_line(n));
+  }
+}
+
+std::uint32_t parse_domain_text(const std::string& text, const std::string& source, const std::string& key) {
+  char* end = nullptr;
+  const unsigned long v = std::strtoul(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || text[0] == '-' || v > kMaxDomain)
+    throw ConfigError(source, key, "expected a domain id 0.." + std::to_string(kMaxDomain) + ", got '" + text + "'");
+  return static_cast<std::uint32_t>(v);
+}
+
+bool parse_on_off(const std::string& text, const std::string& source, const std::string& key) {
+  if (text == "on" || text == "true") return true;
+  if (text == "off" || text == "false") return false;
+  throw ConfigError(source, key, "expected on|off, got '" + text + "'");
+}
+
+ShmMode parse_shm(const std::string& text, const std::string& source, const std::string& key) {
+  if (text == "on" || text == "true") return ShmMode::on;
+  if (text == "off" || text == "false") return ShmMode::off;
+  if (text == "auto") return ShmMode::automatic;
+  throw ConfigError(source, key, "expected on|off|auto, got '" + text + "'");
+}
+
+std::vector<std::string> split_commas(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+void check_keys(const YAML::Node& map, const std::set<std::string>& known, const std::string& source,
+                const std::string& prefix) {
+  for (const auto& kv : map) {
+    const std::string k = kv.first.as<std::string>();
+    if (known.count(k) == 0) {
+      std::string list;
+      for (const auto& s : known) list += (list.empty() ? "" : ", ") + s;
+      throw ConfigError(source, prefix + k, "unknown key" + at_line(kv.first) + "; known keys: " + list);
+    }
+  }
+}
+
+void parse_qos(const YAML::Node& q, const std::string& source, QosSettings& s) {
+  const std::string p = "transport.qos.";
+  if (!q.IsMap()) throw ConfigError(source, "transport.qos", "expected a map, got " + scalar_text(q) + at_line(q));
+  check_keys(q, {"fast_path_depth", "telemetry_depth", "supervision_deadline", "supervision_lease", "command_max_blocking"},
+             source, p);
+  if (q["fast_path_depth"]) s.fast_path_depth = read_as<std::int32_t>(q["fast_path_depth"], source, p + "fast_path_depth", "an integer");
+  if (q["telemetry_depth"]) s.telemetry_depth = read_as<std::int32_t>(q["telemetry_depth"], source, p + "telemetry_depth", "an integer");
+  if (q["supervision_deadline"]) s.supervision_deadline = read_as<double>(q["supervision_deadline"], source, p + "supervision_deadline", "seconds");
+  if (q["supervision_lease"]) s.supervision_lease = read_as<double>(q["supervision_lease"], source, p + "supervision_lease", "seconds");
+  if (q["command_max_blocking"]) s.command_max_blocking = read_as<double>(q["command_max_blocking"], source, p + "command_max_blocking", "seconds");
+}
+
+bool safe_xml_text(const std::string& s) {
+  return s.find_first_of("<>&\"'") == std::string::npos;
+}
+
+}  // namespace
+
+void validate(const TransportConfig& c, const std::string& source) {
+  if (c.domain > kMaxDomain) throw ConfigError(source, "transport.domain", "must be 0.." + std::to_string(kMaxDomain));
+  const QosSettings& q = c.qos;
+  if (q.fast_path_depth < 1 || q.fast_path_depth > 16)
+    throw ConfigError(source, "transport.qos.fast_path_depth", "must be 1..16 (SHM history limit)");
+  if (q.telemetry_depth < 1 || q.telemetry_depth > 1024)
+    throw ConfigError(source, "transport.qos.telemetry_depth", "must be 1..1024");
+  if (!(q.supervision_deadline > 0.0 && q.supervision_deadline < 3600.0))
+    throw ConfigError(source, "transport.qos.supervision_deadline", "must be in (0, 3600) s");
+  if (!(q.supervision_lease > 0.0 && q.supervision_lease < 3600.0))
+    throw ConfigError(source, "transport.qos.supervision_lease", "must be in (0, 3600) s");
+  if (!(q.command_max_blocking >= 0.0 && q.command_max_blocking < 60.0))
+    throw ConfigError(source, "transport.qos.command_max_blocking", "must be in [0, 60) s");
+  if (!safe_xml_text(c.partition)) throw ConfigError(source, "transport.partition", "must not contain <>&\"'");
+  if (!safe_xml_text(c.network_interface)) throw ConfigError(source, "transport.interface", "must not contain <>&\"'");
+  for (const auto& p : c.peers)
+    if (p.empty() || !safe_xml_text(p)) throw ConfigError(source, "transport.peers", "bad peer '" + p + "'");
+  if (c.shm_log_level != "off" && c.shm_log_level != "fatal" && c.shm_log_level != "error" && c.shm_log_level != "warn" &&
+      c.shm_log_level != "info" && c.shm_log_level != "debug" && c.shm_log_level != "verbose")
+    throw ConfigError(source, "transport.shm_log_level", "expected off|fatal|error|warn|info|debug|verbose, got '" + c.shm_log_level + "'");
+  if (c.roudi_socket.empty()) throw ConfigError(source, "transport.roudi.socket", "must not be empty");
+}
+
+TransportConfig parse_transport_section(const YAML::Node& t, const std::string& source, TransportConfig c) {
+  if (!t.IsMap()) throw ConfigError(source, "transport", "expected a map, got " + scalar_text(t) + at_line(t));
+  check_keys(t, {"domain", "partition", "interface", "multicast", "peers", "shm", "shm_log_level", "roudi", "qos"}, source,
+             "transport.");
+  if (t["domain"]) c.domain = parse_domain_text(read_as<std::string>(t["domain"], source, "transport.domain", "a domain id"), source, "transport.domain");
+  if (t["partition"]) c.partition = read_as<std::string>(t["partition"], source, "transport.partition", "a string");
+  if (t["interface"]) c.network_interface = read_as<std::string>(t["interface"], source, "transport.interface", "a string");
+  if (t["multicast"]) c.multicast = read_as<bool>(t["multicast"], source, "transport.multicast", "true|false");
+  if (t["shm"]) c.shm = parse_shm(read_as<std::string>(t["shm"], source, "transport.shm", "on|off|auto"), source, "transport.shm");
+  if (t["shm_log_level"]) c.shm_log_level = read_as<std::string>(t["shm_log_level"], source, "transport.shm_log_level", "a string");
+  if (const YAML::Node peers = t["peers"]) {
+    if (!peers.IsSequence()) throw ConfigError(source, "transport.peers", "expected a list of addresses, got " + scalar_text(peers) + at_line(peers));
+    c.peers.clear();
+    for (const auto& p : peers) c.peers.push_back(read_as<std::string>(p, source, "transport.peers", "an address"));
+  }
+  if (const YAML::Node r = t["roudi"]) {
+    if (!r.IsMap()) throw ConfigError(source, "transport.roudi", "expected a map, got " + scalar_text(r) + at_line(r));
+    check_keys(r, {"socket", "config"}, source, "transport.roudi.");
+    if (r["socket"]) c.roudi_socket = read_as<std::string>(r["socket"], source, "transport.roudi.socket", "a path");
+    if (r["config"]) c.roudi_config = read_as<std::string>(r["config"], source, "transport.roudi.config", "a path");
+  }
+  if (t["qos"]) parse_qos(t["qos"], source, c.qos);
+  validate(c, source);
+  return c;
+}
+
+TransportConfig load_transport_config(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path, "(file)", "cannot open file");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path, "(file)", std::string("not valid YAML: ") + e.what());
+  }
+  if (!root.IsMap() || !root["transport"]) throw ConfigError(path, "transport", "missing section 'transport:'");
+  return parse_transport_section(root["transport"], path, TransportConfig{});
+}
+
+void apply_transport_environment(TransportConfig& c) {
+  auto env = [](const char* name) -> const char* { return std::getenv(name); };
+  if (const char* v = env("HDRIVE_DOMAIN")) c.domain = parse_domain_text(v, "environment", "HDRIVE_DOMAIN");
+  if (const char* v = env("HDRIVE_PARTITION")) c.partition = v;
+  if (const char* v = env("HDRIVE_INTERFACE")) c.network_interface = v;
+  if (const char* v = env("HDRIVE_PEERS")) c.peers = split_commas(v);
+  if (const char* v = env("HDRIVE_MULTICAST")) c.multicast = parse_on_off(v, "environment", "HDRIVE_MULTICAST");
+  if (const char* v = env("HDRIVE_SHM")) c.shm = parse_shm(v, "environment", "HDRIVE_SHM");
+  if (const char* v = env("HDRIVE_ROUDI_SOCKET")) c.roudi_socket = v;
+  validate(c, "environment");
+}
+
+std::vector<std::string> apply_transport_flags(TransportConfig& c, const std::vector<std::string>& args) {
+  std::vector<std::string> rest;
+  bool peers_from_flags = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> const std::string& {
+      if (i + 1 >= args.size()) throw ConfigError("command line", a, "needs a value");
+      return args[++i];
+    };
+    if (a == "--domain") c.domain = parse_domain_text(value(), "command line", a);
+    else if (a == "--partition") c.partition = value();
+    else if (a == "--interface") c.network_interface = value();
+    else if (a == "--multicast") c.multicast = parse_on_off(value(), "command line", a);
+    else if (a == "--shm") c.shm = parse_shm(value(), "command line", a);
+    else if (a == "--roudi-socket") c.roudi_socket = value();
+    else if (a == "--peer") {
+      if (!peers_from_flags) c.peers.clear();  // flags replace the configured list
+      peers_from_flags = true;
+      c.peers.push_back(value());
+    } else rest.push_back(a);
+  }
+  validate(c, "command line");
+  return rest;
+}
+
+TransportConfig transport_config_from_args(int argc, const char* const* argv, std::vector<std::string>* rest) {
+  std::vector<std::string> args;
+  std::string file;
+  if (const char* v = std::getenv("HDRIVE_TRANSPORT_CONFIG")) file = v;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--transport-config") {
+      if (i + 1 >= argc) throw ConfigError("command line", a, "needs a file name");
+      file = argv[++i];
+    } else {
+      args.push_back(a);
+    }
+  }
+  TransportConfig c = file.empty() ? TransportConfig{} : load_transport_config(file);
+  apply_transport_environment(c);
+  std::vector<std::string> remaining = apply_transport_flags(c, args);
+  if (rest != nullptr) *rest = std::move(remaining);
+  return c;
+}
+
+}  // namespace hdrive::transport

@@ -1,0 +1,234 @@
+// hdrive-transport-probe: a publisher or subscriber of one hdrive topic, driven by flags, for
+// the transport tests (tests/transport/*.sh). Prints key=value lines on stdout.
+//
+//   probe --role pub --topic measured_state --count 300 --rate 100 --tag 7 [transport flags]
+//   probe --role sub --topic measured_state --count 300 --tag 7 --timeout 20 --require-shm
+//   probe --role pub --topic status --count 0 --rate 20             (until killed)
+//   probe --role pub --topic status --silent-after 20 --linger 10   (goes silent, stays alive)
+//   probe --role sub --topic status --wait-event liveliness|deadline --timeout 15
+//   probe --role check-roudi                                        (exit 0 if RouDi runs)
+// Transport flags: --transport-config FILE, --domain N, --shm on|off|auto, --interface I,
+// --peer A, --multicast on|off (see hdrive/transport/transport_config.h).
+// Exit codes: 0 success, 1 check failed, 2 configuration/transport error, 3 SHM/loans required
+// but not in use.
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hdrive/transport/messages.h"
+#include "hdrive/transport/participant.h"
+#include "hdrive/transport/reader.h"
+#include "hdrive/transport/roudi.h"
+#include "hdrive/transport/writer.h"
+
+namespace {
+
+using namespace hdrive::transport;
+using Clock = std::chrono::steady_clock;
+using std::chrono::duration;
+
+struct Options {
+  std::string role;
+  std::string topic = "measured_state";
+  long count = 100;
+  double rate = 100.0;    // [Hz]
+  double timeout = 20.0;  // [s] subscriber: give up after this
+  double linger = 1.0;    // [s] publisher: stay alive after the last sample
+  double match_timeout = 10.0;
+  long tag = 1;
+  long silent_after = -1;
+  std::string wait_event;
+  bool require_shm = false;
+  bool require_loans = false;
+};
+
+double number(const std::vector<std::string>& a, std::size_t& i) {
+  if (i + 1 >= a.size()) throw ConfigError("command line", a[i], "needs a value");
+  const std::string& v = a[++i];
+  char* end = nullptr;
+  const double d = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0') throw ConfigError("command line", a[i - 1], "expected a number, got '" + v + "'");
+  return d;
+}
+
+Options parse(const std::vector<std::string>& a) {
+  Options o;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const std::string& k = a[i];
+    auto text = [&]() -> std::string {
+      if (i + 1 >= a.size()) throw ConfigError("command line", k, "needs a value");
+      return a[++i];
+    };
+    if (k == "--role") o.role = text();
+    else if (k == "--topic") o.topic = text();
+    else if (k == "--count") o.count = static_cast<long>(number(a, i));
+    else if (k == "--rate") o.rate = number(a, i);
+    else if (k == "--timeout") o.timeout = number(a, i);
+    else if (k == "--linger") o.linger = number(a, i);
+    else if (k == "--match-timeout") o.match_timeout = number(a, i);
+    else if (k == "--tag") o.tag = static_cast<long>(number(a, i));
+    else if (k == "--silent-after") o.silent_after = static_cast<long>(number(a, i));
+    else if (k == "--wait-event") o.wait_event = text();
+    else if (k == "--require-shm") o.require_shm = true;
+    else if (k == "--require-loans") o.require_loans = true;
+    else throw ConfigError("command line", k, "unknown flag");
+  }
+  if (o.role != "pub" && o.role != "sub" && o.role != "check-roudi")
+    throw ConfigError("command line", "--role", "expected pub|sub|check-roudi, got '" + o.role + "'");
+  if (o.topic != "measured_state" && o.topic != "status")
+    throw ConfigError("command line", "--topic", "expected measured_state|status, got '" + o.topic + "'");
+  if (!(o.rate > 0.0)) throw ConfigError("command line", "--rate", "must be > 0");
+  return o;
+}
+
+std::chrono::nanoseconds seconds(double s) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(duration<double>(s));
+}
+
+void print_flush(const char* fmt, auto... args) {
+  std::printf(fmt, args...);
+  std::fflush(stdout);
+}
+
+// Publishes o.count samples of T at o.rate, filled by fill(sample, i); count 0 = until killed.
+template <class T, class Fill>
+int publish(Participant& p, const Options& o, Fill fill) {
+  Writer<T> w(p);
+  print_flush("role=pub topic=%s shm=%d loans=%d\n", std::string(w.topic().name).c_str(), w.shm_in_use() ? 1 : 0,
+              w.loans_in_use() ? 1 : 0);
+  if ((o.require_shm && !w.shm_in_use()) || (o.require_loans && !w.loans_in_use())) return 3;
+  if (!w.wait_for_match(1, seconds(o.match_timeout))) {
+    print_flush("error=no_match\n");
+    return 1;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // let iceoryx connect the subscriber
+  const auto period = seconds(1.0 / o.rate);
+  auto next = Clock::now();
+  long published = 0;
+  long failed = 0;
+  for (long i = 0; o.count == 0 || i < o.count; ++i) {
+    if (o.silent_after >= 0 && i >= o.silent_after) break;
+    Loan<T> loan = w.loan();
+    if (!loan) {
+      ++failed;
+    } else {
+      fill(*loan, i);
+      if (w.publish(std::move(loan)) == WriteResult::ok) ++published; else ++failed;
+    }
+    next += period;
+    std::this_thread::sleep_until(next);
+  }
+  print_flush("published=%ld failed=%ld\n", published, failed);
+  std::this_thread::sleep_for(seconds(o.linger));
+  return failed == 0 ? 0 : 1;
+}
+
+int subscribe_measured(Participant& p, const Options& o) {
+  Reader<hdrive_msg_MeasuredState> r(p);
+  print_flush("role=sub topic=%s shm=%d ready=1\n", std::string(r.topic().name).c_str(), r.shm_in_use() ? 1 : 0);
+  if (o.require_shm && !r.shm_in_use()) return 3;
+  std::array<hdrive_msg_MeasuredState, 16> buf{};
+  long received = 0, gaps = 0, foreign = 0;
+  unsigned long long expected = 0;
+  long long first = -1, last = -1;
+  const auto end = Clock::now() + seconds(o.timeout);
+  while (received < o.count && Clock::now() < end) {
+    const WaitResult wr = r.wait_for_data(std::chrono::milliseconds(100));
+    if (wr == WaitResult::error) return 2;
+    if (wr == WaitResult::timeout) continue;
+    const std::size_t n = r.take(buf);
+    for (std::size_t k = 0; k < n; ++k) {
+      const hdrive_msg_MeasuredState& s = buf[k];
+      if (static_cast<long>(s.x) != o.tag) {
+        ++foreign;
+        continue;
+      }
+      if (s.seq != expected) ++gaps;
+      if (first < 0) first = static_cast<long long>(s.seq);
+      last = static_cast<long long>(s.seq);
+      expected = s.seq + 1;
+      ++received;
+    }
+  }
+  const ReaderStatus st = r.status();
+  print_flush("received=%ld first=%lld last=%lld gaps=%ld foreign=%ld in_order=%d matched=%d\n", received, first, last, gaps,
+              foreign, gaps == 0 ? 1 : 0, st.matched_writers);
+  return (received == o.count && gaps == 0 && foreign == 0 && first == 0) ? 0 : 1;
+}
+
+int subscribe_status(Participant& p, const Options& o) {
+  Reader<hdrive_msg_ServiceStatus> r(p);
+  print_flush("role=sub topic=%s shm=%d ready=1\n", std::string(r.topic().name).c_str(), r.shm_in_use() ? 1 : 0);
+  std::array<hdrive_msg_ServiceStatus, 4> buf{};
+  long received = 0;
+  const auto end = Clock::now() + seconds(o.timeout);
+  while (Clock::now() < end) {
+    const WaitResult wr = r.wait_for_data(std::chrono::milliseconds(50));
+    if (wr == WaitResult::error) return 2;
+    const long before = received;
+    if (wr == WaitResult::data) received += static_cast<long>(r.take(buf));
+    if (before == 0 && received > 0) print_flush("first_sample=1 heartbeat=%llu\n", buf[0].heartbeat);
+    const ReaderStatus st = r.status();
+    if (received == 0) continue;
+    if (o.wait_event == "liveliness" && st.liveliness_lost > 0 && st.alive_writers == 0) {
+      print_flush("event=liveliness_lost received=%ld alive=%d not_alive=%d peer_lost=%d\n", received, st.alive_writers,
+                  st.not_alive_writers, st.peer_lost() ? 1 : 0);
+      return 0;
+    }
+    if (o.wait_event == "deadline" && st.deadline_missed > 0) {
+      print_flush("event=deadline_missed received=%ld alive=%d deadline_missed=%llu liveliness_lost=%llu\n", received,
+                  st.alive_writers, static_cast<unsigned long long>(st.deadline_missed),
+                  static_cast<unsigned long long>(st.liveliness_lost));
+      return st.alive_writers >= 1 && st.liveliness_lost == 0 ? 0 : 1;
+    }
+    if (o.wait_event.empty() && received >= o.count) break;
+  }
+  print_flush("event=none received=%ld\n", received);
+  return o.wait_event.empty() && received >= o.count ? 0 : 1;
+}
+
+int run(int argc, char** argv) {
+  std::vector<std::string> rest;
+  const TransportConfig config = transport_config_from_args(argc, argv, &rest);
+  const Options o = parse(rest);
+  if (o.role == "check-roudi") return roudi_reachable(config.roudi_socket) ? 0 : 1;
+  Participant participant(config);
+  print_flush("domain=%u participant_shm=%d\n", config.domain, participant.shm_enabled() ? 1 : 0);
+  if (o.topic == "measured_state") {
+    if (o.role == "sub") return subscribe_measured(participant, o);
+    return publish<hdrive_msg_MeasuredState>(participant, o, [&](hdrive_msg_MeasuredState& s, long i) {
+      s.seq = static_cast<unsigned long long>(i);
+      s.t = static_cast<double>(i) / o.rate;
+      s.source = hdrive_msg_PLANT_SOURCE_SIM;
+      s.x = static_cast<double>(o.tag);
+    });
+  }
+  if (o.role == "sub") return subscribe_status(participant, o);
+  return publish<hdrive_msg_ServiceStatus>(participant, o, [&](hdrive_msg_ServiceStatus& s, long i) {
+    s.service_id = static_cast<std::uint32_t>(o.tag);
+    std::snprintf(s.name, sizeof s.name, "probe");
+    s.lifecycle = hdrive_msg_LIFECYCLE_ACTIVE;
+    s.heartbeat = static_cast<unsigned long long>(i);
+  });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "hdrive-transport-probe: configuration error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hdrive-transport-probe: %s\n", e.what());
+    return 2;
+  }
+}
