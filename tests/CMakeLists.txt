@@ -1,4 +1,11 @@
-foreach(component cli runtime model control params log transport sim services)
+# One folder per component. HDRIVE_TEST_COMPONENTS limits the test folders configured
+# (e.g. -DHDRIVE_TEST_COMPONENTS="model;control"); empty means all.
+set(HDRIVE_TEST_COMPONENTS "" CACHE STRING "Test folders to configure (empty: all)")
+set(all_components cli runtime model control params log signals transport sim services)
+if(HDRIVE_TEST_COMPONENTS)
+  set(all_components ${HDRIVE_TEST_COMPONENTS})
+endif()
+foreach(component ${all_components})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()

@@ -1,0 +1,84 @@
+// Messages as log rows: the table schema of a topic and one message as one row, both from the
+// message's field list, so `hdrive simulate` and the logger service write identical tables.
+// Column order is t first, then the remaining fields in IDL order (the log requires t first).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <type_traits>
+
+#include "hdrive/log/table_spec.h"
+#include "hdrive/log/value.h"
+#include "hdrive/signals/reflect.h"
+
+namespace hdrive::signals {
+
+template <typename>
+inline constexpr bool is_text_v = false;
+template <std::size_t N>
+inline constexpr bool is_text_v<Text<N>> = true;
+
+template <typename Field>
+constexpr log::ColumnType column_type() {
+  if constexpr (std::is_same_v<Field, double>) {
+    return log::ColumnType::real;
+  } else if constexpr (is_text_v<Field>) {
+    return log::ColumnType::text;
+  } else {
+    static_assert(std::is_integral_v<Field> || std::is_enum_v<Field>, "unsupported field type");
+    return log::ColumnType::integer;
+  }
+}
+
+template <typename Field>
+log::Value cell(const Field& field) {
+  if constexpr (std::is_same_v<Field, double>) {
+    return field;
+  } else if constexpr (is_text_v<Field>) {
+    return field.view();
+  } else if constexpr (std::is_enum_v<Field>) {
+    return static_cast<std::int64_t>(static_cast<std::underlying_type_t<Field>>(field));
+  } else {
+    return static_cast<std::int64_t>(field);
+  }
+}
+
+/// Table schema of message T. Every table starts with t; for messages without a t field
+/// (status, commands) it holds the time the row was recorded (to_row's `t_fallback`).
+template <typename T>
+log::TableSpec table_spec() {
+  log::TableSpec spec{std::string(table_name(Reflect<T>::topic)), {}};
+  spec.columns.push_back({"t", log::ColumnType::real, "s", "time"});
+  T probe{};
+  Reflect<T>::visit(probe, [&](const char* name, const char* unit, const char* doc, const auto& f) {
+    if (std::string_view(name) == "t") {
+      spec.columns.front().description = doc;
+      return;
+    }
+    using Field = std::remove_cvref_t<decltype(f)>;
+    spec.columns.push_back({name, column_type<Field>(), unit, doc});
+  });
+  return spec;
+}
+
+using Row = std::array<log::Value, log::kMaxColumns>;
+
+/// Fills `row` with msg in table_spec<T>() order; returns the used part. `t_fallback` is the
+/// time written for messages without a t field (status, commands: the receive time).
+template <typename T>
+std::span<const log::Value> to_row(const T& msg, Row& row, double t_fallback = 0.0) {
+  std::size_t n = 1;
+  row[0] = t_fallback;
+  Reflect<T>::visit(msg, [&](const char* name, const char*, const char*, const auto& f) {
+    if (std::string_view(name) == "t") {
+      row[0] = cell(f);
+    } else {
+      row[n++] = cell(f);
+    }
+  });
+  return {row.data(), n};
+}
+
+}  // namespace hdrive::signals

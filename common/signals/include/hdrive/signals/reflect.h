@@ -1,0 +1,44 @@
+// Compile-time field lists of the messages: Reflect<T>::visit(msg, f) calls
+// f(name, unit, description, field) for each field in IDL order. Everything that walks a message
+// generically (log rows, vendor adapters, text echo) is built on this one mechanism.
+#pragma once
+
+#include <string_view>
+
+#include "hdrive/signals/messages.h"
+
+namespace hdrive::signals {
+
+template <typename T>
+struct Reflect;
+
+#define HDRIVE_VISIT_FIELD(type, name, unit, description) f(#name, unit, description, msg.name);
+
+#define HDRIVE_DECLARE_REFLECT(Name, LIST, idl_name, topic_name)        \
+  template <>                                                           \
+  struct Reflect<Name> {                                                \
+    static constexpr std::string_view idl = idl_name;                   \
+    static constexpr std::string_view topic = topic_name;               \
+    template <typename M, typename F>                                   \
+    static void visit(M& msg, F&& f) {                                  \
+      LIST(HDRIVE_VISIT_FIELD)                                          \
+    }                                                                   \
+  };
+HDRIVE_MESSAGES(HDRIVE_DECLARE_REFLECT)
+#undef HDRIVE_DECLARE_REFLECT
+
+/// Calls f.template operator()<T>() for every message type, in IDL order.
+template <typename F>
+void for_each_message(F&& f) {
+#define HDRIVE_CALL(Name, LIST, idl_name, topic) f.template operator()<Name>();
+  HDRIVE_MESSAGES(HDRIVE_CALL)
+#undef HDRIVE_CALL
+}
+
+/// Table name of a topic in the log: the topic without its "hdrive/" prefix.
+[[nodiscard]] constexpr std::string_view table_name(std::string_view topic) {
+  constexpr std::string_view prefix = "hdrive/";
+  return topic.substr(0, prefix.size()) == prefix ? topic.substr(prefix.size()) : topic;
+}
+
+}  // namespace hdrive::signals
