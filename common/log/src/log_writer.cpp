@@ -1,0 +1,263 @@
+#include "hdrive/log/log_writer.h"
+
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <stdexcept>
+#include <vector>
+
+#include "sqlite_db.h"
+
+namespace hdrive::log {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Format identifier stored in _meta("format"); bump the number on incompatible changes.
+constexpr std::string_view kFormat = "hdrive-log 1";
+
+std::string utc_now_iso8601() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+/// NaN -> NULL (SQLite would store NULL anyway; doing it explicitly makes the rule visible).
+int bind_double(sqlite3_stmt* stmt, int index, double value) noexcept {
+  return std::isnan(value) ? sqlite3_bind_null(stmt, index)
+                           : sqlite3_bind_double(stmt, index, value);
+}
+
+}  // namespace
+
+struct LogWriter::Impl {
+  struct Table {
+    TableSpec spec;
+    detail::Statement insert;
+    bool has_text = false;
+  };
+
+  Impl(const std::string& path, WriterOptions opts)
+      : options(opts), db(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, "cannot create log file") {}
+
+  /// Refuses (or, with options.overwrite, removes) an existing file, then opens a new one.
+  static std::unique_ptr<Impl> create(const std::string& path, const WriterOptions& options) {
+    std::error_code ec;
+    if (std::filesystem::exists(path, ec)) {
+      if (!options.overwrite) {
+        throw std::runtime_error("hdrive::log: log file '" + path +
+                                 "' already exists (refusing to overwrite a run log)");
+      }
+      for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix, ec);
+    }
+    return std::make_unique<Impl>(path, options);
+  }
+
+  void check_open() const {
+    if (!db.is_open()) throw std::logic_error("hdrive::log: log '" + db.path() + "' is closed");
+  }
+
+  const Table& table(TableHandle handle) const {
+    check_open();
+    if (handle.index >= tables.size()) {
+      throw std::invalid_argument("hdrive::log: no table #" + std::to_string(handle.index) +
+                                  " in '" + db.path() + "'");
+    }
+    return tables[handle.index];
+  }
+
+  void check_size(const Table& t, std::size_t size) const {
+    if (size != t.spec.columns.size()) {
+      throw std::invalid_argument("hdrive::log: table '" + t.spec.name + "' has " +
+                                  std::to_string(t.spec.columns.size()) +
+                                  " columns, the row has " + std::to_string(size) + " values");
+    }
+  }
+
+  void begin_if_needed() {
+    if (in_transaction) return;
+    db.exec("BEGIN");
+    in_transaction = true;
+    rows_in_transaction = 0;
+    transaction_start = Clock::now();
+  }
+
+  /// Steps the bound insert statement and commits when the batch is full or old enough.
+  void insert(const Table& t) {
+    sqlite3_stmt* stmt = t.insert.get();
+    const int rc = sqlite3_step(stmt);
+    sqlite3_reset(stmt);
+    sqlite3_clear_bindings(stmt);
+    if (rc != SQLITE_DONE) db.fail("appending to table '" + t.spec.name + "'");
+    ++rows;
+    ++rows_in_transaction;
+    if (rows_in_transaction >= options.commit_rows ||
+        Clock::now() - transaction_start >= options.commit_interval) {
+      commit();
+    }
+  }
+
+  void commit() {
+    if (!in_transaction) return;
+    db.exec("COMMIT");
+    in_transaction = false;
+  }
+
+  WriterOptions options;
+  detail::Db db;
+  detail::Statement insert_meta;
+  detail::Statement insert_gap;
+  std::vector<Table> tables;
+  bool in_transaction = false;
+  std::size_t rows_in_transaction = 0;
+  Clock::time_point transaction_start{};
+  std::uint64_t rows = 0;
+};
+
+LogWriter::LogWriter(const std::string& path, WriterOptions options)
+    : impl_(Impl::create(path, options)) {
+  detail::Db& db = impl_->db;
+  db.exec("PRAGMA journal_mode=WAL");
+  db.exec("PRAGMA synchronous=NORMAL");
+  db.exec("CREATE TABLE _meta(key TEXT PRIMARY KEY, value TEXT)");
+  db.exec("CREATE TABLE _columns(topic TEXT, name TEXT, type TEXT, unit TEXT, description TEXT)");
+  db.exec("CREATE TABLE _gaps(topic TEXT, t REAL, expected_seq INTEGER, received_seq INTEGER)");
+  impl_->insert_meta = db.prepare("INSERT OR REPLACE INTO _meta(key, value) VALUES(?, ?)");
+  impl_->insert_gap = db.prepare("INSERT INTO _gaps VALUES(?, ?, ?, ?)");
+  set_meta("format", kFormat);
+  set_meta("software_version", HDRIVE_VERSION);
+  set_meta("start_time", utc_now_iso8601());
+}
+
+LogWriter::~LogWriter() {
+  try {
+    close();
+  } catch (...) {  // a destructor must not throw; close() reports errors to callers who ask
+  }
+}
+
+TableHandle LogWriter::add_table(const TableSpec& spec) {
+  impl_->check_open();
+  validate(spec);
+  for (const Impl::Table& t : impl_->tables) {
+    if (t.spec.name == spec.name) {
+      throw std::invalid_argument("hdrive::log: table '" + spec.name + "' added twice to '" +
+                                  impl_->db.path() + "'");
+    }
+  }
+  detail::Db& db = impl_->db;
+  std::string create = "CREATE TABLE " + detail::quote(spec.name) + "(";
+  std::string insert = "INSERT INTO " + detail::quote(spec.name) + " VALUES(";
+  bool has_text = false;
+  for (std::size_t i = 0; i < spec.columns.size(); ++i) {
+    const ColumnSpec& c = spec.columns[i];
+    create += (i ? ", " : "") + detail::quote(c.name) + " " + std::string(sql_type_name(c.type));
+    insert += i ? ", ?" : "?";
+    has_text = has_text || c.type == ColumnType::text;
+  }
+  db.exec(create + ")");
+  detail::Statement document = db.prepare("INSERT INTO _columns VALUES(?, ?, ?, ?, ?)");
+  for (const ColumnSpec& c : spec.columns) {
+    sqlite3_stmt* stmt = document.get();
+    detail::bind_text(stmt, 1, spec.name);
+    detail::bind_text(stmt, 2, c.name);
+    detail::bind_text(stmt, 3, sql_type_name(c.type));
+    detail::bind_text(stmt, 4, c.unit);
+    detail::bind_text(stmt, 5, c.description);
+    db.step(document);
+    sqlite3_reset(stmt);
+  }
+  impl_->tables.push_back({spec, db.prepare(insert + ")"), has_text});
+  return TableHandle{impl_->tables.size() - 1};
+}
+
+const TableSpec& LogWriter::spec(TableHandle table) const { return impl_->table(table).spec; }
+
+void LogWriter::set_meta(std::string_view key, std::string_view value) {
+  impl_->check_open();
+  sqlite3_stmt* stmt = impl_->insert_meta.get();
+  detail::bind_text(stmt, 1, key);
+  detail::bind_text(stmt, 2, value);
+  const int rc = sqlite3_step(stmt);
+  sqlite3_reset(stmt);
+  if (rc != SQLITE_DONE) impl_->db.fail("setting meta '" + std::string(key) + "'");
+}
+
+void LogWriter::append(TableHandle table, std::span<const double> row) {
+  const Impl::Table& t = impl_->table(table);
+  impl_->check_size(t, row.size());
+  if (t.has_text) {
+    throw std::invalid_argument("hdrive::log: table '" + t.spec.name +
+                                "' has TEXT columns: append a row of Value");
+  }
+  impl_->begin_if_needed();
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    bind_double(t.insert.get(), static_cast<int>(i + 1), row[i]);
+  }
+  impl_->insert(t);
+}
+
+void LogWriter::append(TableHandle table, std::span<const Value> row) {
+  const Impl::Table& t = impl_->table(table);
+  impl_->check_size(t, row.size());
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    const bool is_text = std::holds_alternative<std::string_view>(row[i]);
+    if (is_text != (t.spec.columns[i].type == ColumnType::text)) {
+      throw std::invalid_argument("hdrive::log: table '" + t.spec.name + "' column '" +
+                                  t.spec.columns[i].name + "' is " +
+                                  std::string(sql_type_name(t.spec.columns[i].type)) +
+                                  ", the row's value is of another type");
+    }
+  }
+  impl_->begin_if_needed();
+  sqlite3_stmt* stmt = t.insert.get();
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    const int index = static_cast<int>(i + 1);
+    if (const double* d = std::get_if<double>(&row[i])) {
+      bind_double(stmt, index, *d);
+    } else if (const std::int64_t* n = std::get_if<std::int64_t>(&row[i])) {
+      sqlite3_bind_int64(stmt, index, *n);
+    } else {
+      detail::bind_text(stmt, index, std::get<std::string_view>(row[i]));
+    }
+  }
+  impl_->insert(t);
+}
+
+void LogWriter::record_gap(std::string_view topic, double t, std::int64_t expected_seq,
+                           std::int64_t received_seq) {
+  impl_->check_open();
+  impl_->begin_if_needed();
+  sqlite3_stmt* stmt = impl_->insert_gap.get();
+  detail::bind_text(stmt, 1, topic);
+  bind_double(stmt, 2, t);
+  sqlite3_bind_int64(stmt, 3, expected_seq);
+  sqlite3_bind_int64(stmt, 4, received_seq);
+  const int rc = sqlite3_step(stmt);
+  sqlite3_reset(stmt);
+  if (rc != SQLITE_DONE) impl_->db.fail("recording a gap of '" + std::string(topic) + "'");
+}
+
+void LogWriter::flush() {
+  impl_->check_open();
+  impl_->commit();
+}
+
+void LogWriter::close() {
+  if (!impl_->db.is_open()) return;
+  impl_->commit();
+  impl_->tables.clear();  // finalize every statement before closing the connection
+  impl_->insert_meta = {};
+  impl_->insert_gap = {};
+  impl_->db.close();
+}
+
+const std::string& LogWriter::path() const noexcept { return impl_->db.path(); }
+
+std::uint64_t LogWriter::rows_written() const noexcept { return impl_->rows; }
+
+}  // namespace hdrive::log

@@ -1,0 +1,74 @@
+#include "sqlite_db.h"
+
+#include <stdexcept>
+
+namespace hdrive::log::detail {
+
+Statement& Statement::operator=(Statement&& other) noexcept {
+  if (this != &other) {
+    sqlite3_finalize(stmt_);
+    stmt_ = other.stmt_;
+    other.stmt_ = nullptr;
+  }
+  return *this;
+}
+
+Db::Db(const std::string& path, int flags, std::string_view what) : path_(path) {
+  const int rc = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
+  if (rc != SQLITE_OK) {
+    const std::string reason = db_ != nullptr ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw std::runtime_error("hdrive::log: " + std::string(what) + " '" + path + "': " + reason);
+  }
+  sqlite3_extended_result_codes(db_, 1);
+}
+
+void Db::close() {
+  if (db_ == nullptr) return;
+  if (sqlite3_close(db_) != SQLITE_OK) fail("closing");
+  db_ = nullptr;
+}
+
+void Db::exec(const std::string& sql) {
+  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, nullptr) != SQLITE_OK) {
+    fail("executing \"" + sql.substr(0, 80) + "\"");
+  }
+}
+
+Statement Db::prepare(const std::string& sql) {
+  sqlite3_stmt* stmt = nullptr;
+  if (sqlite3_prepare_v3(db_, sql.c_str(), static_cast<int>(sql.size()), SQLITE_PREPARE_PERSISTENT,
+                         &stmt, nullptr) != SQLITE_OK) {
+    fail("preparing \"" + sql.substr(0, 80) + "\"");
+  }
+  return Statement(stmt);
+}
+
+bool Db::step(const Statement& stmt) {
+  const int rc = sqlite3_step(stmt.get());
+  if (rc == SQLITE_ROW) return true;
+  if (rc == SQLITE_DONE) return false;
+  fail("stepping \"" + std::string(sqlite3_sql(stmt.get())).substr(0, 80) + "\"");
+}
+
+void Db::fail(std::string_view what) const {
+  throw std::runtime_error("hdrive::log: " + std::string(what) + " in '" + path_ +
+                           "': " + (db_ != nullptr ? sqlite3_errmsg(db_) : "not open"));
+}
+
+std::string quote(std::string_view name) {
+  std::string quoted = "\"";
+  for (const char c : name) {
+    quoted += c;
+    if (c == '"') quoted += '"';
+  }
+  return quoted + "\"";
+}
+
+int bind_text(sqlite3_stmt* stmt, int index, std::string_view text) noexcept {
+  return sqlite3_bind_text64(stmt, index, text.data(), text.size(), SQLITE_TRANSIENT,
+                             SQLITE_UTF8);
+}
+
+}  // namespace hdrive::log::detail

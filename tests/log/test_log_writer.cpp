@@ -1,0 +1,317 @@
+// LogWriter -> LogReader round trips, against the rule documented in docs/log-format.md:
+// every double comes back bit-identical, except NaN (stored as NULL, read back as NaN) and
+// -0.0 (SQLite stores integral REALs compactly, so it reads back as +0.0).
+#include "hdrive/log/log_writer.h"
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <bit>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "hdrive/log/log_reader.h"
+#include "log_test_util.h"
+
+namespace hdrive::log {
+namespace {
+
+using test::expect_throw_mentioning;
+using test::TempDir;
+
+/// What the documented rule says a stored double reads back as.
+double after_storage(double x) {
+  if (std::isnan(x)) return std::numeric_limits<double>::quiet_NaN();
+  return x == 0.0 ? 0.0 : x;
+}
+
+void expect_same_bits(double expected, double actual, const std::string& where) {
+  if (std::isnan(expected)) {
+    EXPECT_TRUE(std::isnan(actual)) << where;
+  } else {
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(expected), std::bit_cast<std::uint64_t>(actual))
+        << where << ": " << expected << " vs " << actual;
+  }
+}
+
+TableSpec numeric_spec() {
+  return {"plant_truth",
+          {{"t", ColumnType::real, "s", "sample time"},
+           {"seq", ColumnType::integer, "", "sequence number"},
+           {"r_x", ColumnType::real, "m", "link x"},
+           {"r_y", ColumnType::real, "m", "link y"},
+           {"theta", ColumnType::real, "rad", "link angle"}}};
+}
+
+std::string query_one(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* stmt = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt, nullptr), SQLITE_OK);
+  std::string result;
+  if (sqlite3_step(stmt) == SQLITE_ROW) {
+    result = reinterpret_cast<const char*>(sqlite3_column_text(stmt, 0));
+  }
+  sqlite3_finalize(stmt);
+  sqlite3_close(db);
+  return result;
+}
+
+TEST(LogWriter, RandomBitPatternsRoundTripUnderTheNanRule) {
+  TempDir dir;
+  const std::string path = dir.file("run.db");
+  std::mt19937_64 rng(20240611);
+  std::vector<std::vector<double>> rows;
+  std::vector<std::int64_t> seqs;
+  {
+    LogWriter writer(path, {.commit_rows = 97});
+    const TableHandle table = writer.add_table(numeric_spec());
+    // Every bit pattern: denormals, infinities, NaNs with payloads, signed zeros, extremes.
+    const double specials[] = {0.0, -0.0, std::numeric_limits<double>::infinity(),
+                               -std::numeric_limits<double>::infinity(),
+                               std::numeric_limits<double>::denorm_min(),
+                               std::numeric_limits<double>::max(),
+                               std::numeric_limits<double>::lowest(), 1.0, 9007199254740993.0};
+    for (int r = 0; r < 2000; ++r) {
+      std::vector<double> reals(4);
+      for (double& x : reals) x = std::bit_cast<double>(rng());
+      if (r < 9) reals[1] = specials[r];
+      const auto seq = static_cast<std::int64_t>(rng());
+      const Value row[] = {reals[0], seq, reals[1], reals[2], reals[3]};
+      writer.append(table, row);
+      rows.push_back(reals);
+      seqs.push_back(seq);
+    }
+  }
+  const LogReader reader(path);
+  const TableData data = reader.read("plant_truth");
+  ASSERT_EQ(data.rows(), rows.size());
+  ASSERT_EQ(data.columns.size(), 5U);
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const std::string where = "row " + std::to_string(r);
+    expect_same_bits(after_storage(rows[r][0]), data.column("t").values[r], where + " t");
+    EXPECT_EQ(data.column("seq").values[r], static_cast<double>(seqs[r])) << where;
+    expect_same_bits(after_storage(rows[r][1]), data.column("r_x").values[r], where + " r_x");
+    expect_same_bits(after_storage(rows[r][2]), data.column("r_y").values[r], where + " r_y");
+    expect_same_bits(after_storage(rows[r][3]), data.column("theta").values[r], where);
+  }
+}
+
+TEST(LogWriter, DoubleRowsAndIntegerColumns) {
+  TempDir dir;
+  const std::string path = dir.file("run.db");
+  {
+    LogWriter writer(path);
+    const TableHandle table = writer.add_table(numeric_spec());
+    for (int i = 0; i < 10; ++i) {
+      const double row[] = {0.001 * i, static_cast<double>(i), 0.1 * i, -0.2 * i, 1.0 / (i + 1)};
+      writer.append(table, row);
+    }
+  }
+  const TableData data = LogReader(path).read("plant_truth");
+  ASSERT_EQ(data.rows(), 10U);
+  for (int i = 0; i < 10; ++i) {
+    EXPECT_EQ(data.column("t").values[i], 0.001 * i);
+    EXPECT_EQ(data.column("seq").values[i], i);
+    EXPECT_EQ(data.column("theta").values[i], 1.0 / (i + 1));
+  }
+  // The integer column really holds SQLite INTEGERs.
+  EXPECT_EQ(query_one(path, "SELECT typeof(seq) FROM plant_truth LIMIT 1"), "integer");
+}
+
+TEST(LogWriter, TextColumns) {
+  TempDir dir;
+  const std::string path = dir.file("run.db");
+  const std::vector<std::string> messages = {"", "plain", "with \"quotes\", commas\nand newline",
+                                             "caf\xc3\xa9 \xce\xb8"};
+  {
+    LogWriter writer(path);
+    const TableHandle table = writer.add_table(
+        {"event", {{"t", ColumnType::real, "s", ""}, {"severity", ColumnType::integer, "", ""},
+                   {"message", ColumnType::text, "", ""}}});
+    for (std::size_t i = 0; i < messages.size(); ++i) {
+      const Value row[] = {0.5 * static_cast<double>(i), static_cast<std::int64_t>(i),
+                           std::string_view(messages[i])};
+      writer.append(table, row);
+    }
+  }
+  const TableData data = LogReader(path).read("event");
+  ASSERT_EQ(data.rows(), messages.size());
+  EXPECT_EQ(data.column("message").text, messages);
+  EXPECT_EQ(data.column("severity").values[3], 3.0);
+}
+
+TEST(LogWriter, ColumnsAndMetaAreDocumented) {
+  TempDir dir;
+  const std::string path = dir.file("run.db");
+  {
+    LogWriter writer(path);
+    writer.add_table(numeric_spec());
+    writer.set_meta("config", "servo:\n  rate: 4000\n");
+    writer.set_meta("command_line", "first");
+    writer.set_meta("command_line", "hdrive_logger --out run.db");
+  }
+  const LogReader reader(path);
+  const std::vector<ColumnSpec> columns = reader.columns("plant_truth");
+  const TableSpec spec = numeric_spec();
+  ASSERT_EQ(columns.size(), spec.columns.size());
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    EXPECT_EQ(columns[i].name, spec.columns[i].name);
+    EXPECT_EQ(columns[i].type, spec.columns[i].type);
+    EXPECT_EQ(columns[i].unit, spec.columns[i].unit);
+    EXPECT_EQ(columns[i].description, spec.columns[i].description);
+  }
+  EXPECT_EQ(reader.meta("config"), "servo:\n  rate: 4000\n");
+  EXPECT_EQ(reader.meta("command_line"), "hdrive_logger --out run.db");
+  EXPECT_EQ(reader.meta("software_version"), HDRIVE_VERSION);
+  EXPECT_EQ(reader.meta("format"), "hdrive-log 1");
+  const std::string start = reader.meta("start_time").value_or("");
+  EXPECT_EQ(start.size(), 20U) << start;  // YYYY-MM-DDTHH:MM:SSZ
+  EXPECT_EQ(start.back(), 'Z');
+  EXPECT_FALSE(reader.meta("no_such_key").has_value());
+}
+
+TEST(LogWriter, UsesWalJournal) {
+  TempDir dir;
+  const std::string path = dir.file("run.db");
+  { LogWriter writer(path); }
+  EXPECT_EQ(query_one(path, "PRAGMA journal_mode"), "wal");
+}
+
+TEST(LogWriter, CommitsEveryNRows) {
+  TempDir dir;
+  const std::string path = dir.file("run.db");
+  LogWriter writer(path, {.commit_rows = 10, .commit_interval = std::chrono::hours(1)});
+  const TableHandle table = writer.add_table(numeric_spec());
+  for (int i = 0; i < 25; ++i) {
+    const double row[] = {i * 1.0, 0, 0, 0, 0};
+    writer.append(table, row);
+  }
+  // A concurrent reader (WAL) sees committed batches only.
+  EXPECT_EQ(LogReader(path).read("plant_truth").rows(), 20U);
+  writer.flush();
+  EXPECT_EQ(LogReader(path).read("plant_truth").rows(), 25U);
+  writer.close();
+  EXPECT_EQ(LogReader(path).read("plant_truth").rows(), 25U);
+}
+
+TEST(LogWriter, ZeroCommitIntervalCommitsEveryRow) {
+  TempDir dir;
+  const std::string path = dir.file("run.db");
+  LogWriter writer(path, {.commit_rows = 1000000, .commit_interval = std::chrono::seconds(0)});
+  const TableHandle table = writer.add_table(numeric_spec());
+  for (int i = 0; i < 3; ++i) {
+    const double row[] = {i * 1.0, 0, 0, 0, 0};
+    writer.append(table, row);
+    EXPECT_EQ(LogReader(path).read("plant_truth").rows(), static_cast<std::size_t>(i + 1));
+  }
+}
+
+TEST(LogWriter, GapsAreRecorded) {
+  TempDir dir;
+  const std::string path = dir.file("run.db");
+  {
+    LogWriter writer(path);
+    writer.add_table(numeric_spec());
+    writer.record_gap("plant_truth", 1.25, 100, 103);
+    writer.record_gap("measured_state", 2.5, 7, 9);
+  }
+  const std::vector<Gap> gaps = LogReader(path).gaps();
+  ASSERT_EQ(gaps.size(), 2U);
+  EXPECT_EQ(gaps[0].topic, "plant_truth");
+  EXPECT_EQ(gaps[0].t, 1.25);
+  EXPECT_EQ(gaps[0].expected_seq, 100);
+  EXPECT_EQ(gaps[0].received_seq, 103);
+  EXPECT_EQ(gaps[1].topic, "measured_state");
+}
+
+TEST(LogWriter, BadPathNamesThePath) {
+  const std::string path = "/nonexistent_hdrive_dir/sub/run.db";
+  expect_throw_mentioning([&] { LogWriter writer(path); }, path);
+}
+
+TEST(LogWriter, RefusesAnExistingFileUnlessOverwrite) {
+  TempDir dir;
+  const std::string path = dir.file("run.db");
+  {
+    LogWriter writer(path);
+    const TableHandle table = writer.add_table(numeric_spec());
+    const double row[] = {1, 2, 3, 4, 5};
+    writer.append(table, row);
+  }
+  expect_throw_mentioning([&] { LogWriter writer(path); }, "already exists");
+  { LogWriter writer(path, {.overwrite = true}); }
+  EXPECT_EQ(LogReader(path).topics().size(), 0U);
+}
+
+TEST(LogWriter, RejectsMismatchedRows) {
+  TempDir dir;
+  LogWriter writer(dir.file("run.db"));
+  const TableHandle numbers = writer.add_table(numeric_spec());
+  const TableHandle events = writer.add_table(
+      {"event", {{"t", ColumnType::real, "s", ""}, {"message", ColumnType::text, "", ""}}});
+  const double short_row[] = {1, 2};
+  EXPECT_THROW(writer.append(numbers, short_row), std::invalid_argument);
+  const double two[] = {1, 2};
+  expect_throw_mentioning([&] { writer.append(events, two); }, "TEXT");
+  const Value wrong_kind[] = {1.0, 2.0};
+  expect_throw_mentioning([&] { writer.append(events, wrong_kind); }, "message");
+  const Value text_in_number[] = {1.0, std::int64_t{1}, std::string_view("x"), 0.0, 0.0};
+  expect_throw_mentioning([&] { writer.append(numbers, text_in_number); }, "r_x");
+  expect_throw_mentioning([&] { writer.add_table(numeric_spec()); }, "added twice");
+  EXPECT_THROW(writer.append(TableHandle{7}, short_row), std::invalid_argument);
+}
+
+TEST(LogWriter, ClosedWriterRefusesWork) {
+  TempDir dir;
+  LogWriter writer(dir.file("run.db"));
+  const TableHandle table = writer.add_table(numeric_spec());
+  writer.close();
+  writer.close();  // idempotent
+  const double row[] = {1, 2, 3, 4, 5};
+  EXPECT_THROW(writer.append(table, row), std::logic_error);
+}
+
+TEST(LogReader, ErrorsNameTheFileAndTopic) {
+  TempDir dir;
+  const std::string missing = dir.file("missing.db");
+  expect_throw_mentioning([&] { LogReader reader(missing); }, missing);
+
+  const std::string garbage = dir.file("garbage.db");
+  std::ofstream(garbage) << "this is not a database, just some text that is long enough......";
+  expect_throw_mentioning([&] { LogReader reader(garbage); }, garbage);
+
+  const std::string foreign = dir.file("foreign.db");
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(foreign.c_str(), &db), SQLITE_OK);
+  sqlite3_exec(db, "CREATE TABLE x(a)", nullptr, nullptr, nullptr);
+  sqlite3_close(db);
+  expect_throw_mentioning([&] { LogReader reader(foreign); }, "not an hdrive log");
+
+  const std::string path = dir.file("run.db");
+  { LogWriter writer(path); writer.add_table(numeric_spec()); }
+  const LogReader reader(path);
+  expect_throw_mentioning([&] { reader.read("no_such_topic"); }, "no_such_topic");
+  expect_throw_mentioning([&] { reader.columns("no_such_topic"); }, path);
+  expect_throw_mentioning([&] { reader.read("plant_truth").column("zz"); }, "zz");
+}
+
+TEST(LogReader, TopicsInCreationOrderWithoutInternalTables) {
+  TempDir dir;
+  const std::string path = dir.file("run.db");
+  {
+    LogWriter writer(path);
+    for (const char* name : {"servo_telemetry", "plant_truth", "event"}) {
+      writer.add_table({name, {{"t", ColumnType::real, "s", ""}}});
+    }
+  }
+  EXPECT_EQ(LogReader(path).topics(),
+            (std::vector<std::string>{"servo_telemetry", "plant_truth", "event"}));
+}
+
+}  // namespace
+}  // namespace hdrive::log
