@@ -42,7 +42,8 @@ class ThirdOrderProfile {
   /// Sample at time t [s] since the move began; holds start before 0, target after duration().
   [[nodiscard]] ProfileSample sample(double t) const;
 
-  [[nodiscard]] double duration() const { return 4.0 * t1_ + 2.0 * t2_ + t3_; }
+  /// 4 t1 + 2 t2 + t3 [s] (summed segment by segment, so sample(duration()) is the hold).
+  [[nodiscard]] double duration() const { return seg_t_[7]; }
   [[nodiscard]] double t1() const { return t1_; }
   [[nodiscard]] double t2() const { return t2_; }
   [[nodiscard]] double t3() const { return t3_; }
