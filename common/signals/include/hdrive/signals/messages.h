@@ -48,6 +48,7 @@ using u32 = std::uint32_t;
   F(u64, seq, "", "set-point number")                                 \
   F(double, t, "s", "t of the measured sample it was computed from")  \
   F(u64, measured_seq, "", "seq of that measured sample")             \
+  F(bool, enable, "", "false: amplifiers off, zero current")          \
   F(bool, valid, "", "false: the servo holds position")               \
   HDRIVE_AXIS_SETPOINT(F, x)                                          \
   HDRIVE_AXIS_SETPOINT(F, y1)                                         \
