@@ -9,7 +9,8 @@
 //   r_p = r_X + L (cos theta, sin theta).
 // M and H are derived here from the kinetic energy (B.2), T = 1/2 q'^T M(q) q', with
 //   H_i = sum_jk (dM_ij/dq_k - 1/2 dM_jk/dq_i) q'_j q'_k.
-// M agrees with (B.5) term by term (I_b = m_b D^2/3 in M22, "m_x" there is m_X, 1/1250 = I_p).
+// M agrees with (B.5) term by term (I_b = m_b D^2/3 in M22, "m_x" there is m_X, 1/1250 = I_p)
+// except the printed M42, whose second term has the wrong sign (it would make M unsymmetric).
 // H differs from (B.6) as printed: every printed term has the opposite sign (B.6 is -H for the
 // convention (B.4)), and its H_1 prints phi'^2 as phi''^2. tau is (B.7) with "372/5 k_m" read as
 // k_m = 74.4 N/A; the X force acts along the beam, k_m i_X n (the printed F_X along e1 in B.1 is
