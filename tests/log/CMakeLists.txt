@@ -8,3 +8,15 @@ hdrive_gtest(log_push_allocation_tests
   SOURCES test_push_allocation.cpp
   LIBS hdrive_log
   LABELS log)
+
+# plot_run.py needs the Debian interpreter (python3-matplotlib); a pyenv python3 on PATH may lack it.
+add_executable(make_plot_fixture make_plot_fixture.cpp)
+hdrive_warnings(make_plot_fixture)
+target_link_libraries(make_plot_fixture PRIVATE hdrive_log)
+set_target_properties(make_plot_fixture PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+find_program(HDRIVE_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME log.plot_run
+  COMMAND ${HDRIVE_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_run.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/../../scripts/plot_run.py
+          $<TARGET_FILE:make_plot_fixture> ${CMAKE_CURRENT_BINARY_DIR}/plot_run)
+set_tests_properties(log.plot_run PROPERTIES LABELS log)
