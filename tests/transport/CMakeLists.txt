@@ -1,5 +1,29 @@
-# Transport tests: real processes over Cyclone DDS, SHM through one RouDi shared by a fixture.
+# Transport tests: unit tests (gtest) and real-process tests over Cyclone DDS with SHM through
+# one RouDi shared by a CTest fixture. Every test uses its own domain id (201..211) so tests run
+# in parallel; every wait in the scripts has a timeout, and CTest TIMEOUT bounds each test.
 add_executable(hdrive-transport-probe probe.cpp)
 hdrive_warnings(hdrive-transport-probe)
 target_link_libraries(hdrive-transport-probe PRIVATE hdrive_transport)
 set_target_properties(hdrive-transport-probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+hdrive_gtest(transport_config_tests SOURCES test_transport_config.cpp LIBS hdrive_transport yaml-cpp LABELS transport)
+hdrive_gtest(transport_pubsub_tests SOURCES test_pubsub.cpp LIBS hdrive_transport LABELS transport)
+
+get_filename_component(_src ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
+set(_env "PROBE=$<TARGET_FILE:hdrive-transport-probe>;SRC=${_src};WORK=${CMAKE_BINARY_DIR}/tests/transport-work")
+set(_dir ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_test(NAME transport.roudi_start COMMAND bash ${_dir}/roudi_fixture.sh start)
+add_test(NAME transport.roudi_stop COMMAND bash ${_dir}/roudi_fixture.sh stop)
+set_tests_properties(transport.roudi_start PROPERTIES FIXTURES_SETUP roudi)
+set_tests_properties(transport.roudi_stop PROPERTIES FIXTURES_CLEANUP roudi)
+set_tests_properties(transport.roudi_start transport.roudi_stop PROPERTIES LABELS transport TIMEOUT 30 ENVIRONMENT "${_env}")
+
+foreach(t shm_loans udp_loopback supervision_liveliness supervision_deadline domain_isolation)
+  add_test(NAME transport.${t} COMMAND bash ${_dir}/${t}.sh)
+  set_tests_properties(transport.${t} PROPERTIES FIXTURES_REQUIRED roudi LABELS transport TIMEOUT 90 ENVIRONMENT "${_env}")
+endforeach()
+foreach(t bad_config roudi_absent)
+  add_test(NAME transport.${t} COMMAND bash ${_dir}/${t}.sh)
+  set_tests_properties(transport.${t} PROPERTIES LABELS transport TIMEOUT 90 SKIP_RETURN_CODE 77 ENVIRONMENT "${_env}")
+endforeach()

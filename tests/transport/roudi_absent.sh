@@ -1,0 +1,27 @@
+#!/bin/bash
+# Without RouDi (private mount namespace with empty /tmp and /dev/shm, so the shared RouDi is not
+# visible): shm on fails at once with a message saying how to start RouDi; shm auto runs over UDP
+# and says so on stderr. The 10 s hang guard catches the 60 s iceoryx wait-and-abort.
+source "$(dirname "$0")/lib.sh"
+[ "$(id -u)" = 0 ] || { echo "needs root for unshare -m"; exit 77; }
+cat > "$WORK_DIR/inner.sh" <<INNER
+set -u
+mount -t tmpfs tmpfs /tmp && mount -t tmpfs tmpfs /dev/shm || exit 90
+F="--domain 207 --interface lo --multicast off --peer 127.0.0.1"
+start=\$(date +%s.%N)
+timeout 10 "$PROBE" --role pub --count 1 --linger 0 \$F --shm on > "$WORK_DIR/on.out" 2>&1
+echo "rc=\$? elapsed=\$(echo "\$(date +%s.%N) - \$start" | bc)" >> "$WORK_DIR/on.out"
+timeout 30 "$PROBE" --role sub --count 20 --tag 31 --timeout 20 \$F --shm auto > "$WORK_DIR/auto_sub.out" 2>&1 &
+sub=\$!
+timeout 30 "$PROBE" --role pub --count 20 --rate 50 --tag 31 \$F --shm auto > "$WORK_DIR/auto_pub.out" 2>&1
+echo "rc=\$?" >> "$WORK_DIR/auto_pub.out"
+wait \$sub; echo "rc=\$?" >> "$WORK_DIR/auto_sub.out"
+INNER
+unshare -m bash "$WORK_DIR/inner.sh" || fail "namespace set-up failed ($?)"
+cat "$WORK_DIR/on.out"
+expect on "^rc=2 "
+expect on "RouDi is not running .* Start it with \`iox-roudi -c deploy/roudi.toml\`"
+expect auto_pub "RouDi is not running \(/tmp/roudi\); shm: auto, so running without shared memory"
+expect auto_pub "shm=0 loans=0"; expect auto_pub "^rc=0"
+expect auto_sub "received=20 first=0 last=19 gaps=0"; expect auto_sub "^rc=0"
+echo PASS

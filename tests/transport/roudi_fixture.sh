@@ -1,0 +1,21 @@
+#!/bin/bash
+# CTest fixture: "start" runs iox-roudi -c deploy/roudi.toml in the background unless a RouDi
+# already answers; "stop" stops it only if "start" started it (pid file in $WORK).
+set -u
+PIDFILE="$WORK/roudi-fixture.pid"
+mkdir -p "$WORK"
+case "$1" in
+  start)
+    if "$PROBE" --role check-roudi; then echo "RouDi already running; using it"; exit 0; fi
+    setsid iox-roudi -c "$SRC/deploy/roudi.toml" > "$WORK/roudi.log" 2>&1 < /dev/null &
+    echo $! > "$PIDFILE"
+    for i in $(seq 50); do "$PROBE" --role check-roudi && { echo "started RouDi pid $(cat "$PIDFILE")"; exit 0; }; sleep 0.1; done
+    echo "RouDi did not come up:"; cat "$WORK/roudi.log"; exit 1 ;;
+  stop)
+    [ -f "$PIDFILE" ] || { echo "RouDi not started by the fixture; leaving it"; exit 0; }
+    pid=$(cat "$PIDFILE"); rm -f "$PIDFILE"
+    kill -TERM "$pid" 2>/dev/null
+    for i in $(seq 50); do kill -0 "$pid" 2>/dev/null || { echo "stopped RouDi pid $pid"; exit 0; }; sleep 0.1; done
+    kill -KILL "$pid" 2>/dev/null; echo "RouDi pid $pid killed"; exit 0 ;;
+esac
+echo "usage: roudi_fixture.sh start|stop"; exit 2

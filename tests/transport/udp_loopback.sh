@@ -1,0 +1,12 @@
+#!/bin/bash
+# The same exchange over UDP loopback with SHM off: neither side uses SHM or loans (the writer
+# falls back to its own loan pool) and all samples arrive in order.
+source "$(dirname "$0")/lib.sh"
+F=$(tflags 202 off); N=300
+start sub --role sub --topic measured_state --count $N --tag 12 --timeout 40 $F
+wait_line sub "ready=1" 20
+start pub --role pub --topic measured_state --count $N --rate 100 --tag 12 $F
+finish pub; finish sub
+expect pub "shm=0 loans=0"; expect pub "published=$N failed=0"
+expect sub "shm=0"; expect sub "received=$N first=0 last=$((N - 1)) gaps=0 foreign=0 in_order=1"
+echo PASS
