@@ -7,6 +7,7 @@
 #include <sqlite3.h>
 
 #include <bit>
+#include <filesystem>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -178,7 +179,12 @@ TEST(LogWriter, ColumnsAndMetaAreDocumented) {
 TEST(LogWriter, UsesWalJournal) {
   TempDir dir;
   const std::string path = dir.file("run.db");
-  { LogWriter writer(path); }
+  {
+    LogWriter writer(path);
+    EXPECT_TRUE(std::filesystem::exists(path + "-wal"));
+  }
+  // Closed: the WAL was folded into the file, which stands alone.
+  EXPECT_FALSE(std::filesystem::exists(path + "-wal"));
   EXPECT_EQ(query_one(path, "PRAGMA journal_mode"), "wal");
 }
 
