@@ -10,6 +10,7 @@ hdrive_gtest(hdrive_control_tests
     test_third_order_profile.cpp
     test_circle_trajectory.cpp
     test_experiments.cpp
+    test_cascade.cpp
   LIBS hdrive_control
   LABELS control)
 target_include_directories(hdrive_control_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,19 +1,17 @@
-// Test-only helpers for the control tests: seeded random parameter sets and a tiny RK4 step.
+// Test-only helpers for the control tests: seeded random parameter sets and rigid3 stepping.
 #pragma once
 
+#include <algorithm>
 #include <random>
 
 #include "hdrive/model/rigid3.h"
+#include "hdrive/model/rk4.h"
 
 namespace hdrive::test {
 
-/// Classical RK4 step of rigid3 with the input held over dt.
+/// One RK4 step (the model's rk4_step) of rigid3 (3.2) with the input held over dt.
 inline Rigid3State rk4_rigid3(const Rigid3Params& p, const Rigid3State& x, const Vec2& u, double dt) {
-  const Rigid3State k1 = rigid3_derivative(p, x, u);
-  const Rigid3State k2 = rigid3_derivative(p, x + 0.5 * dt * k1, u);
-  const Rigid3State k3 = rigid3_derivative(p, x + 0.5 * dt * k2, u);
-  const Rigid3State k4 = rigid3_derivative(p, x + dt * k3, u);
-  return x + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  return rk4_step([&p](const Rigid3State& s, const Vec2& i) { return rigid3_derivative(p, s, i); }, x, u, dt);
 }
 
 inline double uniform(std::mt19937_64& rng, double lo, double hi) {

@@ -8,6 +8,11 @@
 //   (t1 = 0.05 s, t2 = 0.05 s, t3 = 0.25 s, 0.55 s in all), 2 s experiment so the zero dynamics
 //   (3.16) show after the move. Peak feed-forward currents m a / k_m: 1.1 A on i_Y (m_x = 16.3 kg),
 //   0.7 A on i_X (m_y = 10.5 kg) for Table 4.1, well inside the amplifiers' few amperes.
+// Note on "periodic": x0 starts 0.16 m (r_x) and 0.04 m (r_y) away from the circle's start (0, 0.2),
+//   on purpose (the report wants a transient). With k1 = 2500 the outer loop (3.11) then asks
+//   nu ~ (-369, -100) m/s^2 at t = 0, i.e. about -81 A on i_Y and +14 A on i_X of IO-law current
+//   for Table 4.1: far beyond the amplifiers, so the servos saturate for the first ~0.1 s (their
+//   anti-windup is meant for exactly this). The report does not discuss this transient.
 // Rig travel assumed |r_x|, |r_y| <= 0.3 m (kTravelLimit); both references stay inside it.
 #pragma once
 
