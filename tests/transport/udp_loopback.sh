@@ -1,7 +1,9 @@
 #!/bin/bash
 # The same exchange over UDP loopback with SHM off: neither side uses SHM or loans (the writer
-# falls back to its own loan pool) and all samples arrive in order.
+# falls back to its own loan pool) and all samples arrive in order. A user's CYCLONEDDS_URI naming
+# a non-existent interface is ignored: the configuration comes from hdrive's own settings only.
 source "$(dirname "$0")/lib.sh"
+export CYCLONEDDS_URI='<General><Interfaces><NetworkInterface name="hdrive-no-such-if0"/></Interfaces></General>'
 F=$(tflags 202 off); N=300
 start sub --role sub --topic measured_state --count $N --tag 12 --timeout 40 $F
 wait_line sub "ready=1" 20
