@@ -25,10 +25,15 @@ template <int N, int M>
   return P;
 }
 
-/// Singular values of P, descending.
+/// Singular values of P, descending. P is embedded in a square zero-padded matrix (same nonzero
+/// singular values) so that two-sided Jacobi runs without a QR preconditioner on fixed sizes.
 template <int R, int C>
 [[nodiscard]] Eigen::Matrix<double, (R < C ? R : C), 1> singular_values(const Eigen::Matrix<double, R, C>& P) {
-  return Eigen::JacobiSVD<Eigen::Matrix<double, R, C>>(P).singularValues();
+  constexpr int S = R > C ? R : C;
+  Eigen::Matrix<double, S, S> square = Eigen::Matrix<double, S, S>::Zero();
+  square.template topLeftCorner<R, C>() = P;
+  const Eigen::JacobiSVD<Eigen::Matrix<double, S, S>, Eigen::NoQRPreconditioner> svd(square);
+  return svd.singularValues().template head<(R < C ? R : C)>();
 }
 
 /// Number of singular values above rel_tol times the largest one (0 for a zero matrix).
