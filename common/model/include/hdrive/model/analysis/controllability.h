@@ -32,8 +32,17 @@ template <int R, int C>
   constexpr int S = R > C ? R : C;
   Eigen::Matrix<double, S, S> square = Eigen::Matrix<double, S, S>::Zero();
   square.template topLeftCorner<R, C>() = P;
+  // GCC 12 reports a false -Wmaybe-uninitialized inside Eigen 3.4's fixed-size Jacobi SVD at -O2/-O3.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
   const Eigen::JacobiSVD<Eigen::Matrix<double, S, S>, Eigen::NoQRPreconditioner> svd(square);
-  return svd.singularValues().template head<(R < C ? R : C)>();
+  Eigen::Matrix<double, (R < C ? R : C), 1> sv = svd.singularValues().template head<(R < C ? R : C)>();
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+  return sv;
 }
 
 /// Number of singular values above rel_tol times the largest one (0 for a zero matrix).
