@@ -70,6 +70,19 @@ TEST(ServoLoop3, ReportsSaturationOfAnyMotor) {
   EXPECT_EQ(out.currents.i_y2, 5.0);
 }
 
+TEST(ServoLoop3, SeedMakesEnablingBumpless) {
+  ServoLoop3 loop(default_servo_loop3_config(Rigid3Params{}, 5e-4));
+  const MachinePosition set{0.3, 0.5, 0.5, 0.0};
+  const MachinePosition meas{0.3001, 0.4999, 0.5002, 0.0};
+  const MachineCurrents ff{0.1, 0.2, 0.3};
+  const MachineCurrents now{-0.4, 1.1, 0.9};
+  loop.seed(set, meas, ff, now);
+  const ServoLoop3Output out = loop.step(set, meas, ff);
+  EXPECT_NEAR(out.currents.i_x, now.i_x, 1e-12);
+  EXPECT_NEAR(out.currents.i_y1, now.i_y1, 1e-12);
+  EXPECT_NEAR(out.currents.i_y2, now.i_y2, 1e-12);
+}
+
 /// Three independent ZOH double integrators with one sample of computation delay.
 double max_tracking_error(bool with_feed_forward) {
   const Rigid3Params p;
