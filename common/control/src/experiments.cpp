@@ -21,7 +21,7 @@ Experiment constant_experiment(double sample_period) {
   e.x0 << 0.2, 0.2, 0.0, 0.0, 0.0, 0.0;
   e.reference = std::make_shared<PointToPointTrajectory>(Vec2{0.2, 0.2}, Vec2{0.0, 0.0}, kConstantExperimentBounds,
                                                          sample_period);
-  e.duration = 2.0;
+  e.duration = 30.0;  // the link, kicked to ~6 rad/s by the move, needs ~22 s of bearing friction to stop
   return e;
 }
 

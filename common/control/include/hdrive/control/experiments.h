@@ -5,8 +5,9 @@
 // "constant" (section 4.1): the same third-order profile on both outputs from
 //   x0 = (0.2, 0.2, 0, 0, 0, 0). The report gives neither target nor bounds; chosen here: both
 //   outputs move 0.2 m -> 0 m with v = 0.5 m/s, a = 5 m/s^2, j = 100 m/s^3, starting at t = 0
-//   (t1 = 0.05 s, t2 = 0.05 s, t3 = 0.25 s, 0.55 s in all), 2 s experiment so the zero dynamics
-//   (3.16) show after the move. Peak feed-forward currents m a / k_m: 1.1 A on i_Y (m_x = 16.3 kg),
+//   (t1 = 0.05 s, t2 = 0.05 s, t3 = 0.25 s, 0.55 s in all), 30 s experiment so the zero dynamics
+//   (3.16) show after the move: the link, set spinning at ~6 rad/s (Table 4.1 plant), comes to rest
+//   under bearing friction after ~22 s. Peak feed-forward currents m a / k_m: 1.1 A on i_Y (m_x = 16.3 kg),
 //   0.7 A on i_X (m_y = 10.5 kg) for Table 4.1, well inside the amplifiers' few amperes.
 // Note on "periodic": x0 starts 0.16 m (r_x) and 0.04 m (r_y) away from the circle's start (0, 0.2),
 //   on purpose (the report wants a transient). With k1 = 2500 the outer loop (3.11) then asks

@@ -1,0 +1,66 @@
+// The low-level servo's per-sample logic (hdrive-servo and `hdrive simulate`), Figure 3.2.
+// On each measured sample it runs the PI lead/lag loops for X, Y1, Y2 against the supervisor's
+// set-point and returns the current command and telemetry.
+//   - set-point enable = false: amplifiers off (enable = false, zero current).
+//   - no valid, fresh set-point (none yet, valid = false, or older than `setpoint_timeout`
+//     samples: a silent or dead supervisor): hold the position measured when holding began.
+//   - no set-point ever received: amplifiers stay off (a servo alone never energises the rig).
+//   - invalid measured sample (non-finite, or seq not increasing) or a missing one (the service
+//     calls on_missing_sample() when its wait times out): enable = false, zero current, fault.
+//     The fault clears on the next valid sample (a restarted source may count from 0 again);
+//     if the last set-point still enables, the servo then holds where the plant is, bumplessly.
+// Mode `ideal` bypasses the filters: the set-point's current feed-forward goes straight to the
+// amplifiers (the report's simulation without servo loops, "--controller ideal").
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "hdrive/control/servo_loop3.h"
+#include "hdrive/signals/messages.h"
+
+namespace hdrive::nodes {
+
+enum class ServoMode { vimfc, ideal };
+
+struct ServoNodeConfig {
+  ServoLoop3Config loop{};
+  ServoMode mode = ServoMode::vimfc;
+  int setpoint_timeout = 20;  ///< samples after which a set-point is stale
+};
+
+struct ServoNodeOutput {
+  signals::CurrentCommand command{};
+  signals::ServoTelemetry telemetry{};
+};
+
+class ServoNode {
+ public:
+  explicit ServoNode(const ServoNodeConfig& config);
+
+  /// One measured sample and the most recent set-point, if any.
+  [[nodiscard]] ServoNodeOutput on_sample(const signals::MeasuredState& measured,
+                                          const signals::ServoSetpoint* setpoint);
+  /// No sample arrived within the expected time.
+  [[nodiscard]] ServoNodeOutput on_missing_sample();
+
+  [[nodiscard]] bool faulted() const { return fault_; }
+  [[nodiscard]] bool holding() const { return holding_; }
+
+ private:
+  ServoNodeOutput zero_output(std::uint32_t status) const;
+  [[nodiscard]] bool setpoint_usable(const signals::MeasuredState& m,
+                                     const signals::ServoSetpoint* sp) const;
+
+  ServoNodeConfig config_;
+  ServoLoop3 loop_;
+  std::uint64_t cycle_ = 0;
+  std::optional<std::uint64_t> last_measured_seq_;
+  double last_t_ = 0.0;
+  bool fault_ = false;
+  bool enabled_ = false;
+  bool holding_ = false;
+  MachinePosition hold_position_{};
+};
+
+}  // namespace hdrive::nodes

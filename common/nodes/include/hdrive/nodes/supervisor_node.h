@@ -1,0 +1,73 @@
+// The supervisor's per-sample logic (hdrive-supervisor and `hdrive simulate`): the experiment
+// state machine around the high-level IO-linearizing controller (high_level_controller.h).
+//
+//   idle --enable--> hold --start EXP--> running --stop/hold/end of experiment--> hold
+//   hold|running --disable--> idle;  any --estop or fault--> fault --reset--> idle
+//
+// idle and fault: set-points disable the amplifiers. hold: the position latched on entering
+// hold (valid, zero feed-forward). running: the experiment's reference through (3.11), the IO
+// law and the virtual internal model, seeded from the measured state at the start (no jump).
+// Faults: a non-finite or out-of-travel measured state while enabled, a missing sample, or the
+// controller reporting invalid input. Commands that are invalid in the current state are refused
+// with a reason; nothing changes then.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "hdrive/control/experiments.h"
+#include "hdrive/control/high_level_controller.h"
+#include "hdrive/signals/messages.h"
+
+namespace hdrive::nodes {
+
+struct SupervisorNodeConfig {
+  HighLevelConfig controller{};
+  double travel_limit = 0.35;  ///< |r_x|, |r_y| beyond this while enabled is a fault [m]
+  double experiment_duration = 0.0;  ///< [s]; 0: each experiment's own length
+};
+
+struct SupervisorNodeOutput {
+  signals::ServoSetpoint setpoint{};
+  signals::SupervisorTelemetry telemetry{};
+};
+
+class SupervisorNode {
+ public:
+  /// Throws std::invalid_argument for an invalid configuration (e.g. non-Hurwitz gains).
+  explicit SupervisorNode(const SupervisorNodeConfig& config);
+
+  /// Handles an operator command; the ack says whether it was carried out and why not.
+  [[nodiscard]] signals::CommandAck handle(const signals::OperatorCommand& command);
+  /// One measured sample.
+  [[nodiscard]] SupervisorNodeOutput on_sample(const signals::MeasuredState& measured);
+  /// No sample arrived within the expected time: fault.
+  [[nodiscard]] SupervisorNodeOutput on_missing_sample();
+
+  [[nodiscard]] signals::SupervisorState state() const { return state_; }
+  [[nodiscard]] const std::string& fault_reason() const { return fault_reason_; }
+  [[nodiscard]] const std::optional<Experiment>& experiment() const { return experiment_; }
+
+ private:
+  void enter_fault(const std::string& reason);
+  void enter_hold();
+  [[nodiscard]] SupervisorNodeOutput output_for(const signals::MeasuredState& m);
+
+  SupervisorNodeConfig config_;
+  HighLevelController controller_;
+  signals::SupervisorState state_ = signals::SupervisorState::idle;
+  std::string fault_reason_;
+  std::optional<Experiment> experiment_;
+  std::optional<double> t_start_;     // experiment start, latched at its first sample
+  bool hold_pending_ = false;         // latch the hold position at the next sample
+  MachinePosition hold_position_{};
+  std::uint64_t cycle_ = 0;
+  std::optional<signals::MeasuredState> last_;
+};
+
+/// "enable", "start", ...: the operator-facing name of a command kind.
+[[nodiscard]] const char* command_name(signals::CommandKind kind);
+[[nodiscard]] const char* state_name(signals::SupervisorState state);
+
+}  // namespace hdrive::nodes

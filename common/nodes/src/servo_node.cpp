@@ -1,0 +1,124 @@
+#include "hdrive/nodes/servo_node.h"
+
+#include <cmath>
+
+namespace hdrive::nodes {
+namespace {
+
+
+
+
+namespace st = signals::servo_status;
+
+bool finite(const signals::MeasuredState& m) {
+  for (double v : {m.t, m.x, m.y1, m.y2, m.theta, m.x_dot, m.y1_dot, m.y2_dot, m.theta_dot}) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+bool finite(const signals::ServoSetpoint& s) {
+  for (double v : {s.x_pos, s.x_vel, s.x_acc, s.x_i_ff, s.y1_pos, s.y1_vel, s.y1_acc, s.y1_i_ff,
+                   s.y2_pos, s.y2_vel, s.y2_acc, s.y2_i_ff}) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+MachinePosition position_of(const signals::MeasuredState& m) { return {m.x, m.y1, m.y2, m.theta}; }
+
+}  // namespace
+
+ServoNode::ServoNode(const ServoNodeConfig& config) : config_(config), loop_(config.loop) {}
+
+ServoNodeOutput ServoNode::zero_output(std::uint32_t status) const {
+  ServoNodeOutput out;
+  out.command.seq = cycle_;
+  out.command.t = last_t_;
+  out.command.measured_seq = last_measured_seq_.value_or(0);
+  out.command.enable = false;
+  out.telemetry.seq = cycle_;
+  out.telemetry.t = last_t_;
+  out.telemetry.measured_seq = out.command.measured_seq;
+  out.telemetry.status = status;
+  return out;
+}
+
+bool ServoNode::setpoint_usable(const signals::MeasuredState& m, const signals::ServoSetpoint* sp) const {
+  if (sp == nullptr || !sp->valid || !finite(*sp)) return false;
+  if (sp->measured_seq > m.seq) return false;
+  return m.seq - sp->measured_seq <= static_cast<std::uint64_t>(config_.setpoint_timeout);
+}
+
+ServoNodeOutput ServoNode::on_missing_sample() {
+  ++cycle_;
+  fault_ = true;
+  last_measured_seq_.reset();  // a restarted source may count from 0 again
+  enabled_ = false;
+  loop_.reset();
+  return zero_output(st::stale_sample);
+}
+
+ServoNodeOutput ServoNode::on_sample(const signals::MeasuredState& m, const signals::ServoSetpoint* sp) {
+  ++cycle_;
+  const bool in_order = !last_measured_seq_ || m.seq > *last_measured_seq_;
+  if (!finite(m) || !in_order) {
+    fault_ = true;
+    last_measured_seq_.reset();
+    enabled_ = false;
+    loop_.reset();
+    return zero_output(st::invalid_input);
+  }
+  last_measured_seq_ = m.seq;
+  last_t_ = m.t;
+  const MachinePosition measured = position_of(m);
+
+  const bool enable = sp != nullptr ? sp->enable : enabled_;
+  if (!enable) {
+    enabled_ = false;
+    holding_ = false;
+    loop_.reset();
+    return zero_output(0);
+  }
+  if (!enabled_ || fault_) {
+    // Bumpless (re-)enable: start from zero current at the present position.
+    loop_.reset();
+    hold_position_ = measured;
+    holding_ = true;
+    fault_ = false;
+  }
+  enabled_ = true;
+
+  MachinePosition target = hold_position_;
+  MachineCurrents feed_forward{};
+  std::uint32_t status = 0;
+  if (setpoint_usable(m, sp)) {
+    target = {sp->x_pos, sp->y1_pos, sp->y2_pos, m.theta};
+    feed_forward = {sp->x_i_ff, sp->y1_i_ff, sp->y2_i_ff};
+    holding_ = false;
+  } else {
+    if (!holding_) hold_position_ = measured;
+    holding_ = true;
+    target = hold_position_;
+    status |= st::holding;
+  }
+
+  ServoNodeOutput out;
+  MachineCurrents currents{};
+  ServoErrors errors{target.x - measured.x, target.y1 - measured.y1, target.y2 - measured.y2};
+  if (config_.mode == ServoMode::ideal && !holding_) {
+    currents = feed_forward;
+  } else {
+    const ServoLoop3Output r = loop_.step(target, measured, feed_forward);
+    currents = r.currents;
+    errors = r.errors;
+    if (r.status == ControlStatus::saturated) status |= st::saturated;
+    if (r.status == ControlStatus::invalid_input) status |= st::invalid_input;
+  }
+  out.command = {cycle_, m.t, m.seq, true, currents.i_x, currents.i_y1, currents.i_y2};
+  out.telemetry = {cycle_, m.t, m.seq, errors.x, errors.y1, errors.y2,
+                   currents.i_x, currents.i_y1, currents.i_y2, status};
+  return out;
+}
+
+}  // namespace hdrive::nodes

@@ -1,0 +1,230 @@
+#include "hdrive/nodes/supervisor_node.h"
+
+#include <cmath>
+
+#include "hdrive/model/machine_coordinates.h"
+
+namespace hdrive::nodes {
+namespace {
+
+using signals::CommandKind;
+using signals::SupervisorState;
+
+bool finite(const signals::MeasuredState& m) {
+  for (double v : {m.t, m.x, m.y1, m.y2, m.theta, m.x_dot, m.y1_dot, m.y2_dot, m.theta_dot}) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+Rigid3State link_state(const MachineGeometry& g, const signals::MeasuredState& m) {
+  Rigid3State x;
+  x.head<3>() = link_from_machine(g, {m.x, m.y1, m.y2, m.theta});
+  x.tail<3>() = link_rate_from_machine({m.x_dot, m.y1_dot, m.y2_dot, m.theta_dot});
+  return x;
+}
+
+}  // namespace
+
+const char* command_name(CommandKind kind) {
+  switch (kind) {
+    case CommandKind::enable: return "enable";
+    case CommandKind::disable: return "disable";
+    case CommandKind::hold: return "hold";
+    case CommandKind::start: return "start";
+    case CommandKind::stop: return "stop";
+    case CommandKind::estop: return "estop";
+    case CommandKind::reset: return "reset";
+    case CommandKind::select_plant: return "select-plant";
+  }
+  return "unknown";
+}
+
+const char* state_name(SupervisorState state) {
+  switch (state) {
+    case SupervisorState::idle: return "idle";
+    case SupervisorState::hold: return "hold";
+    case SupervisorState::running: return "running";
+    case SupervisorState::fault: return "fault";
+  }
+  return "unknown";
+}
+
+SupervisorNode::SupervisorNode(const SupervisorNodeConfig& config)
+    : config_(config), controller_(config.controller) {}
+
+void SupervisorNode::enter_fault(const std::string& reason) {
+  state_ = SupervisorState::fault;
+  fault_reason_ = reason;
+  experiment_.reset();
+  t_start_.reset();
+}
+
+void SupervisorNode::enter_hold() {
+  state_ = SupervisorState::hold;
+  hold_pending_ = true;
+  experiment_.reset();
+  t_start_.reset();
+}
+
+signals::CommandAck SupervisorNode::handle(const signals::OperatorCommand& c) {
+  signals::CommandAck ack;
+  ack.command_id = c.command_id;
+  ack.client_id = c.client_id;
+  auto refuse = [&](const std::string& why) {
+    ack.accepted = false;
+    ack.state = state_;
+    ack.reason.assign(std::string(command_name(c.kind)) + " refused in state " + state_name(state_) +
+                      ": " + why);
+    return ack;
+  };
+  const bool enabled = state_ == SupervisorState::hold || state_ == SupervisorState::running;
+  switch (c.kind) {
+    case CommandKind::enable:
+      if (state_ == SupervisorState::fault) return refuse("a fault is latched (" + fault_reason_ + "); send reset first");
+      if (state_ != SupervisorState::idle) return refuse("already enabled");
+      enter_hold();
+      break;
+    case CommandKind::disable:
+      if (state_ == SupervisorState::fault) return refuse("a fault is latched; send reset first");
+      state_ = SupervisorState::idle;
+      experiment_.reset();
+      break;
+    case CommandKind::hold:
+    case CommandKind::stop:
+      if (!enabled) return refuse("amplifiers are not enabled; send enable first");
+      enter_hold();
+      break;
+    case CommandKind::start: {
+      if (state_ != SupervisorState::hold) return refuse("start needs state hold (enable first, or stop the running experiment)");
+      auto exp = experiment_by_name(c.argument.view(), config_.controller.sample_period);
+      if (!exp) return refuse("unknown experiment '" + std::string(c.argument.view()) + "' (known: periodic, constant)");
+      if (config_.experiment_duration > 0.0) exp->duration = config_.experiment_duration;
+      experiment_ = std::move(exp);
+      t_start_.reset();
+      state_ = SupervisorState::running;
+      break;
+    }
+    case CommandKind::estop:
+      enter_fault("emergency stop");
+      break;
+    case CommandKind::reset:
+      if (state_ != SupervisorState::fault) return refuse("no fault to reset");
+      state_ = SupervisorState::idle;
+      fault_reason_.clear();
+      break;
+    case CommandKind::select_plant:
+      return refuse("plant selection is not available in this version");
+    default:
+      return refuse("unknown command kind " + std::to_string(static_cast<int>(c.kind)));
+  }
+  ack.accepted = true;
+  ack.state = state_;
+  ack.reason.assign(std::string(command_name(c.kind)) + " done, state " + state_name(state_));
+  return ack;
+}
+
+SupervisorNodeOutput SupervisorNode::on_missing_sample() {
+  ++cycle_;
+  if (state_ != SupervisorState::idle) enter_fault("measured state missing (plant source silent or dead)");
+  SupervisorNodeOutput out;
+  out.setpoint.seq = out.telemetry.seq = cycle_;
+  out.telemetry.state = state_;
+  return out;  // enable = false, valid = false
+}
+
+SupervisorNodeOutput SupervisorNode::on_sample(const signals::MeasuredState& m) {
+  ++cycle_;
+  const bool enabled = state_ == SupervisorState::hold || state_ == SupervisorState::running;
+  if (!finite(m)) {
+    if (enabled) enter_fault("measured state has a non-finite value");
+    SupervisorNodeOutput out;
+    out.setpoint.seq = out.telemetry.seq = cycle_;
+    out.telemetry.state = state_;
+    return out;
+  }
+  const Rigid3State x = link_state(config_.controller.geometry, m);
+  if (enabled && (std::abs(x(0)) > config_.travel_limit || std::abs(x(1)) > config_.travel_limit)) {
+    enter_fault("measured position outside the travel limit");
+  }
+  last_ = m;
+  return output_for(m);
+}
+
+SupervisorNodeOutput SupervisorNode::output_for(const signals::MeasuredState& m) {
+  SupervisorNodeOutput out;
+  auto& sp = out.setpoint;
+  auto& tm = out.telemetry;
+  sp.seq = tm.seq = cycle_;
+  sp.t = tm.t = m.t;
+  sp.measured_seq = tm.measured_seq = m.seq;
+  const MachineGeometry& g = config_.controller.geometry;
+  const Rigid3State x = link_state(g, m);
+
+  if (state_ == SupervisorState::running && experiment_) {
+    if (!t_start_) {
+      t_start_ = m.t;
+      controller_.reset(x);
+    }
+    const double te = m.t - *t_start_;
+    if (te > experiment_->duration) {
+      enter_hold();
+    } else {
+      const TrajectorySample ref = experiment_->reference->sample(te);
+      const HighLevelOutput h = controller_.step(x, ref);
+      if (h.status == ControlStatus::invalid_input) {
+        enter_fault("controller rejected its input");
+      } else {
+        const ServoSetpoints& s = h.setpoints;
+        sp.enable = sp.valid = true;
+        sp.x_pos = s.position.x;
+        sp.y1_pos = s.position.y1;
+        sp.y2_pos = s.position.y2;
+        sp.x_vel = s.velocity.x;
+        sp.y1_vel = s.velocity.y1;
+        sp.y2_vel = s.velocity.y2;
+        // Accelerations in machine frame: Y axes follow r_x'', X follows -r_y'' (machine_coordinates.h).
+        sp.x_acc = -h.nu(1);
+        sp.y1_acc = sp.y2_acc = h.nu(0);
+        sp.x_i_ff = h.feed_forward.i_x;
+        sp.y1_i_ff = h.feed_forward.i_y1;
+        sp.y2_i_ff = h.feed_forward.i_y2;
+        tm.state = state_;
+        tm.r_x_ref = ref.position(0);
+        tm.r_y_ref = ref.position(1);
+        tm.r_x_ref_dot = ref.velocity(0);
+        tm.r_y_ref_dot = ref.velocity(1);
+        tm.r_x_ref_ddot = ref.acceleration(0);
+        tm.r_y_ref_ddot = ref.acceleration(1);
+        tm.e_r_x = x(0) - ref.position(0);
+        tm.e_r_y = x(1) - ref.position(1);
+        tm.nu_x = h.nu(0);
+        tm.nu_y = h.nu(1);
+        tm.r_x_virtual = controller_.virtual_model().position()(0);
+        tm.r_y_virtual = controller_.virtual_model().position()(1);
+        tm.i_y_ff = h.currents(0);
+        tm.i_x_ff = h.currents(1);
+        return out;
+      }
+    }
+  }
+  if (state_ == SupervisorState::hold) {
+    if (hold_pending_) {
+      hold_position_ = {m.x, m.y1, m.y2, m.theta};
+      hold_pending_ = false;
+    }
+    sp.enable = sp.valid = true;
+    sp.x_pos = hold_position_.x;
+    sp.y1_pos = hold_position_.y1;
+    sp.y2_pos = hold_position_.y2;
+    const Vec3 q = link_from_machine(g, hold_position_);
+    tm.r_x_ref = tm.r_x_virtual = q(0);
+    tm.r_y_ref = tm.r_y_virtual = q(1);
+    tm.e_r_x = x(0) - q(0);
+    tm.e_r_y = x(1) - q(1);
+  }
+  tm.state = state_;
+  return out;
+}
+
+}  // namespace hdrive::nodes

@@ -1,0 +1,100 @@
+// hdrive log: list, export and plot a run log.
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <unistd.h>
+#include <sys/wait.h>
+
+#include "hdrive/cli/arg_parser.h"
+#include "hdrive/log/csv_export.h"
+#include "hdrive/log/log_reader.h"
+#include "hdrive/log/mat_export.h"
+#include "subcommands.h"
+
+namespace hdrive::tool {
+namespace {
+
+int topics(int argc, const char* const* argv) {
+  std::string file;
+  cli::ArgParser p("hdrive log topics", "Lists the topic tables of a run log with their row counts.");
+  p.positional("FILE", &file, "run log (SQLite)");
+  if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
+  const log::LogReader reader(file);
+  for (const auto& t : reader.topics()) std::printf("%s\t%zu rows\n", t.c_str(), reader.read(t).rows());
+  return 0;
+}
+
+int export_topic(int argc, const char* const* argv) {
+  std::string file, topic, format = "csv", out;
+  cli::ArgParser p("hdrive log export", "Writes one topic of a run log as CSV (header row) or MATLAB .mat.");
+  p.positional("FILE", &file, "run log (SQLite)");
+  p.option("topic", &topic, "NAME", "topic table, e.g. plant_truth (required; see hdrive log topics)");
+  p.choice("format", &format, {"csv", "mat"}, "output format (default csv)");
+  p.option("out", &out, "PATH", "output file (default: stdout for csv; TOPIC.mat for mat)");
+  if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
+  if (topic.empty()) {
+    std::cerr << "hdrive log export: --topic is required (try 'hdrive log topics " << file << "')\n";
+    return 2;
+  }
+  const log::LogReader reader(file);
+  if (format == "mat") {
+    log::export_mat(reader, topic, out.empty() ? topic + ".mat" : out);
+  } else if (out.empty()) {
+    log::export_csv(reader, topic, std::cout);
+  } else {
+    std::ofstream f(out);
+    if (!f) throw std::runtime_error("cannot write " + out);
+    log::export_csv(reader, topic, f);
+  }
+  return 0;
+}
+
+std::string plot_script() {
+  if (const char* env = std::getenv("HDRIVE_PLOT_SCRIPT")) return env;
+  return std::string(HDRIVE_SOURCE_DIR) + "/scripts/plot_run.py";
+}
+
+int plot(int argc, const char* const* argv) {
+  std::string file, out = ".";
+  cli::ArgParser p("hdrive log plot",
+                   "Draws the report's figures for a run as PNG files (states with references like\n"
+                   "Figures 4.1/4.3; tracking errors and currents like 4.2/4.4; servo errors).");
+  p.positional("FILE", &file, "run log (SQLite)");
+  p.option("out", &out, "DIR", "output directory (default .)");
+  p.epilog("Uses python3 with matplotlib (Debian: python3-matplotlib); the script is scripts/plot_run.py\n"
+           "(override with HDRIVE_PLOT_SCRIPT).");
+  if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
+  const std::string script = plot_script();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    // Debian's interpreter has python3-matplotlib; a python3 earlier on PATH (pyenv, venv) may not.
+    const char* python = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
+    execlp(python, python, script.c_str(), file.c_str(), "--out", out.c_str(), static_cast<char*>(nullptr));
+    std::perror("hdrive log plot: cannot run python3");
+    _exit(127);
+  }
+  int status = 0;
+  if (pid < 0 || waitpid(pid, &status, 0) < 0) throw std::runtime_error("cannot start python3");
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+}
+
+}  // namespace
+
+int log(int argc, const char* const* argv) {
+  const std::string what = argc > 1 ? argv[1] : "";
+  if (what == "topics") return topics(argc - 1, argv + 1);
+  if (what == "export") return export_topic(argc - 1, argv + 1);
+  if (what == "plot") return plot(argc - 1, argv + 1);
+  const bool help = what == "-h" || what == "--help";
+  std::fprintf(help ? stdout : stderr,
+               "usage: hdrive log topics|export|plot FILE [options]\n"
+               "  topics   list the topic tables\n"
+               "  export   one topic as CSV or MATLAB .mat\n"
+               "  plot     the report's figures as PNG files\n");
+  if (!help && !what.empty()) std::fprintf(stderr, "hdrive log: unknown action '%s'\n", what.c_str());
+  return help ? 0 : 2;
+}
+
+}  // namespace hdrive::tool

@@ -1,0 +1,11 @@
+// The `hdrive` tool's subcommands; each takes argv from its own name on and returns the exit
+// code (0 ok, 1 failure, 2 usage error).
+#pragma once
+
+namespace hdrive::tool {
+
+int simulate(int argc, const char* const* argv);
+int analyze(int argc, const char* const* argv);
+int log(int argc, const char* const* argv);
+
+}  // namespace hdrive::tool

@@ -1,0 +1,75 @@
+// The whole closed loop of Figure 3.2 in one process: plant source, supervisor and servo nodes
+// called in the order the distributed graph runs them in lockstep, so `hdrive simulate` and a
+// lockstep multi-process run compute the same samples:
+//   k: measured_k = plant; (setpoint_k, telemetry_k) = supervisor(measured_k);
+//      command_k = servo(measured_k, setpoint_k); plant holds command_k over [t_k, t_k+1).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "hdrive/model/plant.h"
+#include "hdrive/model/tilt4.h"
+#include "hdrive/nodes/servo_node.h"
+#include "hdrive/nodes/sim_node.h"
+#include "hdrive/nodes/supervisor_node.h"
+
+namespace hdrive::sim {
+
+enum class PlantKind { rigid3, tilt4 };
+enum class ControllerKind { ideal, vimfc };
+
+struct SimulationConfig {
+  std::string experiment = "periodic";   ///< periodic | constant (chapter 4)
+  ControllerKind controller = ControllerKind::vimfc;
+  PlantKind plant = PlantKind::rigid3;
+  double rate = 2000.0;                  ///< control rate [Hz]
+  double duration = 0.0;                 ///< [s]; 0: the experiment's own length
+  int substeps = 1;                      ///< RK4 sub-steps per period
+  Rigid3Params rigid3{};                 ///< plant parameters when plant = rigid3
+  Tilt4Params tilt4{};                   ///< plant parameters when plant = tilt4
+  Rigid3Params controller_model{};       ///< the IO law's model (Table 4.1)
+  double current_limit = 0.0;            ///< amplifier limit [A]; 0: servo default (vimfc), none (ideal)
+};
+
+/// Everything one sample produced, as the graph's topics carry it.
+struct SampleRecord {
+  signals::MeasuredState measured;
+  signals::ServoSetpoint setpoint;
+  signals::SupervisorTelemetry supervisor;
+  signals::ServoTelemetry servo;
+  signals::CurrentCommand command;
+  signals::PlantTruth truth;
+};
+
+/// Builds the plant named by the configuration (throws std::invalid_argument when invalid).
+[[nodiscard]] std::unique_ptr<Plant> make_plant(const SimulationConfig& config);
+/// Node configurations derived from a simulation configuration; the services use the same.
+[[nodiscard]] nodes::SimNodeConfig sim_node_config(const SimulationConfig& config);
+[[nodiscard]] nodes::ServoNodeConfig servo_node_config(const SimulationConfig& config);
+[[nodiscard]] nodes::SupervisorNodeConfig supervisor_node_config(const SimulationConfig& config);
+
+class ClosedLoop {
+ public:
+  /// Validates the configuration and places the plant at the experiment's initial state with
+  /// the supervisor enabled and the experiment started (throws std::invalid_argument).
+  explicit ClosedLoop(const SimulationConfig& config);
+
+  /// Runs one sample; returns false once the experiment (or the configured duration) is over.
+  bool step(SampleRecord& out);
+
+  [[nodiscard]] double period() const { return period_; }
+  [[nodiscard]] double duration() const { return duration_; }
+  [[nodiscard]] std::uint64_t steps_total() const { return steps_total_; }
+  [[nodiscard]] const nodes::SupervisorNode& supervisor() const { return supervisor_; }
+
+ private:
+  double period_;
+  double duration_;
+  std::uint64_t steps_total_;
+  nodes::SimNode plant_;
+  nodes::SupervisorNode supervisor_;
+  nodes::ServoNode servo_;
+};
+
+}  // namespace hdrive::sim

@@ -1,0 +1,99 @@
+#include "hdrive/sim/closed_loop.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "hdrive/control/experiments.h"
+
+namespace hdrive::sim {
+namespace {
+
+Experiment find_experiment(const SimulationConfig& c) {
+  auto e = experiment_by_name(c.experiment, 1.0 / c.rate);
+  if (!e) throw std::invalid_argument("unknown experiment '" + c.experiment + "' (known: periodic, constant)");
+  return *e;
+}
+
+void validate(const SimulationConfig& c) {
+  if (!(c.rate >= 1.0 && c.rate <= 100000.0)) throw std::invalid_argument("rate must be in 1..100000 Hz");
+  if (!(c.duration >= 0.0) || !std::isfinite(c.duration)) throw std::invalid_argument("duration must be >= 0 s");
+  if (c.substeps < 1) throw std::invalid_argument("substeps must be >= 1");
+  if (!(c.current_limit >= 0.0) || !std::isfinite(c.current_limit)) throw std::invalid_argument("current limit must be >= 0 A");
+}
+
+signals::OperatorCommand command(signals::CommandKind kind, const std::string& argument = "") {
+  signals::OperatorCommand c;
+  c.kind = kind;
+  c.argument.assign(argument);
+  return c;
+}
+
+}  // namespace
+
+std::unique_ptr<Plant> make_plant(const SimulationConfig& c) {
+  validate(c);
+  if (c.plant == PlantKind::tilt4) return std::make_unique<Tilt4Plant>(c.tilt4, MachineGeometry{}, c.substeps);
+  return std::make_unique<Rigid3Plant>(c.rigid3, MachineGeometry{}, c.substeps);
+}
+
+nodes::SimNodeConfig sim_node_config(const SimulationConfig& c) {
+  nodes::SimNodeConfig s;
+  s.period = 1.0 / c.rate;
+  // The ideal controller has no amplifier model: the report's simulation applies the IO law's
+  // currents as they are, so the simulated amplifier is given a limit no command reaches.
+  s.current_limit = c.current_limit > 0.0 ? c.current_limit
+                    : c.controller == ControllerKind::ideal ? 1e9
+                                                            : ServoLoop3Config{}.current_limit;
+  return s;
+}
+
+nodes::ServoNodeConfig servo_node_config(const SimulationConfig& c) {
+  nodes::ServoNodeConfig s;
+  s.loop = default_servo_loop3_config(c.controller_model, 1.0 / c.rate);
+  if (c.current_limit > 0.0) s.loop.current_limit = c.current_limit;
+  s.mode = c.controller == ControllerKind::ideal ? nodes::ServoMode::ideal : nodes::ServoMode::vimfc;
+  return s;
+}
+
+nodes::SupervisorNodeConfig supervisor_node_config(const SimulationConfig& c) {
+  nodes::SupervisorNodeConfig s;
+  s.controller.model = c.controller_model;
+  s.controller.sample_period = 1.0 / c.rate;
+  s.experiment_duration = c.duration;
+  // Ideal: the IO law alone, so (3.11) must close on the measured outputs.
+  s.controller.feedback = c.controller == ControllerKind::ideal ? FeedbackSource::measured
+                                                                : FeedbackSource::virtual_model;
+  return s;
+}
+
+ClosedLoop::ClosedLoop(const SimulationConfig& c)
+    : period_(1.0 / c.rate),
+      duration_(c.duration > 0.0 ? c.duration : find_experiment(c).duration),
+      steps_total_(static_cast<std::uint64_t>(std::llround(duration_ * c.rate))),
+      plant_(make_plant(c), sim_node_config(c)),
+      supervisor_(supervisor_node_config(c)),
+      servo_(servo_node_config(c)) {
+  const Experiment e = find_experiment(c);
+  plant_.reset(link_state_of(e.x0));
+  for (const auto& cmd : {command(signals::CommandKind::enable), command(signals::CommandKind::start, c.experiment)}) {
+    const auto ack = supervisor_.handle(cmd);
+    if (!ack.accepted) throw std::invalid_argument(std::string(ack.reason.view()));
+  }
+}
+
+bool ClosedLoop::step(SampleRecord& out) {
+  if (plant_.seq() >= steps_total_) return false;
+  out.measured = plant_.measure();
+  const auto sup = supervisor_.on_sample(out.measured);
+  out.setpoint = sup.setpoint;
+  out.supervisor = sup.telemetry;
+  const auto servo = servo_.on_sample(out.measured, &out.setpoint);
+  out.servo = servo.telemetry;
+  out.command = servo.command;
+  plant_.apply(out.command);
+  out.truth = plant_.truth();
+  plant_.advance();
+  return true;
+}
+
+}  // namespace hdrive::sim
