@@ -1,0 +1,4 @@
+hdrive_gtest(hdrive_nodes_tests
+  SOURCES test_supervisor_node.cpp test_servo_node.cpp test_sim_node.cpp
+  LIBS hdrive_nodes
+  LABELS nodes)

@@ -1,0 +1,443 @@
+// SupervisorNode: every transition of the state machine in supervisor_node.h, refusals with
+// reasons, faults, the hold latch and the bumpless start.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "hdrive/control/experiments.h"
+#include "hdrive/model/machine_coordinates.h"
+#include "hdrive/nodes/supervisor_node.h"
+
+namespace hdrive::nodes {
+namespace {
+
+using signals::CommandKind;
+using signals::SupervisorState;
+
+constexpr double kPeriod = 5e-4;
+
+signals::OperatorCommand cmd(CommandKind kind, const std::string& argument = "", std::uint64_t id = 7) {
+  signals::OperatorCommand c;
+  c.command_id = id;
+  c.client_id = 42;
+  c.kind = kind;
+  c.argument.assign(argument);
+  return c;
+}
+
+/// Measured sample k of a rig standing at link position (r_x, r_y, theta) with link rates q_dot.
+signals::MeasuredState sample(std::uint64_t k, const Vec3& q, const Vec3& q_dot = Vec3::Zero()) {
+  const MachinePosition p = machine_from_link(MachineGeometry{}, q);
+  signals::MeasuredState m;
+  m.seq = k;
+  m.t = static_cast<double>(k) * kPeriod;
+  m.source = signals::PlantSource::sim;
+  m.x = p.x;
+  m.y1 = p.y1;
+  m.y2 = p.y2;
+  m.theta = p.theta;
+  // Velocities: r_x' -> Y1' = Y2', r_y' -> -X' (machine_coordinates.h).
+  m.x_dot = -q_dot(1);
+  m.y1_dot = m.y2_dot = q_dot(0);
+  m.theta_dot = q_dot(2);
+  return m;
+}
+
+class Supervisor : public ::testing::Test {
+ protected:
+  SupervisorNodeConfig config() const {
+    SupervisorNodeConfig c;
+    c.controller.sample_period = kPeriod;
+    return c;
+  }
+  SupervisorNode node{config()};
+  std::uint64_t k = 0;
+  Vec3 q{0.05, -0.02, 0.3};
+
+  SupervisorNodeOutput step() { return node.on_sample(sample(k++, q)); }
+  signals::CommandAck send(CommandKind kind, const std::string& arg = "") { return node.handle(cmd(kind, arg)); }
+  void to_hold() {
+    ASSERT_TRUE(send(CommandKind::enable).accepted);
+    (void)step();
+  }
+  void to_running() {
+    to_hold();
+    ASSERT_TRUE(send(CommandKind::start, "periodic").accepted);
+    (void)step();
+  }
+  void to_fault() {
+    (void)send(CommandKind::estop);
+    ASSERT_EQ(node.state(), SupervisorState::fault);
+  }
+};
+
+void expect_disabled(const SupervisorNodeOutput& out) {
+  EXPECT_FALSE(out.setpoint.enable);
+  EXPECT_FALSE(out.setpoint.valid);
+  EXPECT_EQ(out.setpoint.x_i_ff, 0.0);
+  EXPECT_EQ(out.setpoint.y1_i_ff, 0.0);
+  EXPECT_EQ(out.setpoint.y2_i_ff, 0.0);
+}
+
+void expect_refused(const signals::CommandAck& ack, SupervisorState state, const std::string& must_contain) {
+  EXPECT_FALSE(ack.accepted);
+  EXPECT_EQ(ack.state, state);
+  const std::string reason(ack.reason.view());
+  EXPECT_NE(reason.find("refused"), std::string::npos) << reason;
+  EXPECT_NE(reason.find(state_name(state)), std::string::npos) << "reason names the state: " << reason;
+  EXPECT_NE(reason.find(must_contain), std::string::npos) << reason;
+}
+
+TEST_F(Supervisor, StartsIdleWithAmplifiersDisabled) {
+  EXPECT_EQ(node.state(), SupervisorState::idle);
+  for (int i = 0; i < 3; ++i) {
+    const auto out = step();
+    expect_disabled(out);
+    EXPECT_EQ(out.telemetry.state, SupervisorState::idle);
+  }
+}
+
+TEST_F(Supervisor, AckEchoesIdsAndReportsTheNewState) {
+  const auto ack = node.handle(cmd(CommandKind::enable, "", 1234));
+  EXPECT_TRUE(ack.accepted);
+  EXPECT_EQ(ack.command_id, 1234u);
+  EXPECT_EQ(ack.client_id, 42u);
+  EXPECT_EQ(ack.state, SupervisorState::hold);
+  const auto refused = node.handle(cmd(CommandKind::reset, "", 99));
+  EXPECT_EQ(refused.command_id, 99u);
+  EXPECT_EQ(refused.client_id, 42u);
+}
+
+TEST_F(Supervisor, EnableLatchesTheMeasuredPositionAsHold) {
+  (void)step();
+  ASSERT_TRUE(send(CommandKind::enable).accepted);
+  EXPECT_EQ(node.state(), SupervisorState::hold);
+  const MachinePosition p = machine_from_link(MachineGeometry{}, q);
+  const auto first = step();
+  EXPECT_TRUE(first.setpoint.enable);
+  EXPECT_TRUE(first.setpoint.valid);
+  EXPECT_EQ(first.setpoint.x_pos, p.x);
+  EXPECT_EQ(first.setpoint.y1_pos, p.y1);
+  EXPECT_EQ(first.setpoint.y2_pos, p.y2);
+  EXPECT_EQ(first.setpoint.x_i_ff, 0.0);
+  EXPECT_EQ(first.setpoint.y1_i_ff, 0.0);
+  EXPECT_EQ(first.telemetry.state, SupervisorState::hold);
+  // The rig drifts: the hold set-point stays where it was latched.
+  q += Vec3{0.01, 0.02, 0.1};
+  const auto later = step();
+  EXPECT_EQ(later.setpoint.x_pos, p.x);
+  EXPECT_EQ(later.setpoint.y1_pos, p.y1);
+  EXPECT_EQ(later.setpoint.y2_pos, p.y2);
+  EXPECT_NEAR(later.telemetry.e_r_x, 0.01, 1e-12);
+  EXPECT_NEAR(later.telemetry.e_r_y, 0.02, 1e-12);
+}
+
+TEST_F(Supervisor, EnableRefusedWhenAlreadyEnabled) {
+  to_hold();
+  expect_refused(send(CommandKind::enable), SupervisorState::hold, "already enabled");
+  EXPECT_EQ(node.state(), SupervisorState::hold);
+  ASSERT_TRUE(send(CommandKind::start, "constant").accepted);
+  expect_refused(send(CommandKind::enable), SupervisorState::running, "already enabled");
+  EXPECT_EQ(node.state(), SupervisorState::running);
+}
+
+TEST_F(Supervisor, StartRefusedFromIdleAndWhileRunning) {
+  expect_refused(send(CommandKind::start, "periodic"), SupervisorState::idle, "hold");
+  EXPECT_EQ(node.state(), SupervisorState::idle);
+  expect_disabled(step());
+  to_running();
+  expect_refused(send(CommandKind::start, "constant"), SupervisorState::running, "hold");
+  ASSERT_TRUE(node.experiment().has_value());
+  EXPECT_EQ(node.experiment()->name, "periodic");
+}
+
+TEST_F(Supervisor, UnknownExperimentRefusedAndNothingChanges) {
+  to_hold();
+  const auto before = step();
+  expect_refused(send(CommandKind::start, "spiral"), SupervisorState::hold, "unknown experiment 'spiral'");
+  EXPECT_EQ(node.state(), SupervisorState::hold);
+  EXPECT_FALSE(node.experiment().has_value());
+  const auto after = step();
+  EXPECT_EQ(after.setpoint.x_pos, before.setpoint.x_pos);
+  EXPECT_EQ(after.setpoint.y1_pos, before.setpoint.y1_pos);
+}
+
+TEST_F(Supervisor, StartIsBumpless) {
+  // Start from the periodic experiment's initial state with the link spinning: the first
+  // running set-point is the measured position and velocity, not the circle's start (0, 0.2).
+  const Experiment e = periodic_experiment();
+  q = e.x0.head<3>();
+  const Vec3 q_dot{0.03, -0.02, 1.5};
+  ASSERT_TRUE(send(CommandKind::enable).accepted);
+  (void)node.on_sample(sample(k++, q, q_dot));
+  ASSERT_TRUE(send(CommandKind::start, "periodic").accepted);
+  EXPECT_EQ(node.state(), SupervisorState::running);
+  const auto m = sample(k++, q, q_dot);
+  const auto out = node.on_sample(m);
+  EXPECT_EQ(out.telemetry.state, SupervisorState::running);
+  EXPECT_TRUE(out.setpoint.enable);
+  EXPECT_TRUE(out.setpoint.valid);
+  EXPECT_NEAR(out.setpoint.x_pos, m.x, 1e-15);
+  EXPECT_NEAR(out.setpoint.y1_pos, m.y1, 1e-15);
+  EXPECT_NEAR(out.setpoint.y2_pos, m.y2, 1e-15);
+  EXPECT_NEAR(out.setpoint.x_vel, m.x_dot, 1e-15);
+  EXPECT_NEAR(out.setpoint.y1_vel, m.y1_dot, 1e-15);
+  EXPECT_NEAR(out.setpoint.y2_vel, m.y2_dot, 1e-15);
+  // The reference is the experiment's at experiment time 0, whatever the clock says.
+  const TrajectorySample ref = e.reference->sample(0.0);
+  EXPECT_EQ(out.telemetry.r_x_ref, ref.position(0));
+  EXPECT_EQ(out.telemetry.r_y_ref, ref.position(1));
+  EXPECT_NEAR(out.telemetry.e_r_x, q(0) - ref.position(0), 1e-15);
+  EXPECT_EQ(out.setpoint.measured_seq, m.seq);
+  EXPECT_EQ(out.setpoint.t, m.t);
+  // Ten samples later the reference has advanced by ten periods of experiment time.
+  SupervisorNodeOutput later;
+  for (int i = 0; i < 10; ++i) later = node.on_sample(sample(k++, q, q_dot));
+  const TrajectorySample ref10 = e.reference->sample(10 * kPeriod);
+  EXPECT_NEAR(later.telemetry.r_x_ref, ref10.position(0), 1e-12);
+  EXPECT_NEAR(later.telemetry.r_y_ref, ref10.position(1), 1e-12);
+}
+
+TEST_F(Supervisor, StopAndHoldFromRunningLatchTheMeasuredPosition) {
+  for (CommandKind kind : {CommandKind::stop, CommandKind::hold}) {
+    SupervisorNode n(config());
+    ASSERT_TRUE(n.handle(cmd(CommandKind::enable)).accepted);
+    (void)n.on_sample(sample(k++, q));
+    ASSERT_TRUE(n.handle(cmd(CommandKind::start, "constant")).accepted);
+    (void)n.on_sample(sample(k++, q));
+    const auto ack = n.handle(cmd(kind));
+    EXPECT_TRUE(ack.accepted) << command_name(kind);
+    EXPECT_EQ(n.state(), SupervisorState::hold);
+    EXPECT_FALSE(n.experiment().has_value());
+    const Vec3 moved = q + Vec3{-0.01, 0.01, 0.0};
+    const auto out = n.on_sample(sample(k++, moved));
+    const MachinePosition p = machine_from_link(MachineGeometry{}, moved);
+    EXPECT_EQ(out.setpoint.x_pos, p.x);
+    EXPECT_EQ(out.setpoint.y1_pos, p.y1);
+    EXPECT_EQ(out.setpoint.x_i_ff, 0.0);
+    EXPECT_EQ(out.telemetry.state, SupervisorState::hold);
+  }
+}
+
+TEST_F(Supervisor, HoldAndStopRefusedWhenNotEnabled) {
+  expect_refused(send(CommandKind::hold), SupervisorState::idle, "enable");
+  expect_refused(send(CommandKind::stop), SupervisorState::idle, "enable");
+  to_fault();
+  expect_refused(send(CommandKind::hold), SupervisorState::fault, "enable");
+  expect_refused(send(CommandKind::stop), SupervisorState::fault, "enable");
+}
+
+TEST_F(Supervisor, ExperimentEndGoesToHoldAtTheMeasuredPosition) {
+  SupervisorNodeConfig c = config();
+  c.experiment_duration = 20 * kPeriod;
+  SupervisorNode n(c);
+  ASSERT_TRUE(n.handle(cmd(CommandKind::enable)).accepted);
+  (void)n.on_sample(sample(k++, q));
+  ASSERT_TRUE(n.handle(cmd(CommandKind::start, "periodic")).accepted);
+  ASSERT_DOUBLE_EQ(n.experiment()->duration, 20 * kPeriod);
+  const std::uint64_t k_start = k;
+  for (;;) {
+    const auto m = sample(k, q);
+    const auto out = n.on_sample(m);
+    const double te = m.t - static_cast<double>(k_start) * kPeriod;
+    ++k;
+    if (te <= c.experiment_duration - 1e-9) {
+      ASSERT_EQ(out.telemetry.state, SupervisorState::running) << "te " << te;
+      continue;
+    }
+    if (out.telemetry.state == SupervisorState::running) {
+      // te within rounding of the duration: the boundary sample may still run.
+      ASSERT_LT(te, c.experiment_duration + 1e-9);
+      continue;
+    }
+    EXPECT_EQ(out.telemetry.state, SupervisorState::hold);
+    EXPECT_EQ(n.state(), SupervisorState::hold);
+    EXPECT_FALSE(n.experiment().has_value());
+    // The hold set-point is latched at the sample the experiment ended on.
+    EXPECT_TRUE(out.setpoint.valid);
+    EXPECT_EQ(out.setpoint.x_pos, m.x);
+    EXPECT_EQ(out.setpoint.y1_pos, m.y1);
+    EXPECT_EQ(out.setpoint.y2_pos, m.y2);
+    EXPECT_EQ(out.setpoint.y1_i_ff, 0.0);
+    break;
+  }
+  // A new experiment can be started from there.
+  EXPECT_TRUE(n.handle(cmd(CommandKind::start, "periodic")).accepted);
+}
+
+TEST_F(Supervisor, DisableFromHoldAndRunningGoesIdle) {
+  to_hold();
+  EXPECT_TRUE(send(CommandKind::disable).accepted);
+  EXPECT_EQ(node.state(), SupervisorState::idle);
+  expect_disabled(step());
+  to_running();
+  EXPECT_TRUE(send(CommandKind::disable).accepted);
+  EXPECT_EQ(node.state(), SupervisorState::idle);
+  EXPECT_FALSE(node.experiment().has_value());
+  expect_disabled(step());
+  // Re-enabling latches a fresh hold position, not the old one.
+  q += Vec3{0.02, 0.0, 0.0};
+  ASSERT_TRUE(send(CommandKind::enable).accepted);
+  const auto out = step();
+  EXPECT_EQ(out.setpoint.y1_pos, machine_from_link(MachineGeometry{}, q).y1);
+}
+
+TEST_F(Supervisor, EstopFromEveryStateFaults) {
+  for (int from = 0; from < 3; ++from) {
+    SupervisorNode n(config());
+    if (from >= 1) {
+      ASSERT_TRUE(n.handle(cmd(CommandKind::enable)).accepted);
+      (void)n.on_sample(sample(k++, q));
+    }
+    if (from == 2) {
+      ASSERT_TRUE(n.handle(cmd(CommandKind::start, "periodic")).accepted);
+    }
+    const auto ack = n.handle(cmd(CommandKind::estop));
+    EXPECT_TRUE(ack.accepted);
+    EXPECT_EQ(ack.state, SupervisorState::fault);
+    EXPECT_EQ(n.state(), SupervisorState::fault);
+    EXPECT_FALSE(n.fault_reason().empty());
+    expect_disabled(n.on_sample(sample(k++, q)));
+  }
+}
+
+TEST_F(Supervisor, FaultRefusesEverythingButResetAndEstop) {
+  to_running();
+  to_fault();
+  expect_refused(send(CommandKind::enable), SupervisorState::fault, "reset");
+  expect_refused(send(CommandKind::disable), SupervisorState::fault, "reset");
+  expect_refused(send(CommandKind::start, "periodic"), SupervisorState::fault, "hold");
+  EXPECT_EQ(node.state(), SupervisorState::fault);
+  for (int i = 0; i < 3; ++i) {
+    const auto out = step();
+    expect_disabled(out);
+    EXPECT_EQ(out.telemetry.state, SupervisorState::fault);
+  }
+  EXPECT_TRUE(send(CommandKind::estop).accepted);  // stays in fault
+  EXPECT_EQ(node.state(), SupervisorState::fault);
+  const auto ack = send(CommandKind::reset);
+  EXPECT_TRUE(ack.accepted);
+  EXPECT_EQ(ack.state, SupervisorState::idle);
+  EXPECT_EQ(node.state(), SupervisorState::idle);
+  EXPECT_TRUE(node.fault_reason().empty());
+  expect_disabled(step());
+  EXPECT_TRUE(send(CommandKind::enable).accepted);
+}
+
+TEST_F(Supervisor, EnableInFaultNamesTheLatchedFault) {
+  to_hold();
+  (void)node.on_missing_sample();
+  ASSERT_EQ(node.state(), SupervisorState::fault);
+  const auto ack = send(CommandKind::enable);
+  expect_refused(ack, SupervisorState::fault, "reset");
+  EXPECT_NE(std::string(ack.reason.view()).find(node.fault_reason()), std::string::npos)
+      << ack.reason.view() << " vs " << node.fault_reason();
+}
+
+TEST_F(Supervisor, ResetRefusedWhenNotFaulted) {
+  expect_refused(send(CommandKind::reset), SupervisorState::idle, "no fault");
+  to_hold();
+  expect_refused(send(CommandKind::reset), SupervisorState::hold, "no fault");
+  ASSERT_TRUE(send(CommandKind::start, "periodic").accepted);
+  expect_refused(send(CommandKind::reset), SupervisorState::running, "no fault");
+  EXPECT_EQ(node.state(), SupervisorState::running);
+}
+
+TEST_F(Supervisor, SelectPlantAndUnknownKindsAreRefused) {
+  expect_refused(send(CommandKind::select_plant, "tilt4"), SupervisorState::idle, "not available");
+  signals::OperatorCommand bogus = cmd(CommandKind::enable);
+  bogus.kind = static_cast<CommandKind>(99);
+  const auto ack = node.handle(bogus);
+  EXPECT_FALSE(ack.accepted);
+  EXPECT_NE(std::string(ack.reason.view()).find("99"), std::string::npos) << ack.reason.view();
+  EXPECT_EQ(node.state(), SupervisorState::idle);
+  EXPECT_STREQ(command_name(static_cast<CommandKind>(99)), "unknown");
+}
+
+TEST_F(Supervisor, NonFiniteSampleFaultsOnlyWhileEnabled) {
+  const double bad[] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()};
+  for (int field = 0; field < 9; ++field) {
+    for (double b : bad) {
+      for (int enabled = 0; enabled < 2; ++enabled) {
+        SupervisorNode n(config());
+        if (enabled) {
+          ASSERT_TRUE(n.handle(cmd(CommandKind::enable)).accepted);
+          (void)n.on_sample(sample(k++, q));
+        }
+        signals::MeasuredState m = sample(k++, q);
+        double* fields[] = {&m.t, &m.x, &m.y1, &m.y2, &m.theta, &m.x_dot, &m.y1_dot, &m.y2_dot, &m.theta_dot};
+        *fields[field] = b;
+        const auto out = n.on_sample(m);
+        expect_disabled(out);
+        EXPECT_EQ(n.state(), enabled ? SupervisorState::fault : SupervisorState::idle) << "field " << field;
+        if (enabled) {
+          EXPECT_NE(n.fault_reason().find("non-finite"), std::string::npos) << n.fault_reason();
+        }
+      }
+    }
+  }
+}
+
+TEST_F(Supervisor, OutOfTravelSampleFaultsWhileEnabled) {
+  const double limit = config().travel_limit;
+  const Vec3 outside[] = {{limit * 1.001, 0, 0}, {-limit * 1.001, 0, 0}, {0, limit * 1.001, 0}, {0, -limit * 1.001, 0}};
+  for (const Vec3& p : outside) {
+    SupervisorNode running(config());
+    ASSERT_TRUE(running.handle(cmd(CommandKind::enable)).accepted);
+    (void)running.on_sample(sample(k++, Vec3::Zero()));
+    ASSERT_TRUE(running.handle(cmd(CommandKind::start, "periodic")).accepted);
+    (void)running.on_sample(sample(k++, Vec3::Zero()));
+    const auto out = running.on_sample(sample(k++, p));
+    EXPECT_EQ(running.state(), SupervisorState::fault);
+    EXPECT_NE(running.fault_reason().find("travel"), std::string::npos);
+    expect_disabled(out);
+
+    SupervisorNode idle(config());
+    expect_disabled(idle.on_sample(sample(k++, p)));
+    EXPECT_EQ(idle.state(), SupervisorState::idle);
+  }
+  // Just inside the limit is fine.
+  SupervisorNode n(config());
+  ASSERT_TRUE(n.handle(cmd(CommandKind::enable)).accepted);
+  const auto out = n.on_sample(sample(k++, Vec3{limit * 0.999, -limit * 0.999, 0}));
+  EXPECT_EQ(n.state(), SupervisorState::hold);
+  EXPECT_TRUE(out.setpoint.enable);
+}
+
+TEST_F(Supervisor, MissingSampleFaultsWhileEnabled) {
+  const auto idle_out = node.on_missing_sample();
+  EXPECT_EQ(node.state(), SupervisorState::idle);  // nothing energised: nothing to protect
+  expect_disabled(idle_out);
+  to_running();
+  const auto out = node.on_missing_sample();
+  EXPECT_EQ(node.state(), SupervisorState::fault);
+  EXPECT_EQ(out.telemetry.state, SupervisorState::fault);
+  EXPECT_FALSE(node.fault_reason().empty());
+  expect_disabled(out);
+  // A sample arriving again does not clear the fault by itself.
+  expect_disabled(step());
+  EXPECT_EQ(node.state(), SupervisorState::fault);
+}
+
+TEST_F(Supervisor, CycleCountersAdvanceOnEverySample) {
+  const auto a = step();
+  const auto b = node.on_missing_sample();
+  const auto c = step();
+  EXPECT_EQ(b.setpoint.seq, a.setpoint.seq + 1);
+  EXPECT_EQ(c.setpoint.seq, b.setpoint.seq + 1);
+  EXPECT_EQ(c.telemetry.seq, c.setpoint.seq);
+}
+
+TEST(SupervisorNames, EveryKindAndStateHasAName) {
+  for (int kind = 0; kind <= static_cast<int>(CommandKind::select_plant); ++kind) {
+    EXPECT_STRNE(command_name(static_cast<CommandKind>(kind)), "unknown") << kind;
+  }
+  for (int s = 0; s <= static_cast<int>(SupervisorState::fault); ++s) {
+    EXPECT_STRNE(state_name(static_cast<SupervisorState>(s)), "unknown") << s;
+  }
+}
+
+}  // namespace
+}  // namespace hdrive::nodes
