@@ -1,12 +1,10 @@
 #include "hdrive/nodes/servo_node.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hdrive::nodes {
 namespace {
-
-
-
 
 namespace st = signals::servo_status;
 
@@ -71,6 +69,7 @@ ServoNodeOutput ServoNode::on_sample(const signals::MeasuredState& m, const sign
   }
   last_measured_seq_ = m.seq;
   last_t_ = m.t;
+  fault_ = false;  // a valid sample clears the fault, whether or not a set-point enables
   const MachinePosition measured = position_of(m);
 
   const bool enable = sp != nullptr ? sp->enable : enabled_;
@@ -80,12 +79,11 @@ ServoNodeOutput ServoNode::on_sample(const signals::MeasuredState& m, const sign
     loop_.reset();
     return zero_output(0);
   }
-  if (!enabled_ || fault_) {
-    // Bumpless (re-)enable: start from zero current at the present position.
+  if (!enabled_) {
+    // Bumpless (re-)enable, also after a fault (which disabled): zero current at the present position.
     loop_.reset();
     hold_position_ = measured;
     holding_ = true;
-    fault_ = false;
   }
   enabled_ = true;
 
@@ -107,7 +105,13 @@ ServoNodeOutput ServoNode::on_sample(const signals::MeasuredState& m, const sign
   MachineCurrents currents{};
   ServoErrors errors{target.x - measured.x, target.y1 - measured.y1, target.y2 - measured.y2};
   if (config_.mode == ServoMode::ideal && !holding_) {
-    currents = feed_forward;
+    // The amplifier limit holds in every mode: the feed-forward is clipped to it.
+    const double limit = config_.loop.current_limit;
+    currents = {std::clamp(feed_forward.i_x, -limit, limit), std::clamp(feed_forward.i_y1, -limit, limit),
+                std::clamp(feed_forward.i_y2, -limit, limit)};
+    if (currents.i_x != feed_forward.i_x || currents.i_y1 != feed_forward.i_y1 || currents.i_y2 != feed_forward.i_y2) {
+      status |= st::saturated;
+    }
   } else {
     const ServoLoop3Output r = loop_.step(target, measured, feed_forward);
     currents = r.currents;

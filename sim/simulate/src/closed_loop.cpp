@@ -50,7 +50,8 @@ nodes::SimNodeConfig sim_node_config(const SimulationConfig& c) {
 nodes::ServoNodeConfig servo_node_config(const SimulationConfig& c) {
   nodes::ServoNodeConfig s;
   s.loop = default_servo_loop3_config(c.controller_model, 1.0 / c.rate);
-  if (c.current_limit > 0.0) s.loop.current_limit = c.current_limit;
+  // The servo limits its commands to the amplifier's limit (ideal: one no IO-law current reaches).
+  s.loop.current_limit = sim_node_config(c).current_limit;
   s.mode = c.controller == ControllerKind::ideal ? nodes::ServoMode::ideal : nodes::ServoMode::vimfc;
   return s;
 }

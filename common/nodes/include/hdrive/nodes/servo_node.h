@@ -10,7 +10,9 @@
 //     The fault clears on the next valid sample (a restarted source may count from 0 again);
 //     if the last set-point still enables, the servo then holds where the plant is, bumplessly.
 // Mode `ideal` bypasses the filters: the set-point's current feed-forward goes straight to the
-// amplifiers (the report's simulation without servo loops, "--controller ideal").
+// amplifiers (the report's simulation without servo loops, "--controller ideal"), clipped to
+// loop.current_limit like every other command (ClosedLoop gives the ideal servo a limit no IO-law
+// current reaches, as it does the simulated amplifier).
 #pragma once
 
 #include <cstdint>
