@@ -35,8 +35,10 @@ RunSummary summarize(const log::LogReader& reader, double transient) {
   // tens of seconds, so an instantaneous rate says little.
   const auto& th = truth.column("theta").values;
   const double window_start = s.duration - std::max(1.0, 0.25 * s.duration);
+  // 1 ns of slack: t = seq * T and duration - length round differently, and without it the
+  // window can start one sample late, shorter than the length it promises.
   std::size_t k0 = 0;
-  while (k0 + 1 < truth.rows() && t[k0] < window_start) ++k0;
+  while (k0 + 1 < truth.rows() && t[k0] < window_start - 1e-9) ++k0;
   s.rate_window = t.back() - t[k0];
   s.mean_theta_dot = s.rate_window > 0.0 ? (th.back() - th[k0]) / s.rate_window : 0.0;
   s.final_theta_dot = truth.column("theta_dot").values.back();
