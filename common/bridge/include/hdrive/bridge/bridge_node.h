@@ -96,7 +96,8 @@ class BridgeNode {
   /// Records the encoder offsets so the measured positions equal the configured homes. inactive only.
   BridgeStatus home();
   /// Whether this bridge is the active plant source; when not, it applies no current and marks
-  /// its samples `inactive`. Becoming active restarts the command timeout.
+  /// its samples `inactive` (going inactive drives the safe outputs at once). Becoming active
+  /// restarts the command timeout.
   void set_source_active(bool active);
 
   // Per sample, in this order: read, command (when one arrived), write, hold_period.
