@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include "cyclone_detail.h"
+#include "fast_detail.h"
 #include "hdrive/transport/cyclone_config.h"
 #include "hdrive/transport/roudi.h"
 
@@ -61,6 +62,14 @@ bool decide_shm(const TransportConfig& c) {
 
 Participant::Participant(const TransportConfig& config) : config_(config) {
   validate(config_, "transport configuration");
+  if (config_.vendor == Vendor::fastdds) {
+    fast_ = detail::fast::create_state(config_);
+    shm_enabled_ = fast_->shm;
+    return;
+  }
+  if (!config_.discovery_server.empty())
+    throw TransportError("transport.discovery_server is set but dds is cyclonedds: Cyclone DDS cannot be a Fast DDS Discovery "
+                         "Server client; use peers, or dds: fastdds");
   shm_enabled_ = acquire_domain(config_, decide_shm(config_));
   participant_ = dds_create_participant(config_.domain, nullptr, nullptr);
   if (participant_ < 0) {
@@ -83,12 +92,17 @@ Participant::Participant(const TransportConfig& config) : config_(config) {
 }
 
 Participant::~Participant() {
+  if (fast_) {
+    detail::fast::destroy_state(*fast_);
+    return;
+  }
   dds_delete(participant_);
   release_domain(config_.domain);
 }
 
 EntityHandle Participant::topic(std::size_t index) {
   if (index >= kTopics.size()) throw TransportError("unknown topic index " + std::to_string(index));
+  if (fast_) throw TransportError("Participant::topic() is a Cyclone DDS internal; this participant uses Fast DDS");
   if (topics_[index] > 0) return topics_[index];
   const TopicInfo& info = kTopics[index];
   const dds_topic_descriptor_t& desc = detail::descriptor(index);

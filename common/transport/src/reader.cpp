@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "cyclone_detail.h"
+#include "fast_detail.h"
 
 namespace hdrive::transport::detail {
 
@@ -40,6 +41,11 @@ void on_sample_lost(dds_entity_t, const dds_sample_lost_status_t s, void* arg) {
 
 ReaderCore::ReaderCore(Participant& participant, std::size_t topic_index, std::size_t sample_size)
     : sample_size_(sample_size), buffers_(std::make_unique<Buffers>()) {
+  if (participant.fast_state() != nullptr) {
+    fast_ = std::make_unique<fast::Reader>(participant, topic_index, counters_);
+    shm_ = fast_->shm_in_use();
+    return;
+  }
   const EntityHandle topic = participant.topic(topic_index);
   dds_qos_t* q = make_qos(kTopics[topic_index].profile, participant.config().qos);
   dds_listener_t* l = dds_create_listener(&counters_);
@@ -63,6 +69,7 @@ ReaderCore::ReaderCore(Participant& participant, std::size_t topic_index, std::s
 }
 
 ReaderCore::~ReaderCore() {
+  if (fast_) return;
   dds_delete(waitset_);
   dds_delete(reader_);  // also deletes its read condition
 }
@@ -70,6 +77,7 @@ ReaderCore::~ReaderCore() {
 long ReaderCore::take(void* out, std::size_t capacity) noexcept {
   const std::size_t n = capacity < kMaxBatch ? capacity : kMaxBatch;
   if (n == 0) return 0;
+  if (fast_) return fast_->take(out, n, sample_size_, counters_);
   auto* base = static_cast<unsigned char*>(out);
   for (std::size_t i = 0; i < n; ++i) buffers_->ptrs[i] = base + i * sample_size_;
   const dds_return_t got = dds_take(reader_, buffers_->ptrs.data(), buffers_->infos.data(), n, static_cast<std::uint32_t>(n));
@@ -85,6 +93,7 @@ long ReaderCore::take(void* out, std::size_t capacity) noexcept {
 }
 
 WaitResult ReaderCore::wait_for_data(std::chrono::nanoseconds timeout) noexcept {
+  if (fast_) return fast_->wait_for_data(timeout);
   const dds_return_t rc = dds_waitset_wait(waitset_, nullptr, 0, to_duration(timeout));
   if (rc < 0) return WaitResult::error;
   return rc > 0 ? WaitResult::data : WaitResult::timeout;
@@ -92,6 +101,14 @@ WaitResult ReaderCore::wait_for_data(std::chrono::nanoseconds timeout) noexcept 
 
 bool ReaderCore::wait_for_match(std::int32_t writers, std::chrono::nanoseconds timeout) const noexcept {
   return wait_for_count(counters_.matched, writers, timeout);
+}
+
+}  // namespace hdrive::transport::detail
+
+namespace hdrive::transport::detail {
+
+bool ReaderCore::last_take_was_zero_copy() const {
+  return fast_ && fast::in_shared_memory_segment(fast_->last_loan());
 }
 
 }  // namespace hdrive::transport::detail

@@ -22,6 +22,14 @@ std::string_view shm_mode_name(ShmMode m) noexcept {
   return "?";
 }
 
+std::string_view vendor_name(Vendor v) noexcept {
+  switch (v) {
+    case Vendor::cyclonedds: return "cyclonedds";
+    case Vendor::fastdds: return "fastdds";
+  }
+  return "?";
+}
+
 namespace {
 
 constexpr std::uint32_t kMaxDomain = 232;  // highest id whose RTPS ports fit in 16 bits
@@ -68,6 +76,12 @@ ShmMode parse_shm(const std::string& text, const std::string& source, const std:
   if (text == "off" || text == "false") return ShmMode::off;
   if (text == "auto") return ShmMode::automatic;
   throw ConfigError(source, key, "expected on|off|auto, got '" + text + "'");
+}
+
+Vendor parse_vendor(const std::string& text, const std::string& source, const std::string& key) {
+  if (text == "cyclonedds" || text == "cyclone") return Vendor::cyclonedds;
+  if (text == "fastdds" || text == "fastrtps") return Vendor::fastdds;
+  throw ConfigError(source, key, "expected cyclonedds|fastdds, got '" + text + "'");
 }
 
 std::vector<std::string> split_commas(const std::string& text) {
@@ -130,17 +144,28 @@ void validate(const TransportConfig& c, const std::string& source) {
       c.shm_log_level != "info" && c.shm_log_level != "debug" && c.shm_log_level != "verbose")
     throw ConfigError(source, "transport.shm_log_level", "expected off|fatal|error|warn|info|debug|verbose, got '" + c.shm_log_level + "'");
   if (c.roudi_socket.empty()) throw ConfigError(source, "transport.roudi.socket", "must not be empty");
+  if (!c.discovery_server.empty()) {
+    const std::size_t colon = c.discovery_server.rfind(':');
+    const std::string port = colon == std::string::npos ? "" : c.discovery_server.substr(colon + 1);
+    char* end = nullptr;
+    const unsigned long v = port.empty() ? 0 : std::strtoul(port.c_str(), &end, 10);
+    if (colon == 0 || port.empty() || *end != '\0' || v == 0 || v > 65535)
+      throw ConfigError(source, "transport.discovery_server", "expected ADDR:PORT (e.g. 127.0.0.1:11811), got '" + c.discovery_server + "'");
+  }
 }
 
 TransportConfig parse_transport_section(const YAML::Node& t, const std::string& source, TransportConfig c) {
   if (!t.IsMap()) throw ConfigError(source, "transport", "expected a map, got " + scalar_text(t) + at_line(t));
-  check_keys(t, {"domain", "partition", "interface", "multicast", "peers", "shm", "shm_log_level", "roudi", "qos"}, source,
+  check_keys(t, {"domain", "partition", "interface", "multicast", "peers", "shm", "shm_log_level", "roudi", "qos", "dds",
+                  "discovery_server"}, source,
              "transport.");
   if (t["domain"]) c.domain = parse_domain_text(read_as<std::string>(t["domain"], source, "transport.domain", "a domain id"), source, "transport.domain");
   if (t["partition"]) c.partition = read_as<std::string>(t["partition"], source, "transport.partition", "a string");
   if (t["interface"]) c.network_interface = read_as<std::string>(t["interface"], source, "transport.interface", "a string");
   if (t["multicast"]) c.multicast = read_as<bool>(t["multicast"], source, "transport.multicast", "true|false");
   if (t["shm"]) c.shm = parse_shm(read_as<std::string>(t["shm"], source, "transport.shm", "on|off|auto"), source, "transport.shm");
+  if (t["dds"]) c.vendor = parse_vendor(read_as<std::string>(t["dds"], source, "transport.dds", "cyclonedds|fastdds"), source, "transport.dds");
+  if (t["discovery_server"]) c.discovery_server = read_as<std::string>(t["discovery_server"], source, "transport.discovery_server", "ADDR:PORT");
   if (t["shm_log_level"]) c.shm_log_level = read_as<std::string>(t["shm_log_level"], source, "transport.shm_log_level", "a string");
   if (const YAML::Node peers = t["peers"]) {
     if (!peers.IsSequence()) throw ConfigError(source, "transport.peers", "expected a list of addresses, got " + scalar_text(peers) + at_line(peers));
@@ -180,6 +205,8 @@ void apply_transport_environment(TransportConfig& c) {
   if (const char* v = env("HDRIVE_MULTICAST")) c.multicast = parse_on_off(v, "environment", "HDRIVE_MULTICAST");
   if (const char* v = env("HDRIVE_SHM")) c.shm = parse_shm(v, "environment", "HDRIVE_SHM");
   if (const char* v = env("HDRIVE_ROUDI_SOCKET")) c.roudi_socket = v;
+  if (const char* v = env("HDRIVE_DDS")) c.vendor = parse_vendor(v, "environment", "HDRIVE_DDS");
+  if (const char* v = env("HDRIVE_DISCOVERY_SERVER")) c.discovery_server = v;
   validate(c, "environment");
 }
 
@@ -198,6 +225,8 @@ std::vector<std::string> apply_transport_flags(TransportConfig& c, const std::ve
     else if (a == "--multicast") c.multicast = parse_on_off(value(), "command line", a);
     else if (a == "--shm") c.shm = parse_shm(value(), "command line", a);
     else if (a == "--roudi-socket") c.roudi_socket = value();
+    else if (a == "--dds") c.vendor = parse_vendor(value(), "command line", a);
+    else if (a == "--discovery-server") c.discovery_server = value();
     else if (a == "--peer") {
       if (!peers_from_flags) c.peers.clear();  // flags replace the configured list
       peers_from_flags = true;

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "cyclone_detail.h"
+#include "fast_detail.h"
 
 namespace hdrive::transport::detail {
 
@@ -28,6 +29,14 @@ void on_liveliness_lost(dds_entity_t, const dds_liveliness_lost_status_t s, void
 
 WriterCore::WriterCore(Participant& participant, std::size_t topic_index, std::size_t sample_size)
     : sample_size_(sample_size) {
+  if (participant.fast_state() != nullptr) {
+    fast_ = std::make_unique<fast::Writer>(participant, topic_index, counters_);
+    shm_ = fast_->shm_in_use();
+    loans_ = fast_->loans_in_use();
+    slot_stride_ = (sample_size_ + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t);
+    fallback_ = std::make_unique<std::max_align_t[]>(slot_stride_ * kMaxLoans);
+    return;
+  }
   const EntityHandle topic = participant.topic(topic_index);
   dds_qos_t* q = make_qos(kTopics[topic_index].profile, participant.config().qos);
   dds_listener_t* l = dds_create_listener(&counters_);
@@ -41,13 +50,16 @@ WriterCore::WriterCore(Participant& participant, std::size_t topic_index, std::s
   if (writer_ < 0) throw TransportError(dds_error(("creating writer for " + std::string(kTopics[topic_index].name)).c_str(), writer_));
   shm_ = dds_is_shared_memory_available(writer_);
   zero_copy_ = dds_is_loan_available(writer_);
+  loans_ = zero_copy_;
   if (!zero_copy_) {
     slot_stride_ = (sample_size_ + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t);
     fallback_ = std::make_unique<std::max_align_t[]>(slot_stride_ * kMaxLoans);
   }
 }
 
-WriterCore::~WriterCore() { dds_delete(writer_); }
+WriterCore::~WriterCore() {
+  if (!fast_) dds_delete(writer_);
+}
 
 bool WriterCore::is_fallback(const void* sample, std::size_t* slot) const noexcept {
   if (!fallback_) return false;
@@ -82,10 +94,12 @@ void* WriterCore::loan() noexcept {
 
 WriteResult WriterCore::publish(void* sample) noexcept {
   std::size_t slot = 0;
-  const dds_return_t rc = dds_write(writer_, sample);  // a loaned chunk is consumed, even on error
+  WriteResult r = WriteResult::error;
+  if (fast_) r = fast_->write(sample);
+  else r = dds_write(writer_, sample) == DDS_RETCODE_OK ? WriteResult::ok : WriteResult::error;  // a chunk is consumed, even on error
   if (is_fallback(sample, &slot)) fallback_used_ &= ~(1u << slot);
   --outstanding_;
-  return rc == DDS_RETCODE_OK ? WriteResult::ok : WriteResult::error;
+  return r;
 }
 
 void WriterCore::release(void* sample) noexcept {
@@ -99,6 +113,7 @@ void WriterCore::release(void* sample) noexcept {
 }
 
 WriteResult WriterCore::write(const void* sample) noexcept {
+  if (fast_) return fast_->write(sample);
   return dds_write(writer_, sample) == DDS_RETCODE_OK ? WriteResult::ok : WriteResult::error;
 }
 

@@ -3,10 +3,13 @@
 // configured partition) and the topics created on demand. Construction decides whether shared
 // memory is used (ShmMode, RouDi detection) and throws TransportError when it cannot start.
 // Not thread-safe: create readers and writers from one thread at start-up.
+// The DDS implementation is TransportConfig::vendor (Cyclone DDS by default, or Fast DDS); every
+// class of this API behaves the same on both (docs/transport.md, "Backends").
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -24,6 +27,10 @@ class TransportError : public std::runtime_error {
 /// Middleware entity handle (a dds_entity_t for the Cyclone backend).
 using EntityHandle = std::int32_t;
 
+namespace detail::fast {
+struct State;
+}
+
 class Participant {
  public:
   explicit Participant(const TransportConfig& config);
@@ -34,13 +41,17 @@ class Participant {
   const TransportConfig& config() const noexcept { return config_; }
   /// True when SHM was configured (on, or auto with RouDi running) and enabled in the domain.
   bool shm_enabled() const noexcept { return shm_enabled_; }
+  /// The DDS implementation of this participant.
+  Vendor vendor() const noexcept { return config_.vendor; }
 
-  // Backend internals used by Writer/Reader.
+  // Backend internals used by Writer/Reader (the EntityHandles are Cyclone's; 0 on Fast DDS).
   EntityHandle participant() const noexcept { return participant_; }
   EntityHandle publisher() const noexcept { return publisher_; }
   EntityHandle subscriber() const noexcept { return subscriber_; }
   /// The topic entity of kTopics[index], created on first use.
   EntityHandle topic(std::size_t index);
+  /// Fast DDS entities; nullptr on Cyclone.
+  detail::fast::State* fast_state() const noexcept { return fast_.get(); }
 
  private:
   TransportConfig config_;
@@ -49,6 +60,7 @@ class Participant {
   EntityHandle publisher_ = 0;
   EntityHandle subscriber_ = 0;
   std::array<EntityHandle, kTopics.size()> topics_{};
+  std::unique_ptr<detail::fast::State> fast_;
 };
 
 }  // namespace hdrive::transport

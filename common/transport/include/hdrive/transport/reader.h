@@ -22,6 +22,10 @@ namespace hdrive::transport {
 
 namespace detail {
 
+namespace fast {
+class Reader;
+}
+
 class ReaderCore {
  public:
   static constexpr std::size_t kMaxBatch = 64;  // samples per take() call at most
@@ -40,6 +44,7 @@ class ReaderCore {
   ReaderStatus status() const noexcept { return counters_.snapshot(); }
   bool wait_for_match(std::int32_t writers, std::chrono::nanoseconds timeout) const noexcept;
   ReaderCounters& counters() noexcept { return counters_; }
+  bool last_take_was_zero_copy() const;
 
  private:
   struct Buffers;
@@ -49,6 +54,7 @@ class ReaderCore {
   bool shm_ = false;
   std::unique_ptr<Buffers> buffers_;  // pointer and sample-info arrays, sized at construction
   ReaderCounters counters_;
+  std::unique_ptr<fast::Reader> fast_;  // Fast DDS backend; null on Cyclone
 };
 
 }  // namespace detail
@@ -71,6 +77,10 @@ class Reader {
   WaitResult wait_for_data(std::chrono::nanoseconds timeout) noexcept { return core_->wait_for_data(timeout); }
 
   bool shm_in_use() const noexcept { return core_->shm_in_use(); }
+  /// Diagnostic, not for the hot path (reads /proc/self/maps): true when the last take() read its
+  /// first sample in place from a shared-memory segment, i.e. Fast DDS data-sharing delivered a
+  /// plain type zero-copy. Always false on Cyclone (dds_take copies out of the iceoryx chunk).
+  bool last_take_was_zero_copy() const { return core_->last_take_was_zero_copy(); }
   ReaderStatus status() const noexcept { return core_->status(); }
   /// Start-up helper: waits (polling) until `writers` writers are matched; false on timeout.
   bool wait_for_match(std::int32_t writers, std::chrono::nanoseconds timeout) const noexcept {

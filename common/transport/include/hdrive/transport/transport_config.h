@@ -37,6 +37,12 @@ enum class ShmMode : std::uint8_t { off, on, automatic };
 
 std::string_view shm_mode_name(ShmMode m) noexcept;
 
+/// DDS implementation behind a Participant (chosen per participant at run time).
+enum class Vendor : std::uint8_t { cyclonedds, fastdds };
+
+/// "cyclonedds" or "fastdds" (the spelling of the `dds:` key, HDRIVE_DDS and --dds).
+std::string_view vendor_name(Vendor v) noexcept;
+
 struct TransportConfig {
   std::uint32_t domain = 0;             ///< DDS domain id, 0..232 (UDP port range)
   std::string partition;                ///< DDS partition of every reader/writer; "" = default
@@ -48,6 +54,10 @@ struct TransportConfig {
   std::string roudi_config = "deploy/roudi.toml"; ///< named in the "start RouDi" message only
   std::string shm_log_level = "warn";             ///< iceoryx log level inside Cyclone
   QosSettings qos;
+  Vendor vendor = Vendor::cyclonedds;   ///< `dds:` cyclonedds | fastdds
+  /// Fast DDS only: "ADDR:PORT" of a Fast DDS Discovery Server this participant is a client of
+  /// ("" = none; simple discovery through multicast/peers). Cyclone cannot be such a client.
+  std::string discovery_server;
 };
 
 /// Reads the `transport:` section of YAML file `path`. Throws ConfigError on a missing or
@@ -59,11 +69,13 @@ TransportConfig parse_transport_section(const YAML::Node& transport, const std::
                                         TransportConfig base = {});
 
 /// Applies HDRIVE_DOMAIN, HDRIVE_PARTITION, HDRIVE_INTERFACE, HDRIVE_PEERS (comma list),
-/// HDRIVE_MULTICAST (on|off), HDRIVE_SHM (on|off|auto), HDRIVE_ROUDI_SOCKET when set.
+/// HDRIVE_MULTICAST (on|off), HDRIVE_SHM (on|off|auto), HDRIVE_ROUDI_SOCKET, HDRIVE_DDS
+/// (cyclonedds|fastdds), HDRIVE_DISCOVERY_SERVER (ADDR:PORT) when set.
 void apply_transport_environment(TransportConfig& config);
 
 /// Consumes transport flags from args (--domain N, --partition P, --interface I, --peer A
-/// (repeatable), --multicast on|off, --shm on|off|auto, --roudi-socket PATH) and returns the
+/// (repeatable), --multicast on|off, --shm on|off|auto, --roudi-socket PATH, --dds
+/// cyclonedds|fastdds, --discovery-server ADDR:PORT) and returns the
 /// remaining arguments in order. --transport-config is not handled here (see below).
 std::vector<std::string> apply_transport_flags(TransportConfig& config,
                                                const std::vector<std::string>& args);

@@ -5,7 +5,10 @@
 //   if (auto loan = w.loan()) { loan->seq = n; ...; w.publish(std::move(loan)); }
 //
 // loan() hands out an iceoryx chunk when SHM loans are available (fixed-size type, SHM active),
-// otherwise a slot of writer-owned storage that publish() writes normally. At most kMaxLoans
+// otherwise a slot of writer-owned storage that publish() writes normally. On Fast DDS loan()
+// always lends a writer-owned slot (the API type is the C struct) and publish() converts it
+// field by field into a DataWriter::loan_sample buffer (data-sharing segment, no serialization)
+// when loans_in_use(), else into a writer-owned fastddsgen sample that Fast DDS serializes. At most kMaxLoans
 // loans are outstanding per writer; a Loan not published returns itself when destroyed.
 // Hot path (loan, publish, write, status) allocates nothing in this layer and never throws.
 // Single-threaded: one thread uses a given writer.
@@ -23,6 +26,10 @@
 namespace hdrive::transport {
 
 namespace detail {
+
+namespace fast {
+class Writer;
+}
 
 class WriterCore {
  public:
@@ -42,7 +49,7 @@ class WriterCore {
   WriteResult write(const void* sample) noexcept;
 
   bool shm_in_use() const noexcept { return shm_; }
-  bool loans_in_use() const noexcept { return zero_copy_; }
+  bool loans_in_use() const noexcept { return loans_; }
   WriterStatus status() const noexcept { return counters_.snapshot(); }
   bool wait_for_match(std::int32_t readers, std::chrono::nanoseconds timeout) const noexcept;
   WriterCounters& counters() noexcept { return counters_; }
@@ -53,12 +60,14 @@ class WriterCore {
   EntityHandle writer_ = 0;
   std::size_t sample_size_;
   bool shm_ = false;
-  bool zero_copy_ = false;
+  bool zero_copy_ = false;  // Cyclone: loan() lends iceoryx chunks
+  bool loans_ = false;      // zero-copy loans: iceoryx chunks (Cyclone) or DataWriter loans (Fast DDS)
   int outstanding_ = 0;
   std::unique_ptr<std::max_align_t[]> fallback_;  // kMaxLoans slots when loans are unavailable
   std::size_t slot_stride_ = 0;                    // in max_align_t units
   std::uint32_t fallback_used_ = 0;                // bit i: slot i is lent out
   WriterCounters counters_;
+  std::unique_ptr<fast::Writer> fast_;  // Fast DDS backend; null on Cyclone
 };
 
 }  // namespace detail

@@ -1,0 +1,131 @@
+#pragma once
+// Fast DDS 2.9 backend internals shared by fast_participant.cpp, fast_writer.cpp, fast_reader.cpp,
+// fast_qos.cpp and fast_types.cpp. The API's message types stay the idlc C structs; this backend
+// converts them field by field to and from the fastddsgen classes (fast_types.cpp).
+
+#include <fastdds/dds/core/LoanableCollection.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <array>
+#include <chrono>
+#include <cstddef>
+#include <memory>
+
+#include "hdrive/transport/participant.h"
+#include "hdrive/transport/status.h"
+#include "hdrive/transport/topics.h"
+
+namespace hdrive::transport::detail::fast {
+
+namespace dds = eprosima::fastdds::dds;
+
+/// Per-topic type operations generated from the signals field lists (fast_types.cpp).
+struct TypeOps {
+  /// A new type support object (the generated *PubSubType, see fast_types.cpp for is_plain).
+  dds::TopicDataType* (*make_type)();
+  /// C struct (idlc) -> fastddsgen object, field by field.
+  void (*to_fast)(const void* c_sample, void* fast_sample) noexcept;
+  /// fastddsgen object -> C struct (idlc), field by field.
+  void (*from_fast)(const void* fast_sample, void* c_sample) noexcept;
+};
+
+/// The operations of kTopics[index].
+const TypeOps& type_ops(std::size_t topic_index);
+
+/// QoS of the four profiles (fast_qos.cpp); `data_sharing` enables data-sharing delivery (AUTO:
+/// used when the type is bounded and unkeyed and the peer is on this host).
+dds::DataWriterQos writer_qos(QosProfile profile, const QosSettings& settings, bool data_sharing);
+dds::DataReaderQos reader_qos(QosProfile profile, const QosSettings& settings, bool data_sharing);
+/// Whether a profile is meant to go through shared memory (fast_path, telemetry), as on Cyclone.
+bool profile_uses_shm(QosProfile profile) noexcept;
+
+/// True when `address` lies in a mapping of a file under /dev/shm (a Fast DDS data-sharing
+/// segment). Reads /proc/self/maps: start-up and diagnostics only, never on the hot path.
+bool in_shared_memory_segment(const void* address);
+
+/// An untyped loan target for DataReader::take: always empty on entry (owns, maximum 0), so Fast
+/// DDS lends its own samples, which are returned with return_loan.
+class LoanedSamples : public dds::LoanableCollection {
+ protected:
+  void resize(size_type) override {}
+};
+
+/// The Fast DDS entities of one Participant.
+struct State {
+  dds::DomainParticipant* participant = nullptr;
+  dds::Publisher* publisher = nullptr;
+  dds::Subscriber* subscriber = nullptr;
+  std::array<dds::Topic*, kTopics.size()> topics{};
+  bool shm = false;  ///< SHM transport and data-sharing enabled for this participant
+  /// The topic of kTopics[index] (type registered), created on first use.
+  dds::Topic* topic(std::size_t index);
+};
+
+class Writer {
+ public:
+  Writer(Participant& participant, std::size_t topic_index, WriterCounters& counters);
+  ~Writer();
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  /// Converts `c_sample` into a DataWriter loan (zero-copy, data-sharing) when loans work, else
+  /// into a writer-owned sample, and writes it.
+  WriteResult write(const void* c_sample) noexcept;
+  bool shm_in_use() const noexcept { return shm_; }
+  bool loans_in_use() const noexcept { return loans_; }
+
+ private:
+  class Listener;
+  State* state_;
+  const TypeOps* ops_;
+  std::unique_ptr<Listener> listener_;
+  dds::TypeSupport type_;
+  dds::DataWriter* writer_ = nullptr;
+  void* scratch_ = nullptr;  // fastddsgen sample for the copying path
+  bool loans_ = false;
+  bool shm_ = false;
+};
+
+class Reader {
+ public:
+  Reader(Participant& participant, std::size_t topic_index, ReaderCounters& counters);
+  ~Reader();
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  long take(void* out, std::size_t capacity, std::size_t sample_size, ReaderCounters& counters) noexcept;
+  WaitResult wait_for_data(std::chrono::nanoseconds timeout) noexcept;
+  bool shm_in_use() const noexcept { return shm_; }
+  /// Address of the first sample lent by the last successful take (diagnostics).
+  const void* last_loan() const noexcept { return last_loan_; }
+
+ private:
+  class Listener;
+  State* state_;
+  const TypeOps* ops_;
+  std::unique_ptr<Listener> listener_;
+  dds::DataReader* reader_ = nullptr;
+  dds::WaitSet waitset_;
+  dds::ConditionSeq active_;
+  const void* last_loan_ = nullptr;
+  bool shm_ = false;
+};
+
+/// Creates the participant, publisher and subscriber for `config` (fast_participant.cpp).
+std::unique_ptr<State> create_state(const TransportConfig& config);
+void destroy_state(State& state) noexcept;
+
+}  // namespace hdrive::transport::detail::fast

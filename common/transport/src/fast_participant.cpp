@@ -1,0 +1,183 @@
+// Fast DDS participant: transports (UDPv4, optional SHM), discovery (multicast, unicast peers,
+// Discovery Server client), publisher/subscriber in the partition, topics on demand.
+
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include "fast_detail.h"
+
+namespace hdrive::transport::detail::fast {
+
+namespace {
+
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+
+constexpr std::uint32_t kPortBase = 7400;    // RTPS well-known ports (same formula as Cyclone)
+constexpr std::uint32_t kDomainGain = 250;
+constexpr std::uint32_t kMetaUnicastOffset = 10;
+constexpr std::uint32_t kParticipantGain = 2;
+constexpr std::uint32_t kPeerIndices = 16;   // participant indices probed per peer (0..15)
+
+// An IPv4 address for a host name, an address, or a local interface name (e.g. "lo").
+std::string ipv4_of(const std::string& name, bool allow_interface) {
+  in_addr a{};
+  if (inet_pton(AF_INET, name.c_str(), &a) == 1) return name;
+  if (allow_interface) {
+    ifaddrs* list = nullptr;
+    if (getifaddrs(&list) == 0) {
+      std::string found;
+      for (ifaddrs* i = list; i != nullptr && found.empty(); i = i->ifa_next) {
+        if (i->ifa_addr == nullptr || i->ifa_addr->sa_family != AF_INET || name != i->ifa_name) continue;
+        char buf[INET_ADDRSTRLEN];
+        inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(i->ifa_addr)->sin_addr, buf, sizeof buf);
+        found = buf;
+      }
+      freeifaddrs(list);
+      if (!found.empty()) return found;
+    }
+  }
+  addrinfo hints{};
+  hints.ai_family = AF_INET;
+  addrinfo* res = nullptr;
+  if (getaddrinfo(name.c_str(), nullptr, &hints, &res) != 0 || res == nullptr)
+    throw TransportError("Fast DDS: cannot resolve '" + name + "' to an IPv4 address");
+  char buf[INET_ADDRSTRLEN];
+  inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(res->ai_addr)->sin_addr, buf, sizeof buf);
+  freeaddrinfo(res);
+  return buf;
+}
+
+Locator_t udp_locator(const std::string& address, std::uint32_t port) {
+  Locator_t l;
+  l.kind = LOCATOR_KIND_UDPv4;
+  IPLocator::setIPv4(l, address);
+  l.port = port;
+  return l;
+}
+
+dds::DomainParticipantQos participant_qos(const TransportConfig& c, bool shm) {
+  dds::DomainParticipantQos q = dds::PARTICIPANT_QOS_DEFAULT;
+  q.name("hdrive");
+  auto& builtin = q.wire_protocol().builtin;
+  // Type information is not sent (no -typeobject types, auto-fill off): Cyclone 0.10.2 refuses
+  // Fast DDS type-object announcements and would never match.
+  builtin.typelookup_config.use_client = false;
+  builtin.typelookup_config.use_server = false;
+  q.transport().use_builtin_transports = false;
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  std::string local;
+  if (!c.network_interface.empty()) {
+    local = ipv4_of(c.network_interface, true);
+    udp->interfaceWhiteList.push_back(local);
+  }
+  q.transport().user_transports.push_back(udp);
+  if (shm) q.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+
+  const std::uint32_t meta_base = kPortBase + kDomainGain * c.domain + kMetaUnicastOffset;
+  if (!c.multicast) {
+    // A unicast metatraffic locator disables the default multicast ones; port 0 = the
+    // well-known port of this participant's index.
+    builtin.metatrafficUnicastLocatorList.push_back(udp_locator(local.empty() ? "0.0.0.0" : local, 0));
+  } else if (!c.peers.empty()) {
+    builtin.initialPeersList.push_back(udp_locator("239.255.0.1", kPortBase + kDomainGain * c.domain));
+  }
+  for (const std::string& peer : c.peers) {
+    const std::string a = ipv4_of(peer, false);
+    for (std::uint32_t i = 0; i < kPeerIndices; ++i)
+      builtin.initialPeersList.push_back(udp_locator(a, meta_base + kParticipantGain * i));
+  }
+  if (!c.discovery_server.empty()) {
+    const std::size_t colon = c.discovery_server.rfind(':');
+    eprosima::fastdds::rtps::RemoteServerAttributes server;
+    eprosima::fastdds::rtps::get_server_client_default_guidPrefix(0, server.guidPrefix);
+    server.metatrafficUnicastLocatorList.push_back(
+        udp_locator(ipv4_of(c.discovery_server.substr(0, colon), false),
+                    static_cast<std::uint32_t>(std::stoul(c.discovery_server.substr(colon + 1)))));
+    builtin.discovery_config.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+    builtin.discovery_config.m_DiscoveryServers.push_back(server);
+  }
+  return q;
+}
+
+}  // namespace
+
+std::unique_ptr<State> create_state(const TransportConfig& c) {
+  auto s = std::make_unique<State>();
+  s->shm = c.shm != ShmMode::off;  // Fast DDS SHM and data-sharing need no daemon
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  s->participant = factory->create_participant(static_cast<dds::DomainId_t>(c.domain), participant_qos(c, s->shm));
+  if (s->participant == nullptr) throw TransportError("Fast DDS: creating the participant on domain " + std::to_string(c.domain) + " failed");
+  dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
+  dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
+  if (!c.partition.empty()) {
+    pq.partition().push_back(c.partition.c_str());
+    sq.partition().push_back(c.partition.c_str());
+  }
+  s->publisher = s->participant->create_publisher(pq);
+  s->subscriber = s->participant->create_subscriber(sq);
+  if (s->publisher == nullptr || s->subscriber == nullptr) {
+    destroy_state(*s);
+    throw TransportError("Fast DDS: creating the publisher/subscriber failed");
+  }
+  return s;
+}
+
+void destroy_state(State& s) noexcept {
+  if (s.participant == nullptr) return;
+  s.participant->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(s.participant);
+  s.participant = nullptr;
+}
+
+dds::Topic* State::topic(std::size_t index) {
+  if (index >= kTopics.size()) throw TransportError("unknown topic index " + std::to_string(index));
+  if (topics[index] != nullptr) return topics[index];
+  const TopicInfo& info = kTopics[index];
+  dds::TypeSupport type(type_ops(index).make_type());
+  if (type.get_type_name() != info.type_name)
+    throw TransportError("topic table and fastddsgen types disagree for " + std::string(info.name) + ": " +
+                         std::string(info.type_name) + " vs " + type.get_type_name());
+  type->auto_fill_type_information(false);
+  type->auto_fill_type_object(false);
+  if (type.register_type(participant) != ReturnCode_t::RETCODE_OK)
+    throw TransportError("Fast DDS: registering type " + std::string(info.type_name) + " failed");
+  topics[index] = participant->create_topic(std::string(info.name), std::string(info.type_name), dds::TOPIC_QOS_DEFAULT);
+  if (topics[index] == nullptr) throw TransportError("Fast DDS: creating topic " + std::string(info.name) + " failed");
+  return topics[index];
+}
+
+bool in_shared_memory_segment(const void* address) {
+  if (address == nullptr) return false;
+  const auto a = reinterpret_cast<std::uintptr_t>(address);
+  std::ifstream maps("/proc/self/maps");
+  std::string line;
+  while (std::getline(maps, line)) {
+    std::istringstream in(line);
+    std::string range, perms, offset, dev, inode, path;
+    in >> range >> perms >> offset >> dev >> inode >> path;
+    const std::size_t dash = range.find('-');
+    if (dash == std::string::npos) continue;
+    const std::uintptr_t lo = std::stoull(range.substr(0, dash), nullptr, 16);
+    const std::uintptr_t hi = std::stoull(range.substr(dash + 1), nullptr, 16);
+    if (a >= lo && a < hi) return path.rfind("/dev/shm/", 0) == 0;
+  }
+  return false;
+}
+
+}  // namespace hdrive::transport::detail::fast
