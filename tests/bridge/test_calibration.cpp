@@ -119,3 +119,21 @@ TEST(Calibration, UnwrapCountsAcrossTheCounterEnds) {
 
 }  // namespace
 }  // namespace hdrive::bridge
+
+namespace hdrive::bridge {
+namespace {
+
+TEST(Calibration, DigitalPolarity) {
+  // Normally-closed switch (active low): an open circuit (0) is tripped.
+  EXPECT_TRUE(input_active(0u, true));
+  EXPECT_FALSE(input_active(1u, true));
+  EXPECT_TRUE(input_active(1u, false));
+  EXPECT_FALSE(input_active(0u, false));
+  EXPECT_EQ(output_bit(true, false), 1u);
+  EXPECT_EQ(output_bit(false, false), 0u);
+  EXPECT_EQ(output_bit(true, true), 0u);
+  EXPECT_EQ(output_bit(false, true), 1u);
+}
+
+}  // namespace
+}  // namespace hdrive::bridge

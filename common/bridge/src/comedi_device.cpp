@@ -115,7 +115,7 @@ DeviceStatus ComediDevice::read_inputs(DeviceInputs& inputs) {
   const auto read = [&](int channel, bool& tripped) {
     unsigned bit = 0;
     if (comedi_dio_read(dev(handle_), u(config_.input_subdevice), u(channel), &bit) < 0) return false;
-    tripped = config_.inputs_active_low ? bit == 0 : bit != 0;
+    tripped = input_active(bit, config_.inputs_active_low);
     return true;
   };
   for (int i = 0; i < kLimitSwitches; ++i) {
@@ -141,7 +141,7 @@ DeviceStatus ComediDevice::write_dac(const DacCodes& codes) {
 
 DeviceStatus ComediDevice::write_enable(bool enable) {
   if (!handle_) return DeviceStatus::not_open;
-  const unsigned bit = (enable != config_.enable_active_low) ? 1u : 0u;
+  const unsigned bit = output_bit(enable, config_.enable_active_low);
   return comedi_dio_write(dev(handle_), u(config_.enable_subdevice), u(config_.enable_channel), bit) < 0
              ? DeviceStatus::io_error
              : DeviceStatus::ok;

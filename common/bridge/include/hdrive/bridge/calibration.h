@@ -66,4 +66,9 @@ struct DacCalibration {
 /// between two reads. bits in 1..32.
 [[nodiscard]] std::int64_t unwrap_counts(std::int64_t previous, std::uint32_t raw, int bits);
 
+/// Digital wiring polarity: whether an input bit means "tripped" (active_low: 0 = tripped, as
+/// normally-closed switches and fault lines read), and the output bit that drives `on`.
+[[nodiscard]] constexpr bool input_active(unsigned bit, bool active_low) { return active_low ? bit == 0 : bit != 0; }
+[[nodiscard]] constexpr unsigned output_bit(bool on, bool active_low) { return on != active_low ? 1u : 0u; }
+
 }  // namespace hdrive::bridge
