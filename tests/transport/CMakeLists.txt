@@ -23,6 +23,13 @@ foreach(t shm_loans udp_loopback supervision_liveliness supervision_deadline dom
   add_test(NAME transport.${t} COMMAND bash ${_dir}/${t}.sh)
   set_tests_properties(transport.${t} PROPERTIES FIXTURES_REQUIRED roudi LABELS transport TIMEOUT 90 ENVIRONMENT "${_env}")
 endforeach()
+# Fast DDS backend and cross-vendor tests (domains 212..217). They need no RouDi: Fast DDS SHM
+# needs no daemon and the Cyclone side of the cross-vendor tests runs with shm off (cross-vendor
+# traffic is UDP anyway).
+foreach(t fastdds_shm_loans fastdds_udp cross_vendor cross_vendor_incompatible)
+  add_test(NAME transport.${t} COMMAND bash ${_dir}/${t}.sh)
+  set_tests_properties(transport.${t} PROPERTIES LABELS "transport;fastdds" TIMEOUT 120 ENVIRONMENT "${_env}")
+endforeach()
 foreach(t bad_config roudi_absent)
   add_test(NAME transport.${t} COMMAND bash ${_dir}/${t}.sh)
   set_tests_properties(transport.${t} PROPERTIES LABELS transport TIMEOUT 90 SKIP_RETURN_CODE 77 ENVIRONMENT "${_env}")

@@ -39,3 +39,6 @@ expect() { grep -Eq "$2" "$WORK_DIR/$1.out" || fail "$1: expected '$2'"; }
 
 cleanup() { for p in "${PIDS[@]}"; do kill "$p" 2>/dev/null; done; }
 trap cleanup EXIT
+
+# vflags DOMAIN SHM VENDOR: tflags plus the DDS implementation (cyclonedds | fastdds).
+vflags() { echo "$(tflags "$1" "$2") --dds $3"; }

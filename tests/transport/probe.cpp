@@ -7,8 +7,13 @@
 //   probe --role pub --topic status --silent-after 20 --linger 10   (goes silent, stays alive)
 //   probe --role sub --topic status --wait-event liveliness|deadline --timeout 15
 //   probe --role check-roudi                                        (exit 0 if RouDi runs)
+//   probe --role sub --topic current_command --require-zero-copy   (Fast DDS data-sharing proof)
+//   probe --role sub --topic status --wait-event incompatible      (QoS mismatch reported)
+//   probe --role pub --topic status --expect-incompatible          (writer side of the same)
+// Topics: measured_state, current_command (fast_path), supervisor_telemetry (telemetry), status
+// (supervision, with string fields: the subscriber checks name == "probe-<tag>").
 // Transport flags: --transport-config FILE, --domain N, --shm on|off|auto, --interface I,
-// --peer A, --multicast on|off (see hdrive/transport/transport_config.h).
+// --peer A, --multicast on|off, --dds cyclonedds|fastdds (see hdrive/transport/transport_config.h).
 // Exit codes: 0 success, 1 check failed, 2 configuration/transport error, 3 SHM/loans required
 // but not in use.
 
@@ -47,6 +52,8 @@ struct Options {
   std::string wait_event;
   bool require_shm = false;
   bool require_loans = false;
+  bool require_zero_copy = false;
+  bool expect_incompatible = false;
 };
 
 double number(const std::vector<std::string>& a, std::size_t& i) {
@@ -78,12 +85,14 @@ Options parse(const std::vector<std::string>& a) {
     else if (k == "--wait-event") o.wait_event = text();
     else if (k == "--require-shm") o.require_shm = true;
     else if (k == "--require-loans") o.require_loans = true;
+    else if (k == "--require-zero-copy") o.require_zero_copy = true;
+    else if (k == "--expect-incompatible") o.expect_incompatible = true;
     else throw ConfigError("command line", k, "unknown flag");
   }
   if (o.role != "pub" && o.role != "sub" && o.role != "check-roudi")
     throw ConfigError("command line", "--role", "expected pub|sub|check-roudi, got '" + o.role + "'");
-  if (o.topic != "measured_state" && o.topic != "status")
-    throw ConfigError("command line", "--topic", "expected measured_state|status, got '" + o.topic + "'");
+  if (o.topic != "measured_state" && o.topic != "current_command" && o.topic != "supervisor_telemetry" && o.topic != "status")
+    throw ConfigError("command line", "--topic", "expected measured_state|current_command|supervisor_telemetry|status, got '" + o.topic + "'");
   if (!(o.rate > 0.0)) throw ConfigError("command line", "--rate", "must be > 0");
   return o;
 }
@@ -104,6 +113,15 @@ int publish(Participant& p, const Options& o, Fill fill) {
   print_flush("role=pub topic=%s shm=%d loans=%d\n", std::string(w.topic().name).c_str(), w.shm_in_use() ? 1 : 0,
               w.loans_in_use() ? 1 : 0);
   if ((o.require_shm && !w.shm_in_use()) || (o.require_loans && !w.loans_in_use())) return 3;
+  if (o.expect_incompatible) {
+    // A reader with incompatible QoS must show up in the counters and never match.
+    const auto end = Clock::now() + seconds(o.match_timeout);
+    while (w.status().incompatible_qos == 0 && Clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(seconds(o.linger));
+    const WriterStatus st = w.status();
+    print_flush("incompatible_qos=%llu matched=%d\n", static_cast<unsigned long long>(st.incompatible_qos), st.matched_readers);
+    return st.incompatible_qos > 0 && st.matched_readers == 0 ? 0 : 1;
+  }
   if (!w.wait_for_match(1, seconds(o.match_timeout))) {
     print_flush("error=no_match\n");
     return 1;
@@ -130,12 +148,16 @@ int publish(Participant& p, const Options& o, Fill fill) {
   return failed == 0 ? 0 : 1;
 }
 
-int subscribe_measured(Participant& p, const Options& o) {
-  Reader<hdrive_msg_MeasuredState> r(p);
+// Receives o.count samples of a seq-numbered topic whose `tag` field (a double) carries o.tag;
+// checks order (seq 0..count-1) and, with --require-zero-copy, that the last take read in place
+// from a shared-memory segment.
+template <class T, class Tag>
+int subscribe_seq(Participant& p, const Options& o, Tag tag) {
+  Reader<T> r(p);
   print_flush("role=sub topic=%s shm=%d ready=1\n", std::string(r.topic().name).c_str(), r.shm_in_use() ? 1 : 0);
   if (o.require_shm && !r.shm_in_use()) return 3;
-  std::array<hdrive_msg_MeasuredState, 16> buf{};
-  long received = 0, gaps = 0, foreign = 0;
+  std::array<T, 16> buf{};
+  long received = 0, gaps = 0, foreign = 0, zero_copy_takes = 0;
   unsigned long long expected = 0;
   long long first = -1, last = -1;
   const auto end = Clock::now() + seconds(o.timeout);
@@ -144,9 +166,10 @@ int subscribe_measured(Participant& p, const Options& o) {
     if (wr == WaitResult::error) return 2;
     if (wr == WaitResult::timeout) continue;
     const std::size_t n = r.take(buf);
+    if (n > 0 && o.require_zero_copy && r.last_take_was_zero_copy()) ++zero_copy_takes;
     for (std::size_t k = 0; k < n; ++k) {
-      const hdrive_msg_MeasuredState& s = buf[k];
-      if (static_cast<long>(s.x) != o.tag) {
+      const T& s = buf[k];
+      if (static_cast<long>(tag(s)) != o.tag) {
         ++foreign;
         continue;
       }
@@ -158,8 +181,9 @@ int subscribe_measured(Participant& p, const Options& o) {
     }
   }
   const ReaderStatus st = r.status();
-  print_flush("received=%ld first=%lld last=%lld gaps=%ld foreign=%ld in_order=%d matched=%d\n", received, first, last, gaps,
-              foreign, gaps == 0 ? 1 : 0, st.matched_writers);
+  print_flush("received=%ld first=%lld last=%lld gaps=%ld foreign=%ld in_order=%d matched=%d zero_copy_takes=%ld\n", received,
+              first, last, gaps, foreign, gaps == 0 ? 1 : 0, st.matched_writers, zero_copy_takes);
+  if (o.require_zero_copy && zero_copy_takes == 0) return 3;
   return (received == o.count && gaps == 0 && foreign == 0 && first == 0) ? 0 : 1;
 }
 
@@ -168,14 +192,27 @@ int subscribe_status(Participant& p, const Options& o) {
   print_flush("role=sub topic=%s shm=%d ready=1\n", std::string(r.topic().name).c_str(), r.shm_in_use() ? 1 : 0);
   std::array<hdrive_msg_ServiceStatus, 4> buf{};
   long received = 0;
+  long bad_name = 0;
+  const std::string want = "probe-" + std::to_string(o.tag);
   const auto end = Clock::now() + seconds(o.timeout);
   while (Clock::now() < end) {
     const WaitResult wr = r.wait_for_data(std::chrono::milliseconds(50));
     if (wr == WaitResult::error) return 2;
     const long before = received;
-    if (wr == WaitResult::data) received += static_cast<long>(r.take(buf));
-    if (before == 0 && received > 0) print_flush("first_sample=1 heartbeat=%llu\n", buf[0].heartbeat);
+    if (wr == WaitResult::data) {
+      const std::size_t n = r.take(buf);
+      for (std::size_t k = 0; k < n; ++k) bad_name += want == buf[k].name ? 0 : 1;
+      received += static_cast<long>(n);
+    }
+    if (before == 0 && received > 0) print_flush("first_sample=1 heartbeat=%llu name=%s\n", buf[0].heartbeat, buf[0].name);
     const ReaderStatus st = r.status();
+    if (o.wait_event == "incompatible" && st.incompatible_qos > 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      const ReaderStatus s2 = r.status();
+      print_flush("event=incompatible_qos incompatible_qos=%llu matched=%d received=%ld\n",
+                  static_cast<unsigned long long>(s2.incompatible_qos), s2.matched_writers, received);
+      return s2.matched_writers == 0 && received == 0 ? 0 : 1;
+    }
     if (received == 0) continue;
     if (o.wait_event == "liveliness" && st.liveliness_lost > 0 && st.alive_writers == 0) {
       print_flush("event=liveliness_lost received=%ld alive=%d not_alive=%d peer_lost=%d\n", received, st.alive_writers,
@@ -190,8 +227,8 @@ int subscribe_status(Participant& p, const Options& o) {
     }
     if (o.wait_event.empty() && received >= o.count) break;
   }
-  print_flush("event=none received=%ld\n", received);
-  return o.wait_event.empty() && received >= o.count ? 0 : 1;
+  print_flush("event=none received=%ld bad_name=%ld\n", received, bad_name);
+  return o.wait_event.empty() && received >= o.count && bad_name == 0 ? 0 : 1;
 }
 
 int run(int argc, char** argv) {
@@ -201,8 +238,28 @@ int run(int argc, char** argv) {
   if (o.role == "check-roudi") return roudi_reachable(config.roudi_socket) ? 0 : 1;
   Participant participant(config);
   print_flush("domain=%u participant_shm=%d\n", config.domain, participant.shm_enabled() ? 1 : 0);
+  const double tag = static_cast<double>(o.tag);
+  if (o.topic == "current_command") {
+    if (o.role == "sub") return subscribe_seq<hdrive_msg_CurrentCommand>(participant, o, [](const hdrive_msg_CurrentCommand& s) { return s.i_x; });
+    return publish<hdrive_msg_CurrentCommand>(participant, o, [&](hdrive_msg_CurrentCommand& s, long i) {
+      s.seq = static_cast<unsigned long long>(i);
+      s.measured_seq = s.seq;
+      s.enable = true;
+      s.i_x = tag;
+    });
+  }
+  if (o.topic == "supervisor_telemetry") {
+    if (o.role == "sub")
+      return subscribe_seq<hdrive_msg_SupervisorTelemetry>(participant, o, [](const hdrive_msg_SupervisorTelemetry& s) { return s.r_x_ref; });
+    return publish<hdrive_msg_SupervisorTelemetry>(participant, o, [&](hdrive_msg_SupervisorTelemetry& s, long i) {
+      s.seq = static_cast<unsigned long long>(i);
+      s.t = static_cast<double>(i) / o.rate;
+      s.state = hdrive_msg_SUPERVISOR_RUNNING;
+      s.r_x_ref = tag;
+    });
+  }
   if (o.topic == "measured_state") {
-    if (o.role == "sub") return subscribe_measured(participant, o);
+    if (o.role == "sub") return subscribe_seq<hdrive_msg_MeasuredState>(participant, o, [](const hdrive_msg_MeasuredState& s) { return s.x; });
     return publish<hdrive_msg_MeasuredState>(participant, o, [&](hdrive_msg_MeasuredState& s, long i) {
       s.seq = static_cast<unsigned long long>(i);
       s.t = static_cast<double>(i) / o.rate;
@@ -213,7 +270,8 @@ int run(int argc, char** argv) {
   if (o.role == "sub") return subscribe_status(participant, o);
   return publish<hdrive_msg_ServiceStatus>(participant, o, [&](hdrive_msg_ServiceStatus& s, long i) {
     s.service_id = static_cast<std::uint32_t>(o.tag);
-    std::snprintf(s.name, sizeof s.name, "probe");
+    std::snprintf(s.name, sizeof s.name, "probe-%ld", o.tag);
+    std::snprintf(s.detail, sizeof s.detail, "heartbeat %ld from the transport probe", i);
     s.lifecycle = hdrive_msg_LIFECYCLE_ACTIVE;
     s.heartbeat = static_cast<unsigned long long>(i);
   });

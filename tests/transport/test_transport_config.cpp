@@ -61,8 +61,8 @@ TEST(TransportConfig, ErrorsNameFileKeyAndProblem) {
   EXPECT_EQ(error_of("transport:\n  shm: yes please\n"), "test.yaml: transport.shm: expected on|off|auto, got 'yes please'");
   EXPECT_EQ(error_of("transport:\n  peers: 127.0.0.1\n"),
             "test.yaml: transport.peers: expected a list of addresses, got '127.0.0.1' (line 2)");
-  EXPECT_EQ(error_of("transport:\n  qos: {fast_path_depth: 17}\n"),
-            "test.yaml: transport.qos.fast_path_depth: must be 1..16 (SHM history limit)");
+  EXPECT_EQ(error_of("transport:\n  qos: {fast_path_depth: 1025}\n"),
+            "test.yaml: transport.qos.fast_path_depth: must be 1..1024");
   EXPECT_EQ(error_of("transport:\n  qos: {supervision_lease: 0}\n"),
             "test.yaml: transport.qos.supervision_lease: must be in (0, 3600) s");
   EXPECT_EQ(error_of("transport:\n  partition: a<b\n"), "test.yaml: transport.partition: must not contain <>&\"'");
