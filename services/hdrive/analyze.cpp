@@ -1,5 +1,6 @@
 // hdrive analyze: the report's analyses as JSON (controllability of Appendix B, tracking
 // dynamics (3.15)).
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -24,7 +25,7 @@ std::vector<double> parse_list(const std::string& text) {
     try {
       std::size_t used = 0;
       out.push_back(std::stod(item, &used));
-      if (used != item.size()) return {};
+      if (used != item.size() || !std::isfinite(out.back())) return {};
     } catch (const std::exception&) {
       return {};
     }

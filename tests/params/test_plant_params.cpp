@@ -13,32 +13,33 @@ namespace {
 
 std::string params_file(const std::string& name) { return std::string(HDRIVE_SOURCE_DIR) + "/sim/params/" + name; }
 
+// Bit-identical: a run with the built-in set and one with the file must give the same log.
 void expect_equal(const Rigid3Params& a, const Rigid3Params& b) {
-  EXPECT_DOUBLE_EQ(a.k_m, b.k_m);
-  EXPECT_DOUBLE_EQ(a.m_x, b.m_x);
-  EXPECT_DOUBLE_EQ(a.m_y, b.m_y);
-  EXPECT_DOUBLE_EQ(a.m_3, b.m_3);
-  EXPECT_DOUBLE_EQ(a.I, b.I);
-  EXPECT_DOUBLE_EQ(a.l, b.l);
-  EXPECT_DOUBLE_EQ(a.friction.c_s, b.friction.c_s);
-  EXPECT_DOUBLE_EQ(a.friction.c_v, b.friction.c_v);
-  EXPECT_DOUBLE_EQ(a.friction.varphi, b.friction.varphi);
+  EXPECT_EQ(a.k_m, b.k_m);
+  EXPECT_EQ(a.m_x, b.m_x);
+  EXPECT_EQ(a.m_y, b.m_y);
+  EXPECT_EQ(a.m_3, b.m_3);
+  EXPECT_EQ(a.I, b.I);
+  EXPECT_EQ(a.l, b.l);
+  EXPECT_EQ(a.friction.c_s, b.friction.c_s);
+  EXPECT_EQ(a.friction.c_v, b.friction.c_v);
+  EXPECT_EQ(a.friction.varphi, b.friction.varphi);
 }
 
 void expect_equal(const Tilt4Params& a, const Tilt4Params& b) {
-  EXPECT_DOUBLE_EQ(a.D, b.D);
-  EXPECT_DOUBLE_EQ(a.L, b.L);
-  EXPECT_DOUBLE_EQ(a.m_Y1, b.m_Y1);
-  EXPECT_DOUBLE_EQ(a.m_Y2, b.m_Y2);
-  EXPECT_DOUBLE_EQ(a.m_X, b.m_X);
-  EXPECT_DOUBLE_EQ(a.m_p, b.m_p);
-  EXPECT_DOUBLE_EQ(a.m_b, b.m_b);
-  EXPECT_DOUBLE_EQ(a.I_p, b.I_p);
-  EXPECT_DOUBLE_EQ(a.I_b, b.I_b);
-  EXPECT_DOUBLE_EQ(a.k_m, b.k_m);
-  EXPECT_DOUBLE_EQ(a.friction.c_s, b.friction.c_s);
-  EXPECT_DOUBLE_EQ(a.friction.c_v, b.friction.c_v);
-  EXPECT_DOUBLE_EQ(a.friction.varphi, b.friction.varphi);
+  EXPECT_EQ(a.D, b.D);
+  EXPECT_EQ(a.L, b.L);
+  EXPECT_EQ(a.m_Y1, b.m_Y1);
+  EXPECT_EQ(a.m_Y2, b.m_Y2);
+  EXPECT_EQ(a.m_X, b.m_X);
+  EXPECT_EQ(a.m_p, b.m_p);
+  EXPECT_EQ(a.m_b, b.m_b);
+  EXPECT_EQ(a.I_p, b.I_p);
+  EXPECT_EQ(a.I_b, b.I_b);
+  EXPECT_EQ(a.k_m, b.k_m);
+  EXPECT_EQ(a.friction.c_s, b.friction.c_s);
+  EXPECT_EQ(a.friction.c_v, b.friction.c_v);
+  EXPECT_EQ(a.friction.varphi, b.friction.varphi);
 }
 
 TEST(PlantParams, Table41FileEqualsRigid3Defaults) {

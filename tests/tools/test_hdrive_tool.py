@@ -330,10 +330,7 @@ class BadInput(unittest.TestCase):
             self.expect_error(["analyze", "controllability", "--at", bad], 2, "--at")
         self.expect_error(["analyze", "controllability", "--model", "rigid3", "--at", "0,0,0,0"], 2, "--at")
 
-    # services/hdrive/analyze.cpp's parse_list takes "nan" and "inf" (std::stod does), so these
-    # print JSON with bare nan (not JSON) and exit 0; `--accel 1,nan` even says "stable": true.
-    # Reported to the lead; drop the decorator when analyze rejects non-finite numbers.
-    @unittest.expectedFailure
+    # Non-finite numbers would print bare nan (not JSON) and a meaningless "stable".
     def test_non_finite_numbers_in_lists(self):
         for bad in ("1,nan", "inf,0"):
             self.expect_error(["analyze", "tracking-dynamics", "--accel", bad], 2, "--accel")

@@ -126,8 +126,10 @@ bool safe_xml_text(const std::string& s) {
 void validate(const TransportConfig& c, const std::string& source) {
   if (c.domain > kMaxDomain) throw ConfigError(source, "transport.domain", "must be 0.." + std::to_string(kMaxDomain));
   const QosSettings& q = c.qos;
-  if (q.fast_path_depth < 1 || q.fast_path_depth > 16)
-    throw ConfigError(source, "transport.qos.fast_path_depth", "must be 1..16 (SHM history limit)");
+  // Volatile keep-last topics go over SHM at any depth (the 16-sample limit is for
+  // transient-local history); deep reader histories let a descheduled logger catch up.
+  if (q.fast_path_depth < 1 || q.fast_path_depth > 1024)
+    throw ConfigError(source, "transport.qos.fast_path_depth", "must be 1..1024");
   if (q.telemetry_depth < 1 || q.telemetry_depth > 1024)
     throw ConfigError(source, "transport.qos.telemetry_depth", "must be 1..1024");
   if (!(q.supervision_deadline > 0.0 && q.supervision_deadline < 3600.0))

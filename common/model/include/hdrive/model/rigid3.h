@@ -18,12 +18,14 @@ namespace hdrive {
 
 struct Rigid3Params {
   double k_m = 74.4;               ///< motor constant [N/A]
-  double m_x = 0.21914 * 74.4;     ///< mass along r_x per unit i_Y, (3.3) [kg]
-  double m_y = 0.14066 * 74.4;     ///< mass along r_y, m_X + m_3 (3.3) [kg]
+  // Written as the decimal products (0.21914 k_m, 0.14066 k_m, 0.3320 I, 0.0217 I), exactly as in
+  // sim/params/rigid3-table-4-1.yaml, so the built-in set and the file are bit-identical.
+  double m_x = 16.304016;          ///< mass along r_x per unit i_Y, (3.3): 0.21914 k_m [kg]
+  double m_y = 10.465104;          ///< mass along r_y, m_X + m_3 (3.3): 0.14066 k_m [kg]
   double m_3 = 0.04;               ///< link mass [kg]
   double I = 8e-4;                 ///< link inertia in (3.2) as Table 4.1 gives it [kg m^2]
   double l = 0.15;                 ///< pivot to link centre of mass [m]
-  BearingFriction friction{0.3320 * 8e-4, 0.0217 * 8e-4, 100.0};
+  BearingFriction friction{2.656e-4, 1.736e-5, 100.0};
 };
 
 /// Link-coordinate state (q, q_dot), ordered (r_x, r_y, theta, r_x', r_y', theta') as in (3.4).

@@ -39,7 +39,7 @@ struct Tilt4Params {
   double m_p = 0.04;                  ///< link mass [kg]
   double m_b = 32.08;                 ///< X beam mass [kg]
   double I_p = 8e-4;                  ///< link inertia about its centre of mass, 1/1250 in (B.5) [kg m^2]
-  double I_b = 32.08 * 0.3 * 0.3 / 3; ///< beam inertia about its centre, m_b D^2/3 in (B.5) [kg m^2]
+  double I_b = 0.9624;                ///< beam inertia about its centre, m_b D^2/3 in (B.5) [kg m^2] (decimal as in the YAML)
   double k_m = 74.4;                  ///< motor constant [N/A]
   BearingFriction friction{};         ///< link bearing friction on theta' - phi' (zero = Appendix B)
 };

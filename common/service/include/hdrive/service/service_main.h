@@ -1,0 +1,36 @@
+// What every service's main does before and after its loop: parse the command line (--config,
+// transport flags, --help), load the deployment file, apply the real-time settings, install the
+// SIGINT/SIGTERM handlers, create the participant. A service main is then a few lines:
+//
+//   return hdrive::service::run_service("servo", "summary", argc, argv, [](ServiceContext& ctx) {
+//     ServoService s(ctx); return s.run(); });
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "hdrive/service/deployment.h"
+#include "hdrive/service/status_reporter.h"
+#include "hdrive/transport/participant.h"
+
+namespace hdrive::service {
+
+struct ServiceContext {
+  std::string name;
+  DeploymentConfig deployment;
+  std::unique_ptr<transport::Participant> participant;
+  std::unique_ptr<StatusReporter> status;
+  /// True once SIGINT/SIGTERM arrived: the loop should finish its cycle and return.
+  [[nodiscard]] bool stop_requested() const;
+};
+
+/// Runs a service: returns the process exit code (0 clean stop, 1 runtime failure, 2 usage or
+/// configuration error). `body` runs the loop and returns the exit code.
+/// `adjust` may change the transport settings of this one process before its participant is
+/// created (e.g. the logger's deeper reader histories).
+int run_service(const std::string& name, const std::string& summary, int argc, char** argv,
+                const std::function<int(ServiceContext&)>& body,
+                const std::function<void(transport::TransportConfig&)>& adjust = {});
+
+}  // namespace hdrive::service

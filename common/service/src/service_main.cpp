@@ -1,0 +1,79 @@
+#include "hdrive/service/service_main.h"
+
+#include <exception>
+#include <iostream>
+#include <vector>
+
+#include "hdrive/cli/arg_parser.h"
+#include "hdrive/log/stop_signal.h"
+#include "hdrive/service/config_section.h"
+
+namespace hdrive::service {
+
+bool ServiceContext::stop_requested() const { return log::stop_requested(); }
+
+int run_service(const std::string& name, const std::string& summary, int argc, char** argv,
+                const std::function<int(ServiceContext&)>& body,
+                const std::function<void(transport::TransportConfig&)>& adjust) {
+  const std::string program = "hdrive-" + name;
+  std::vector<std::string> rest;
+  transport::TransportConfig flags_probe;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    // Transport flags are applied after the file, so consume them first and keep the rest.
+    rest = transport::apply_transport_flags(flags_probe, args);
+  } catch (const std::exception& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return 2;
+  }
+  std::string config_path;
+  cli::ArgParser p(program, summary);
+  p.option("config", &config_path, "FILE", "deployment file (deploy/*.yaml; required)");
+  p.epilog("Transport flags (override the file's transport section and HDRIVE_* variables):\n"
+           "  --domain N  --partition P  --interface IF  --peer ADDR (repeatable)\n"
+           "  --multicast on|off  --shm on|off|auto  --roudi-socket PATH\n"
+           "Stops cleanly on SIGINT/SIGTERM. Exit codes: 0 stopped, 1 failed, 2 bad usage or configuration.");
+  std::vector<const char*> cargv{program.c_str()};
+  for (const auto& a : rest) cargv.push_back(a.c_str());
+  if (const auto r = p.parse(static_cast<int>(cargv.size()), cargv.data()); !r.run) return r.exit_code;
+  if (config_path.empty()) {
+    std::cerr << program << ": --config FILE is required (e.g. deploy/sim-graph.yaml)\n";
+    return 2;
+  }
+
+  ServiceContext ctx;
+  ctx.name = name;
+  try {
+    ctx.deployment = load_deployment(config_path);
+    transport::apply_transport_environment(ctx.deployment.transport);
+    (void)transport::apply_transport_flags(ctx.deployment.transport, args);
+    if (adjust) adjust(ctx.deployment.transport);
+    transport::validate(ctx.deployment.transport, config_path);
+  } catch (const std::exception& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return 2;
+  }
+
+  log::install_stop_handlers();
+  const auto it = ctx.deployment.settings.find(name);
+  if (it != ctx.deployment.settings.end()) {
+    for (const auto& w : runtime::apply_realtime(it->second.realtime)) std::cerr << program << ": warning: " << w << "\n";
+  }
+  try {
+    ctx.participant = std::make_unique<transport::Participant>(ctx.deployment.transport);
+    ctx.status = std::make_unique<StatusReporter>(*ctx.participant, name);
+    const int code = body(ctx);
+    ctx.status->set_lifecycle(signals::Lifecycle::finalized);
+    ctx.status->stop();
+    return code;
+  } catch (const std::exception& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    if (ctx.status) {
+      ctx.status->set_lifecycle(signals::Lifecycle::fault);
+      ctx.status->stop();
+    }
+    return 1;
+  }
+}
+
+}  // namespace hdrive::service

@@ -1,0 +1,119 @@
+#include "hdrive/service/status_reporter.h"
+
+#include <unistd.h>
+
+#include <chrono>
+
+#include "hdrive/runtime/periodic_timer.h"
+
+namespace hdrive::service {
+
+std::uint32_t service_id(std::string_view name) {
+  std::uint32_t h = 2166136261u;
+  for (char c : name) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 16777619u;
+  }
+  return h;
+}
+
+StatusReporter::StatusReporter(transport::Participant& participant, std::string name, double period)
+    : name_(std::move(name)),
+      id_(service_id(name_)),
+      period_(period),
+      status_(participant),
+      events_(participant),
+      start_(runtime::monotonic_now()),
+      thread_([this] { run(); }) {}
+
+StatusReporter::~StatusReporter() { stop(); }
+
+void StatusReporter::set_fault(std::uint32_t code, const char* detail) noexcept {
+  fault_code_.store(code);
+  detail_.store(detail);
+}
+
+void StatusReporter::publish_stats(const runtime::LoopStatsSnapshot& s) noexcept {
+  const std::uint32_t seq = stats_seq_.load(std::memory_order_relaxed);
+  stats_seq_.store(seq + 1, std::memory_order_release);  // odd: write in progress
+  std::atomic_thread_fence(std::memory_order_release);
+  stats_ = s;
+  std::atomic_thread_fence(std::memory_order_release);
+  stats_seq_.store(seq + 2, std::memory_order_release);
+}
+
+void StatusReporter::post_event(signals::Severity severity, std::uint32_t code, const char* message,
+                                double t) noexcept {
+  const std::size_t head = head_.load(std::memory_order_relaxed);
+  if (head - tail_.load(std::memory_order_acquire) >= kEvents) {
+    events_dropped_.fetch_add(1);
+    return;
+  }
+  ring_[head % kEvents] = {severity, code, message, t};
+  head_.store(head + 1, std::memory_order_release);
+}
+
+void StatusReporter::drain_events() {
+  std::size_t tail = tail_.load(std::memory_order_relaxed);
+  while (tail != head_.load(std::memory_order_acquire)) {
+    const PendingEvent e = ring_[tail % kEvents];
+    tail_.store(++tail, std::memory_order_release);
+    signals::Event ev;
+    ev.seq = ++event_seq_;
+    ev.t = e.t;
+    ev.service_id = id_;
+    ev.severity = e.severity;
+    ev.code = e.code;
+    ev.message.assign(std::string(name_) + ": " + e.message);
+    events_.publish(ev);
+  }
+}
+
+void StatusReporter::publish_status() {
+  runtime::LoopStatsSnapshot s;
+  for (int tries = 0; tries < 100; ++tries) {
+    const std::uint32_t before = stats_seq_.load(std::memory_order_acquire);
+    if (before & 1u) continue;
+    std::atomic_thread_fence(std::memory_order_acquire);
+    s = stats_;
+    std::atomic_thread_fence(std::memory_order_acquire);
+    if (stats_seq_.load(std::memory_order_acquire) == before) break;
+  }
+  signals::ServiceStatus st;
+  st.service_id = id_;
+  st.name.assign(name_);
+  char host[64] = {};
+  gethostname(host, sizeof host - 1);
+  st.host.assign(host);
+  st.lifecycle = lifecycle_.load();
+  st.heartbeat = ++heartbeat_;
+  st.uptime = runtime::monotonic_now() - start_;
+  st.cycles = s.cycles;
+  st.overruns = s.overruns;
+  st.period_mean = s.period_mean;
+  st.period_max = s.period_max;
+  st.exec_mean = s.exec_mean;
+  st.exec_max = s.exec_max;
+  st.fault_code = fault_code_.load();
+  st.detail.assign(detail_.load());
+  status_.publish(st);
+}
+
+void StatusReporter::run() {
+  runtime::PeriodicTimer timer(period_);
+  while (running_.load()) {
+    drain_events();
+    publish_status();
+    timer.wait_next();
+  }
+}
+
+void StatusReporter::stop() {
+  if (!thread_.joinable()) return;
+  running_.store(false);
+  thread_.join();
+  drain_events();
+  publish_status();
+}
+
+}  // namespace hdrive::service

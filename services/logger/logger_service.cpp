@@ -1,0 +1,145 @@
+#include "logger_service.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <thread>
+#include <tuple>
+
+#include "hdrive/log/async_log_writer.h"
+#include "hdrive/params/plant_params.h"
+#include "hdrive/runtime/periodic_timer.h"
+#include "hdrive/service/endpoints.h"
+#include "hdrive/signals/log_rows.h"
+
+namespace hdrive::services {
+namespace {
+
+using namespace std::chrono;
+
+template <typename T>
+constexpr bool has_seq() {
+  bool found = false;
+  T probe{};
+  signals::Reflect<T>::visit(probe, [&](const char* name, const char*, const char*, const auto&) {
+    found = found || std::string_view(name) == "seq";
+  });
+  return found;
+}
+
+/// One topic: its reader, its table and its sequence tracking.
+template <typename T>
+class TopicRecorder {
+ public:
+  TopicRecorder(transport::Participant& p, log::AsyncLogWriter& w, std::size_t ring_rows)
+      : sub_(p), writer_(w), table_(w.add_table(signals::table_spec<T>(), ring_rows)) {}
+
+  /// Moves every pending sample into the log; `now` stamps messages without a t field.
+  std::size_t drain(double now) {
+    return sub_.take_each([&](const T& msg) {
+      if constexpr (requires { msg.seq; }) {
+        // Events carry a per-service seq: only the single-writer topics are gap-checked.
+        if constexpr (!std::is_same_v<T, signals::Event>) {
+          if (seen_ && msg.seq != expected_) {
+            ++gaps_;
+            (void)writer_.push_gap(table_, msg.t, static_cast<std::int64_t>(expected_), static_cast<std::int64_t>(msg.seq));
+          }
+          expected_ = msg.seq + 1;
+          seen_ = true;
+        }
+      }
+      (void)writer_.push(table_, signals::to_row(msg, row_, now));
+      ++rows_;
+    });
+  }
+  [[nodiscard]] std::uint64_t gaps() const { return gaps_; }
+  [[nodiscard]] std::uint64_t rows() const { return rows_; }
+  [[nodiscard]] std::string_view name() const { return signals::Reflect<T>::topic; }
+
+ private:
+  service::Subscriber<T> sub_;
+  log::AsyncLogWriter& writer_;
+  log::TableHandle table_;
+  signals::Row row_{};
+  std::uint64_t expected_ = 0, gaps_ = 0, rows_ = 0;
+  bool seen_ = false;
+};
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+template <typename... T>
+using Recorders = std::tuple<std::unique_ptr<TopicRecorder<T>>...>;
+
+}  // namespace
+
+void deepen_histories(transport::TransportConfig& c) {
+  // 1024 samples: half a second at 2 kHz, so a descheduled logger catches up instead of
+  // losing samples; any loss that still happens is recorded as a gap.
+  c.qos.fast_path_depth = c.qos.telemetry_depth = 1024;
+}
+
+int run_logger(service::ServiceContext& ctx) {
+  const service::DeploymentConfig& d = ctx.deployment;
+  if (d.log_overwrite) std::filesystem::remove(d.log_path);
+  log::AsyncOptions options;
+  // 8 s of samples at the configured rate absorb a stalled disk without dropping.
+  options.ring_rows = static_cast<std::size_t>(8.0 * d.simulation.rate) + 1024;
+  log::AsyncLogWriter writer(d.log_path, options);
+  writer.set_meta("config", read_file(d.path));
+  writer.set_meta("config_path", d.path);
+  writer.set_meta("timing", service::timing_name(d.timing));
+  writer.set_meta("experiment", d.simulation.experiment);
+  writer.set_meta("controller", d.simulation.controller == sim::ControllerKind::ideal ? "ideal" : "vimfc");
+  writer.set_meta("rate_hz", std::to_string(d.simulation.rate));
+  writer.set_meta("plant_params", d.simulation.plant == sim::PlantKind::tilt4 ? to_yaml(d.simulation.tilt4)
+                                                                              : to_yaml(d.simulation.rigid3));
+  writer.set_meta("controller_params", to_yaml(d.simulation.controller_model));
+
+  transport::Participant& p = *ctx.participant;
+  auto recorders = std::apply(
+      [&](auto... tag) {
+        return std::make_tuple(std::make_unique<TopicRecorder<typename decltype(tag)::type>>(p, writer, 0)...);
+      },
+      std::tuple<std::type_identity<signals::MeasuredState>, std::type_identity<signals::CurrentCommand>,
+                 std::type_identity<signals::ServoSetpoint>, std::type_identity<signals::ServoTelemetry>,
+                 std::type_identity<signals::SupervisorTelemetry>, std::type_identity<signals::PlantTruth>,
+                 std::type_identity<signals::ServiceStatus>, std::type_identity<signals::OperatorCommand>,
+                 std::type_identity<signals::CommandAck>, std::type_identity<signals::ParameterUpdate>,
+                 std::type_identity<signals::Event>>{});
+  writer.start();
+  ctx.status->set_lifecycle(signals::Lifecycle::active);
+  std::fprintf(stderr, "hdrive-logger: recording to %s\n", d.log_path.c_str());
+
+  const double t0 = runtime::monotonic_now();
+  auto drain_all = [&] {
+    const double now = runtime::monotonic_now() - t0;
+    std::size_t n = 0;
+    std::apply([&](auto&... r) { ((n += r->drain(now)), ...); }, recorders);
+    return n;
+  };
+  while (!ctx.stop_requested()) {
+    if (drain_all() == 0) std::this_thread::sleep_for(milliseconds(1));
+  }
+  // Samples already delivered are still taken after the stop request.
+  for (int i = 0; i < 20 && drain_all() > 0; ++i) {
+  }
+  std::uint64_t gaps = 0, rows = 0;
+  std::apply([&](auto&... r) { ((gaps += r->gaps(), rows += r->rows()), ...); }, recorders);
+  writer.set_meta("sequence_gaps", std::to_string(gaps));
+  writer.set_meta("rows_dropped", std::to_string(writer.dropped()));
+  writer.stop();
+  std::fprintf(stderr, "hdrive-logger: %s complete: %llu rows, %llu sequence gaps, %llu dropped\n",
+               d.log_path.c_str(), static_cast<unsigned long long>(rows), static_cast<unsigned long long>(gaps),
+               static_cast<unsigned long long>(writer.dropped()));
+  return 0;
+}
+
+}  // namespace hdrive::services

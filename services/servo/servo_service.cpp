@@ -1,0 +1,105 @@
+#include "servo_service.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "hdrive/nodes/servo_node.h"
+#include "hdrive/runtime/loop_stats.h"
+#include "hdrive/runtime/periodic_timer.h"
+#include "hdrive/service/endpoints.h"
+#include "hdrive/service/graph_wiring.h"
+
+namespace hdrive::services {
+namespace {
+
+using namespace std::chrono;
+
+struct ServoIo {
+  explicit ServoIo(transport::Participant& p) : measured(p), setpoints(p), commands(p), telemetry(p) {}
+  service::Subscriber<signals::MeasuredState> measured;
+  service::Subscriber<signals::ServoSetpoint> setpoints;
+  service::Publisher<signals::CurrentCommand> commands;
+  service::Publisher<signals::ServoTelemetry> telemetry;
+};
+
+/// Takes pending set-points into `latest`; waits up to `wait` for the one answering `seq`.
+void collect_setpoint(ServoIo& io, std::uint64_t seq, nanoseconds wait, signals::ServoSetpoint& latest,
+                      bool& have) {
+  const auto deadline = steady_clock::now() + wait;
+  for (;;) {
+    io.setpoints.take_each([&](const signals::ServoSetpoint& s) {
+      latest = s;
+      have = true;
+    });
+    if (have && latest.measured_seq >= seq) return;
+    const auto left = deadline - steady_clock::now();
+    if (left <= nanoseconds(0)) return;
+    (void)io.setpoints.wait(duration_cast<nanoseconds>(left));
+  }
+}
+
+}  // namespace
+
+int run_servo(service::ServiceContext& ctx) {
+  const service::DeploymentConfig& d = ctx.deployment;
+  const bool lockstep = d.timing == service::Timing::lockstep;
+  const double period = 1.0 / d.simulation.rate;
+  nodes::ServoNode node(sim::servo_node_config(d.simulation));
+  ServoIo io(*ctx.participant);
+  const bool with_supervisor = service::lists(d, "supervisor");
+  // In lockstep the servo waits for the set-point of the same sample (as `hdrive simulate`
+  // computes it); in real time for at most half a period, else it uses the newest it has.
+  const auto setpoint_wait = duration_cast<nanoseconds>(duration<double>(lockstep ? d.lockstep_timeout : 0.5 * period));
+  const auto sample_timeout = duration_cast<nanoseconds>(
+      duration<double>(lockstep ? d.lockstep_timeout : d.sample_timeout_periods * period));
+
+  ctx.status->set_lifecycle(signals::Lifecycle::active);
+  runtime::LoopStats stats(period);
+  signals::MeasuredState m;
+  signals::ServoSetpoint sp;
+  bool have_sp = false, seen_sample = false, faulted = false;
+  while (!ctx.stop_requested()) {
+    if (!io.measured.wait(seen_sample ? sample_timeout : nanoseconds(milliseconds(100)))) {
+      if (!seen_sample) continue;  // nothing to guard before the plant source starts
+      const auto out = node.on_missing_sample();
+      io.commands.publish(out.command);
+      io.telemetry.publish(out.telemetry);
+      if (!faulted) {
+        ctx.status->set_fault(1, "measured state missing: currents zero, amplifiers disabled");
+        ctx.status->post_event(signals::Severity::error, 1, "measured state missing: commanding zero current", out.telemetry.t);
+        ctx.status->set_lifecycle(signals::Lifecycle::fault);
+        faulted = true;
+      }
+      continue;
+    }
+    const double start = runtime::monotonic_now();
+    // Newest sample only: in real time a late servo skips stale samples instead of queueing.
+    if (!io.measured.take_latest(m)) continue;
+    seen_sample = true;
+    if (with_supervisor) collect_setpoint(io, m.seq, setpoint_wait, sp, have_sp);
+    const auto out = node.on_sample(m, have_sp ? &sp : nullptr);
+    io.commands.publish(out.command);
+    io.telemetry.publish(out.telemetry);
+    if (faulted && !node.faulted()) {
+      ctx.status->set_fault(0, "measured state back");
+      ctx.status->set_lifecycle(signals::Lifecycle::active);
+      faulted = false;
+    } else if (!faulted && node.faulted()) {
+      ctx.status->set_fault(2, "invalid measured sample: currents zero, amplifiers disabled");
+      ctx.status->post_event(signals::Severity::error, 2, "invalid measured sample (non-finite or out of order)", m.t);
+      ctx.status->set_lifecycle(signals::Lifecycle::fault);
+      faulted = true;
+    }
+    stats.record(start, runtime::monotonic_now());
+    ctx.status->publish_stats(stats.snapshot());
+  }
+  // Leave the amplifiers off on the way out.
+  signals::CurrentCommand off;
+  off.seq = 0;
+  off.measured_seq = m.seq;
+  off.t = m.t;
+  io.commands.publish(off);
+  return 0;
+}
+
+}  // namespace hdrive::services

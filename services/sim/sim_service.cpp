@@ -1,0 +1,123 @@
+#include "sim_service.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "hdrive/control/experiments.h"
+#include "hdrive/nodes/sim_node.h"
+#include "hdrive/runtime/loop_stats.h"
+#include "hdrive/runtime/periodic_timer.h"
+#include "hdrive/service/endpoints.h"
+#include "hdrive/service/graph_wiring.h"
+
+namespace hdrive::services {
+namespace {
+
+using namespace std::chrono;
+using service::Publisher;
+using service::Subscriber;
+
+struct SimIo {
+  explicit SimIo(transport::Participant& p) : measured(p), truth(p), commands(p) {}
+  Publisher<signals::MeasuredState> measured;
+  Publisher<signals::PlantTruth> truth;
+  Subscriber<signals::CurrentCommand> commands;
+};
+
+/// Lockstep: waits for the command answering sample `seq`. False when none came in time.
+bool wait_command(SimIo& io, std::uint64_t seq, double timeout, signals::CurrentCommand& out) {
+  const auto deadline = steady_clock::now() + duration<double>(timeout);
+  bool got = false;
+  while (!got) {
+    const auto left = deadline - steady_clock::now();
+    if (left <= nanoseconds(0)) return false;
+    if (!io.commands.wait(duration_cast<nanoseconds>(left))) continue;
+    io.commands.take_each([&](const signals::CurrentCommand& c) {
+      if (c.measured_seq == seq) {
+        out = c;
+        got = true;
+      }
+    });
+  }
+  return true;
+}
+
+}  // namespace
+
+int run_sim(service::ServiceContext& ctx) {
+  const service::DeploymentConfig& d = ctx.deployment;
+  const bool lockstep = d.timing == service::Timing::lockstep;
+  nodes::SimNode node(sim::make_plant(d.simulation), sim::sim_node_config(d.simulation));
+  const auto experiment = experiment_by_name(d.simulation.experiment, 1.0 / d.simulation.rate);
+  node.reset(link_state_of(experiment->x0));
+  const double duration = d.simulation.duration > 0.0 ? d.simulation.duration : experiment->duration;
+  const auto steps_total = static_cast<std::uint64_t>(std::llround(duration * d.simulation.rate));
+
+  SimIo io(*ctx.participant);
+  const std::int32_t readers = service::measured_state_readers(d);
+  if (!service::wait_for_peers(ctx, readers, "readers of hdrive/measured_state",
+                               [&] { return io.measured.writer().status().matched_readers; })) {
+    return 0;
+  }
+  if (service::lists(d, "servo") &&
+      !service::wait_for_peers(ctx, 1, "the servo's hdrive/current_command",
+                               [&] { return io.commands.reader().status().matched_writers; })) {
+    return 0;
+  }
+  std::fprintf(stderr, "hdrive-sim: %s at %.0f Hz, %s plant, experiment %s initial state\n",
+               service::timing_name(d.timing), d.simulation.rate,
+               d.simulation.plant == sim::PlantKind::tilt4 ? "tilt4" : "rigid3", d.simulation.experiment.c_str());
+
+  ctx.status->set_lifecycle(signals::Lifecycle::active);
+  const double period = 1.0 / d.simulation.rate;
+  runtime::LoopStats stats(period);
+  runtime::PeriodicTimer timer(period);
+  std::uint64_t late = 0, missing = 0;
+  bool watchdog_reported = false;
+  while (!ctx.stop_requested()) {
+    if (lockstep && node.seq() >= steps_total) break;
+    const double start = runtime::monotonic_now();
+    io.measured.publish(node.measure());
+    signals::CurrentCommand cmd;
+    bool got = false;
+    if (lockstep) {
+      got = wait_command(io, node.seq(), d.lockstep_timeout, cmd);
+    } else {
+      stats.record(start, runtime::monotonic_now());
+      timer.wait_next();
+      io.commands.take_each([&](const signals::CurrentCommand& c) {
+        if (c.measured_seq <= node.seq() && (!got || c.measured_seq >= cmd.measured_seq)) {
+          cmd = c;
+          got = true;
+        }
+      });
+      if (got && cmd.measured_seq != node.seq()) ++late;
+    }
+    if (got) {
+      if (node.apply(cmd) != nodes::CommandRejection::none) {
+        ctx.status->post_event(signals::Severity::error, 2, "command refused (non-finite or over the current limit): currents zeroed", node.time());
+      }
+    } else {
+      ++missing;
+    }
+    io.truth.publish(node.truth());
+    if (!node.advance()) {
+      ctx.status->post_event(signals::Severity::error, 3, "plant model failed (non-finite state): currents zeroed", node.time());
+    }
+    if (node.watchdog_tripped() && !watchdog_reported) {
+      ctx.status->post_event(signals::Severity::warning, 1, "watchdog: no current command, currents zeroed", node.time());
+      ctx.status->set_fault(1, "watchdog: commands stopped, currents zeroed");
+    } else if (!node.watchdog_tripped() && watchdog_reported) {
+      ctx.status->set_fault(0, "commands resumed");
+    }
+    watchdog_reported = node.watchdog_tripped();
+    if (lockstep) stats.record(start, runtime::monotonic_now());
+    ctx.status->publish_stats(stats.snapshot());
+  }
+  std::fprintf(stderr, "hdrive-sim: stopped at sample %llu (t = %.3f s); %llu late and %llu missing commands\n",
+               static_cast<unsigned long long>(node.seq()), node.time(), static_cast<unsigned long long>(late),
+               static_cast<unsigned long long>(missing));
+  return 0;
+}
+
+}  // namespace hdrive::services
