@@ -34,3 +34,6 @@ foreach(t bad_config roudi_absent)
   add_test(NAME transport.${t} COMMAND bash ${_dir}/${t}.sh)
   set_tests_properties(transport.${t} PROPERTIES LABELS transport TIMEOUT 90 SKIP_RETURN_CODE 77 ENVIRONMENT "${_env}")
 endforeach()
+
+# tests/interop is not in tests/CMakeLists.txt's component list (not ours to edit): add it here.
+add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../interop ${CMAKE_BINARY_DIR}/tests/interop)

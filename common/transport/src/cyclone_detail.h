@@ -4,6 +4,7 @@
 #include <dds/dds.h>
 #include <dds/ddsc/dds_loan_api.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <string>
@@ -22,6 +23,13 @@ dds_qos_t* make_qos(QosProfile profile, const QosSettings& settings);
 std::string dds_error(const char* what, dds_return_t rc);
 
 inline dds_duration_t seconds_to_duration(double s) { return static_cast<dds_duration_t>(s * 1e9); }
+
+/// Stores `value` into a listener-fed counter unless a listener has already written it.
+template <class V>
+void seed(std::atomic<V>& counter, V value) noexcept {
+  V expected{};
+  counter.compare_exchange_strong(expected, value, std::memory_order_relaxed);
+}
 
 inline dds_duration_t to_duration(std::chrono::nanoseconds d) { return static_cast<dds_duration_t>(d.count()); }
 

@@ -59,6 +59,11 @@ ReaderCore::ReaderCore(Participant& participant, std::size_t topic_index, std::s
   dds_delete_qos(q);
   const std::string name(kTopics[topic_index].name);
   if (reader_ < 0) throw TransportError(dds_error(("creating reader for " + name).c_str(), reader_));
+  // Cyclone does not call listeners for status changes during dds_create_reader: seed them.
+  dds_subscription_matched_status_t sm{};
+  dds_requested_incompatible_qos_status_t iq{};
+  if (dds_get_subscription_matched_status(reader_, &sm) == DDS_RETCODE_OK) seed(counters_.matched, static_cast<std::int32_t>(sm.current_count));
+  if (dds_get_requested_incompatible_qos_status(reader_, &iq) == DDS_RETCODE_OK) seed(counters_.incompatible_qos, std::uint64_t{iq.total_count});
   shm_ = dds_is_shared_memory_available(reader_);
   const dds_entity_t cond = dds_create_readcondition(reader_, DDS_ANY_STATE);
   waitset_ = dds_create_waitset(participant.participant());

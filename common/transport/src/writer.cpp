@@ -48,6 +48,12 @@ WriterCore::WriterCore(Participant& participant, std::size_t topic_index, std::s
   dds_delete_listener(l);
   dds_delete_qos(q);
   if (writer_ < 0) throw TransportError(dds_error(("creating writer for " + std::string(kTopics[topic_index].name)).c_str(), writer_));
+  // Cyclone does not call listeners for status changes during dds_create_writer (a remote reader
+  // already known is matched, or refused, inside it): seed the counters from the statuses.
+  dds_publication_matched_status_t pm{};
+  dds_offered_incompatible_qos_status_t iq{};
+  if (dds_get_publication_matched_status(writer_, &pm) == DDS_RETCODE_OK) seed(counters_.matched, static_cast<std::int32_t>(pm.current_count));
+  if (dds_get_offered_incompatible_qos_status(writer_, &iq) == DDS_RETCODE_OK) seed(counters_.incompatible_qos, std::uint64_t{iq.total_count});
   shm_ = dds_is_shared_memory_available(writer_);
   zero_copy_ = dds_is_loan_available(writer_);
   loans_ = zero_copy_;

@@ -1,0 +1,20 @@
+# Independent subscribers that use only the vendor APIs and idl/hdrive.idl (never the hdrive
+# transport layer), and tests that run each against the probe publisher on both vendors.
+add_executable(hdrive-interop-cyclone-sub cyclone_sub.c)
+hdrive_warnings(hdrive-interop-cyclone-sub)
+target_link_libraries(hdrive-interop-cyclone-sub PRIVATE hdrive_msg_cyclone CycloneDDS::ddsc)
+
+add_executable(hdrive-interop-fastdds-sub fastdds_sub.cpp)
+hdrive_warnings(hdrive-interop-fastdds-sub)
+target_link_libraries(hdrive-interop-fastdds-sub PRIVATE hdrive_msg_fastdds fastrtps)
+set_target_properties(hdrive-interop-cyclone-sub hdrive-interop-fastdds-sub PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+set(_env "PROBE=$<TARGET_FILE:hdrive-transport-probe>;CYCLONE_SUB=$<TARGET_FILE:hdrive-interop-cyclone-sub>;FASTDDS_SUB=$<TARGET_FILE:hdrive-interop-fastdds-sub>;WORK=${CMAKE_BINARY_DIR}/tests/interop-work")
+set(_domain 218)
+foreach(sub cyclone fastdds)
+  foreach(vendor cyclonedds fastdds)
+    add_test(NAME interop.${sub}_sub_from_${vendor} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interop.sh ${sub} ${vendor} ${_domain})
+    set_tests_properties(interop.${sub}_sub_from_${vendor} PROPERTIES LABELS "transport;fastdds" TIMEOUT 90 ENVIRONMENT "${_env}")
+    math(EXPR _domain "${_domain} + 1")
+  endforeach()
+endforeach()
