@@ -7,6 +7,7 @@
 #include <string>
 
 #include "hdrive/transport/cyclone_config.h"
+#include "hdrive/transport/participant.h"
 #include "hdrive/transport/transport_config.h"
 
 namespace hdrive::transport {
@@ -125,5 +126,26 @@ TEST(CycloneConfig, XmlReflectsTheConfiguration) {
   EXPECT_NE(off.find("<SharedMemory><Enable>false</Enable></SharedMemory>"), std::string::npos);
 }
 
+TEST(TransportConfig, VendorFromFileEnvironmentAndFlags) {
+  EXPECT_EQ(TransportConfig{}.vendor, Vendor::cyclonedds);
+  const TransportConfig f = parse("transport:\n  dds: fastdds\n  discovery_server: 127.0.0.1:11811\n");
+  EXPECT_EQ(f.vendor, Vendor::fastdds);
+  EXPECT_EQ(f.discovery_server, "127.0.0.1:11811");
+  EXPECT_THROW(parse("transport:\n  dds: opendds\n"), ConfigError);
+  EXPECT_THROW(parse("transport:\n  dds: fastdds\n  discovery_server: 127.0.0.1\n"), ConfigError);
+  ::setenv("HDRIVE_DDS", "fastdds", 1);
+  TransportConfig e;
+  apply_transport_environment(e);
+  ::unsetenv("HDRIVE_DDS");
+  EXPECT_EQ(e.vendor, Vendor::fastdds);
+  const std::vector<std::string> rest = apply_transport_flags(e, {"--dds", "cyclonedds", "x"});
+  EXPECT_EQ(e.vendor, Vendor::cyclonedds);
+  EXPECT_EQ(rest, std::vector<std::string>{"x"});
+  TransportConfig cyclone_with_server;
+  cyclone_with_server.discovery_server = "127.0.0.1:11811";
+  EXPECT_THROW(Participant p(cyclone_with_server), TransportError);  // Cyclone cannot be a client
+}
+
 }  // namespace
 }  // namespace hdrive::transport
+
