@@ -1,10 +1,11 @@
 # hdrive_warnings(<target>): strict warnings, as errors, for the project's own code only.
-# -Wno-maybe-uninitialized: GCC 12 reports false positives inside Eigen's fixed-size JacobiSVD.
+# -Wno-maybe-uninitialized, -Wno-restrict: GCC 12 false positives (Eigen's fixed-size JacobiSVD; std::string
+# concatenation, GCC PR105329).
 # Generated code (idlc, fastddsgen) is compiled without them.
 function(hdrive_warnings target)
   target_compile_options(${target} PRIVATE
     $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror
-      -Wno-maybe-uninitialized>
+      -Wno-maybe-uninitialized -Wno-restrict>
     $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Werror>)
 endfunction()
 

@@ -19,6 +19,11 @@ constexpr Subcommand kSubcommands[] = {
     {"simulate", hdrive::tool::simulate, "the whole closed loop in one process, writing a run log"},
     {"analyze", hdrive::tool::analyze, "controllability and tracking-dynamics analyses (JSON)"},
     {"log", hdrive::tool::log, "list, export (CSV, MAT) and plot a run log"},
+    {"launch", hdrive::tool::launch, "start the services of a deployment file and supervise them"},
+    {"status", hdrive::tool::status, "list the running services and their loop statistics"},
+    {"echo", hdrive::tool::echo, "print a topic's samples as text"},
+    {"cmd", hdrive::tool::cmd, "send an operator command to the supervisor"},
+    {"demo", hdrive::tool::demo, "the main job: the graph on the simulator runs the periodic experiment"},
 };
 
 int usage(std::FILE* out) {

@@ -7,5 +7,10 @@ namespace hdrive::tool {
 int simulate(int argc, const char* const* argv);
 int analyze(int argc, const char* const* argv);
 int log(int argc, const char* const* argv);
+int launch(int argc, const char* const* argv);
+int status(int argc, const char* const* argv);
+int echo(int argc, const char* const* argv);
+int cmd(int argc, const char* const* argv);
+int demo(int argc, const char* const* argv);
 
 }  // namespace hdrive::tool

@@ -83,17 +83,21 @@ long ReaderCore::take(void* out, std::size_t capacity) noexcept {
   const std::size_t n = capacity < kMaxBatch ? capacity : kMaxBatch;
   if (n == 0) return 0;
   if (fast_) return fast_->take(out, n, sample_size_, counters_);
+  // Take with loans and copy out: Cyclone 0.10.2 keeps the iceoryx chunk of a sample taken
+  // into a caller's buffer, so after 256 samples an SHM reader stalls with
+  // TOO_MANY_CHUNKS_HELD_IN_PARALLEL (cyclonedds#1409). Lent samples are returned right here.
   auto* base = static_cast<unsigned char*>(out);
-  for (std::size_t i = 0; i < n; ++i) buffers_->ptrs[i] = base + i * sample_size_;
+  for (std::size_t i = 0; i < n; ++i) buffers_->ptrs[i] = nullptr;
   const dds_return_t got = dds_take(reader_, buffers_->ptrs.data(), buffers_->infos.data(), n, static_cast<std::uint32_t>(n));
   if (got < 0) return -1;
   // Keep the valid samples only, in order (invalid ones carry instance-state changes).
   std::size_t kept = 0;
   for (std::size_t i = 0; i < static_cast<std::size_t>(got); ++i) {
     if (!buffers_->infos[i].valid_data) continue;
-    if (kept != i) std::memcpy(base + kept * sample_size_, base + i * sample_size_, sample_size_);
+    std::memcpy(base + kept * sample_size_, buffers_->ptrs[i], sample_size_);
     ++kept;
   }
+  if (got > 0) dds_return_loan(reader_, buffers_->ptrs.data(), got);
   return static_cast<long>(kept);
 }
 

@@ -15,11 +15,6 @@
 
 namespace hdrive::signals {
 
-template <typename>
-inline constexpr bool is_text_v = false;
-template <std::size_t N>
-inline constexpr bool is_text_v<Text<N>> = true;
-
 template <typename Field>
 constexpr log::ColumnType column_type() {
   if constexpr (std::is_same_v<Field, double>) {

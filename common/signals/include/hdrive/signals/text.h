@@ -23,6 +23,11 @@ struct Text {
   friend bool operator==(const Text& a, const Text& b) { return a.view() == b.view(); }
 };
 
+template <typename>
+inline constexpr bool is_text_v = false;
+template <std::size_t N>
+inline constexpr bool is_text_v<Text<N>> = true;
+
 using Text31 = Text<31>;
 using Text127 = Text<127>;
 

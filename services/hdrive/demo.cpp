@@ -1,0 +1,175 @@
+// hdrive demo: the main job. Launches the service graph on the simulator, runs the periodic
+// experiment of section 4.2 through it, stops the graph, writes DIR/run.db and the plots, and
+// prints the summary.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include <unistd.h>
+#include <sys/wait.h>
+#include <yaml-cpp/yaml.h>
+
+#include "hdrive/cli/arg_parser.h"
+#include "hdrive/log/log_reader.h"
+#include "hdrive/log/stop_signal.h"
+#include "hdrive/runtime/periodic_timer.h"
+#include "hdrive/service/deployment.h"
+#include "hdrive/sim/run_summary.h"
+#include "launcher.h"
+#include "operator_client.h"
+#include "subcommands.h"
+
+namespace hdrive::tool {
+namespace {
+
+using namespace std::chrono;
+namespace fs = std::filesystem;
+
+/// deploy/sim-graph.yaml with the demo's choices, written to DIR/graph.yaml.
+std::string write_graph_file(const std::string& dir, double duration, bool lockstep, const std::string& experiment) {
+  const std::string base = std::string(HDRIVE_SOURCE_DIR) + "/deploy/sim-graph.yaml";
+  YAML::Node root = YAML::LoadFile(base);
+  root["graph"]["timing"] = lockstep ? "lockstep" : "realtime";
+  root["graph"]["duration"] = duration;
+  root["graph"]["experiment"] = experiment;
+  root["services"]["logger"]["out"] = fs::absolute(fs::path(dir) / "run.db").string();
+  root["services"]["logger"]["overwrite"] = true;
+  if (root["services"]["sim"]["params"]) {
+    root["services"]["sim"]["params"] =
+        fs::absolute(fs::path(base).parent_path() / root["services"]["sim"]["params"].as<std::string>()).lexically_normal().string();
+  }
+  const std::string path = (fs::path(dir) / "graph.yaml").string();
+  std::ofstream out(path);
+  out << "# Written by hdrive demo from deploy/sim-graph.yaml\n" << root << "\n";
+  return path;
+}
+
+int run_plots(const std::string& db, const std::string& dir) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string self = executable_dir() + "/hdrive";
+    execl(self.c_str(), self.c_str(), "log", "plot", db.c_str(), "--out", dir.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+}
+
+/// Realtime: enable and start the experiment, wait for it to end. False on a refusal or timeout.
+bool operate(transport::Participant& participant, const std::string& experiment, double length) {
+  OperatorClient client(participant);
+  if (!client.wait_for_supervisor(seconds(30))) {
+    std::fprintf(stderr, "hdrive demo: the supervisor did not come up within 30 s\n");
+    return false;
+  }
+  service::Subscriber<signals::SupervisorTelemetry> telemetry(participant);
+  // The plant source starts once its readers are matched; wait until samples flow.
+  signals::SupervisorTelemetry tm;
+  const auto up_deadline = steady_clock::now() + seconds(30);
+  while (!telemetry.take_latest(tm)) {
+    if (steady_clock::now() > up_deadline || log::stop_requested()) {
+      std::fprintf(stderr, "hdrive demo: no supervisor telemetry within 30 s (is the simulator running?)\n");
+      return false;
+    }
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  for (const auto& [kind, arg] : {std::pair{signals::CommandKind::enable, std::string()},
+                                  std::pair{signals::CommandKind::start, experiment}}) {
+    const auto ack = client.send(kind, arg, seconds(5));
+    if (!ack || !ack->accepted) {
+      std::fprintf(stderr, "hdrive demo: %s\n", ack ? std::string(ack->reason.view()).c_str() : "no acknowledgement");
+      return false;
+    }
+    std::printf("hdrive demo: %s\n", std::string(ack->reason.view()).c_str());
+  }
+  bool running_seen = false;
+  const auto deadline = steady_clock::now() + duration<double>(length + 30.0);
+  auto next_progress = steady_clock::now();
+  while (!log::stop_requested() && steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(milliseconds(50));
+    if (!telemetry.take_latest(tm)) continue;
+    if (tm.state == signals::SupervisorState::running) running_seen = true;
+    if (tm.state == signals::SupervisorState::fault) {
+      std::fprintf(stderr, "hdrive demo: the supervisor reports a fault\n");
+      return false;
+    }
+    if (running_seen && tm.state == signals::SupervisorState::hold) return true;
+    if (steady_clock::now() > next_progress) {
+      std::printf("hdrive demo: t = %.1f s, tracking error (%.2e, %.2e) m\n", tm.t, tm.e_r_x, tm.e_r_y);
+      std::fflush(stdout);
+      next_progress = steady_clock::now() + seconds(5);
+    }
+  }
+  std::fprintf(stderr, "hdrive demo: the experiment did not end in time\n");
+  return false;
+}
+
+}  // namespace
+
+int demo(int argc, const char* const* argv) {
+  std::vector<std::string> rest;
+  transport::TransportConfig tc = transport::transport_config_from_args(argc, argv, &rest);
+  std::string out = "demo-out", experiment = "periodic";
+  double duration = 20.0;
+  bool lockstep = false;
+  cli::ArgParser p("hdrive demo",
+                   "The main job: launches the service graph on the simulator (RouDi, sim, servo, supervisor,\n"
+                   "logger), runs the periodic experiment of section 4.2 through it, stops the graph, writes\n"
+                   "DIR/run.db and the report's figures as PNG files, and prints a summary.");
+  p.option("duration", &duration, "S", "experiment length in seconds (default 20)", 0.1, 3600.0);
+  p.option("out", &out, "DIR", "output directory (default demo-out)");
+  p.choice("experiment", &experiment, {"periodic", "constant"}, "experiment (default periodic)");
+  p.flag("lockstep", &lockstep, "deterministic, as fast as the processes allow, instead of real time at 2 kHz");
+  p.epilog("Transport flags (--domain N, --shm on|off|auto, ...) are passed to every service.");
+  std::vector<const char*> v{"hdrive demo"};
+  for (const auto& a : rest) v.push_back(a.c_str());
+  if (const auto r = p.parse(static_cast<int>(v.size()), v.data()); !r.run) return r.exit_code;
+  std::vector<std::string> forwarded;
+  for (int i = 1; i < argc; ++i) {
+    if (std::find(rest.begin(), rest.end(), argv[i]) == rest.end()) forwarded.push_back(argv[i]);
+  }
+
+  fs::create_directories(out);
+  const std::string graph = write_graph_file(out, duration, lockstep, experiment);
+  service::DeploymentConfig d = service::load_deployment(graph);
+  d.transport = tc;
+  log::install_stop_handlers();
+  std::printf("hdrive demo: %s %s experiment, %.1f s, graph %s\n", lockstep ? "lockstep" : "real-time",
+              experiment.c_str(), duration, graph.c_str());
+  const double wall0 = runtime::monotonic_now();
+  Launcher launcher(d, {graph, forwarded, executable_dir(), 5.0});
+  launcher.start();
+  int graph_code = 0;
+  std::thread supervisor([&] { graph_code = launcher.supervise(); });
+  bool ok = true;
+  if (!lockstep) {
+    transport::TransportConfig client_tc = tc;
+    client_tc.shm = transport::ShmMode::off;
+    transport::Participant participant(client_tc);
+    ok = operate(participant, experiment, duration);
+    log::request_stop();
+  }
+  supervisor.join();
+  const double wall = runtime::monotonic_now() - wall0;
+  const std::string db = (fs::path(d.log_path)).string();
+  if (!ok || graph_code != 0) {
+    std::fprintf(stderr, "hdrive demo: the run failed (graph exit code %d); the log so far is %s\n", graph_code, db.c_str());
+    return 1;
+  }
+  const log::LogReader reader(db);
+  std::printf("hdrive demo: graph ran %.1f s wall\n%s", wall, sim::format_summary(sim::summarize(reader)).c_str());
+  const auto gaps = reader.meta("sequence_gaps");
+  std::printf("log                %s (%s sequence gaps)\n", db.c_str(), gaps ? gaps->c_str() : "?");
+  if (run_plots(db, out) != 0) {
+    std::fprintf(stderr, "hdrive demo: plotting failed (see above); the log is complete\n");
+    return 1;
+  }
+  std::printf("plots              %s/states.png, errors_currents.png, servo_errors.png\n", out.c_str());
+  return 0;
+}
+
+}  // namespace hdrive::tool

@@ -1,0 +1,227 @@
+#include "launcher.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <thread>
+
+#include "hdrive/log/stop_signal.h"
+#include "hdrive/transport/roudi.h"
+
+namespace hdrive::tool {
+namespace {
+
+std::string describe_status(int status) {
+  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return std::string("killed by signal ") + strsignal(WTERMSIG(status));
+  return "stopped";
+}
+
+}  // namespace
+
+std::string executable_dir() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? "." : p.parent_path().string();
+}
+
+std::string roudi_config_path() {
+  const std::string p = std::string(HDRIVE_SOURCE_DIR) + "/deploy/roudi.toml";
+  return std::filesystem::exists(p) ? p : "";
+}
+
+Launcher::Launcher(service::DeploymentConfig deployment, LaunchOptions options)
+    : deployment_(std::move(deployment)), options_(std::move(options)) {}
+
+Launcher::~Launcher() { stop_all(); }
+
+void Launcher::spawn(Child& c, const std::vector<std::string>& argv) {
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    dup2(fds[1], STDOUT_FILENO);
+    dup2(fds[1], STDERR_FILENO);
+    close(fds[0]);
+    close(fds[1]);
+    setpgid(0, 0);  // Ctrl-C reaches the launcher only; it stops the children in order
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execv(args[0], args.data());
+    std::fprintf(stderr, "cannot run %s: %s\n", args[0], std::strerror(errno));
+    _exit(127);
+  }
+  close(fds[1]);
+  fcntl(fds[0], F_SETFL, O_NONBLOCK);
+  c.pid = pid;
+  c.out_fd = fds[0];
+  c.running = true;
+}
+
+void Launcher::ensure_roudi() {
+  if (deployment_.transport.shm == transport::ShmMode::off) return;
+  if (transport::roudi_reachable(deployment_.transport.roudi_socket)) return;
+  const std::string config = roudi_config_path();
+  if (access("/usr/bin/iox-roudi", X_OK) != 0 || config.empty()) {
+    if (deployment_.transport.shm == transport::ShmMode::on) {
+      throw std::runtime_error("shared memory is configured (transport.shm: on) but iox-roudi is not installed "
+                               "(Debian package iceoryx; scripts/setup installs it)");
+    }
+    std::fprintf(stderr, "hdrive launch: no RouDi and none to start: services run without shared memory\n");
+    return;
+  }
+  Child roudi;
+  roudi.name = "roudi";
+  spawn(roudi, {"/usr/bin/iox-roudi", "-c", config});
+  roudi_ = roudi.pid;
+  children_.push_back(std::move(roudi));
+  for (int i = 0; i < 100 && !transport::roudi_reachable(deployment_.transport.roudi_socket); ++i) {
+    pump_output(50);
+  }
+  if (!transport::roudi_reachable(deployment_.transport.roudi_socket)) {
+    throw std::runtime_error("started iox-roudi but it does not answer on " + deployment_.transport.roudi_socket);
+  }
+  std::fprintf(stderr, "hdrive launch: started RouDi (%s)\n", config.c_str());
+}
+
+void Launcher::start() {
+  ensure_roudi();
+  for (const auto& name : deployment_.services) {
+    Child c;
+    c.name = name;
+    std::vector<std::string> argv{options_.bin_dir + "/hdrive-" + name, "--config", options_.config_path};
+    argv.insert(argv.end(), options_.forwarded.begin(), options_.forwarded.end());
+    if (access(argv[0].c_str(), X_OK) != 0) throw std::runtime_error("no executable " + argv[0]);
+    spawn(c, argv);
+    std::fprintf(stderr, "hdrive launch: started %s (pid %d)\n", name.c_str(), c.pid);
+    children_.push_back(std::move(c));
+  }
+}
+
+void Launcher::pump_output(int timeout_ms) {
+  std::vector<pollfd> fds;
+  for (const auto& c : children_) {
+    if (c.out_fd >= 0) fds.push_back({c.out_fd, POLLIN, 0});
+  }
+  if (fds.empty()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(timeout_ms));
+    return;
+  }
+  if (poll(fds.data(), fds.size(), timeout_ms) <= 0) return;
+  for (auto& c : children_) {
+    if (c.out_fd < 0) continue;
+    char buf[4096];
+    for (;;) {
+      const ssize_t n = read(c.out_fd, buf, sizeof buf);
+      if (n > 0) {
+        c.pending.append(buf, static_cast<std::size_t>(n));
+        std::size_t nl;
+        while ((nl = c.pending.find('\n')) != std::string::npos) {
+          std::fprintf(stdout, "[%s] %s\n", c.name.c_str(), c.pending.substr(0, nl).c_str());
+          c.pending.erase(0, nl + 1);
+        }
+        continue;
+      }
+      if (n == 0) {  // writer closed: flush the partial line
+        if (!c.pending.empty()) std::fprintf(stdout, "[%s] %s\n", c.name.c_str(), c.pending.c_str());
+        c.pending.clear();
+        close(c.out_fd);
+        c.out_fd = -1;
+      }
+      break;
+    }
+  }
+  std::fflush(stdout);
+}
+
+bool Launcher::reap() {
+  bool any = false;
+  for (auto& c : children_) {
+    if (!c.running) continue;
+    if (waitpid(c.pid, &c.status, WNOHANG) == c.pid) {
+      c.running = false;
+      any = true;
+    }
+  }
+  return any;
+}
+
+void Launcher::stop_all() {
+  // Services first (in reverse start order, so the logger stops last), RouDi after them.
+  for (auto it = children_.rbegin(); it != children_.rend(); ++it) {
+    if (it->running && it->pid != roudi_) kill(it->pid, SIGTERM);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.stop_timeout);
+  auto services_running = [&] {
+    for (const auto& c : children_) {
+      if (c.running && c.pid != roudi_) return true;
+    }
+    return false;
+  };
+  while (services_running() && std::chrono::steady_clock::now() < deadline) {
+    pump_output(20);
+    reap();
+  }
+  for (auto& c : children_) {
+    if (c.running && c.pid != roudi_) {
+      std::fprintf(stderr, "hdrive launch: %s did not stop within %.0f s: killing it\n", c.name.c_str(), options_.stop_timeout);
+      kill(c.pid, SIGKILL);
+      waitpid(c.pid, &c.status, 0);
+      c.running = false;
+    }
+  }
+  for (auto& c : children_) {
+    if (c.running && c.pid == roudi_) {
+      kill(c.pid, SIGTERM);
+      waitpid(c.pid, &c.status, 0);
+      c.running = false;
+    }
+  }
+  pump_output(0);
+}
+
+int Launcher::supervise() {
+  const bool lockstep = deployment_.timing == service::Timing::lockstep;
+  int code = 0;
+  while (!log::stop_requested()) {
+    pump_output(100);
+    if (!reap()) continue;
+    const Child* ended = nullptr;
+    for (const auto& c : children_) {
+      if (!c.running) ended = &c;
+    }
+    if (ended == nullptr) continue;
+    if (lockstep && ended->name == "sim" && WIFEXITED(ended->status) && WEXITSTATUS(ended->status) == 0) {
+      std::fprintf(stderr, "hdrive launch: lockstep run complete; stopping the graph\n");
+      // Let the logger take the last samples in flight before it is stopped.
+      for (int i = 0; i < 10; ++i) pump_output(100);
+    } else {
+      std::fprintf(stderr, "hdrive launch: %s stopped unexpectedly (%s); stopping the graph\n",
+                   ended->name.c_str(), describe_status(ended->status).c_str());
+      code = 1;
+    }
+    break;
+  }
+  stop_all();
+  for (const auto& c : children_) {
+    const bool clean = WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0;
+    if (!clean && c.pid != roudi_ && code == 0) {
+      std::fprintf(stderr, "hdrive launch: %s ended with %s\n", c.name.c_str(), describe_status(c.status).c_str());
+      code = 1;
+    }
+  }
+  return code;
+}
+
+}  // namespace hdrive::tool

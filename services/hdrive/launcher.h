@@ -1,0 +1,61 @@
+// Starts the services a deployment file lists as child processes, prefixes their output with
+// the service name, and stops them all cleanly on a stop request or when one fails (saying which
+// and why). Starts RouDi first when shared memory is wanted and none runs.
+#pragma once
+
+#include <string>
+#include <sys/types.h>
+#include <vector>
+
+#include "hdrive/service/deployment.h"
+
+namespace hdrive::tool {
+
+struct LaunchOptions {
+  std::string config_path;
+  std::vector<std::string> forwarded;  ///< transport flags passed on to every service
+  std::string bin_dir;                 ///< where hdrive-<name> binaries are
+  double stop_timeout = 5.0;           ///< [s] SIGTERM -> SIGKILL
+};
+
+class Launcher {
+ public:
+  Launcher(service::DeploymentConfig deployment, LaunchOptions options);
+  ~Launcher();
+  Launcher(const Launcher&) = delete;
+  Launcher& operator=(const Launcher&) = delete;
+
+  /// Starts RouDi if needed and every listed service; throws std::runtime_error on failure.
+  void start();
+  /// Supervises until a stop is requested (SIGINT/SIGTERM via hdrive/log/stop_signal.h), a
+  /// service fails, or (lockstep) the plant source finished its run. Returns the exit code:
+  /// 0 stopped or completed, 1 a service failed. Always stops every child before returning.
+  int supervise();
+
+ private:
+  struct Child {
+    std::string name;
+    pid_t pid = -1;
+    int out_fd = -1;
+    std::string pending;  // partial output line
+    bool running = false;
+    int status = 0;
+  };
+  void spawn(Child& c, const std::vector<std::string>& argv);
+  void pump_output(int timeout_ms);
+  bool reap();  // true when some child exited
+  void stop_all();
+  void ensure_roudi();
+
+  service::DeploymentConfig deployment_;
+  LaunchOptions options_;
+  std::vector<Child> children_;
+  pid_t roudi_ = -1;
+};
+
+/// Directory of the running executable (for sibling binaries).
+[[nodiscard]] std::string executable_dir();
+/// Locates deploy/roudi.toml (source tree), or "" when absent.
+[[nodiscard]] std::string roudi_config_path();
+
+}  // namespace hdrive::tool
