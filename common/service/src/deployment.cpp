@@ -31,10 +31,17 @@ std::string resolve(const std::string& file, const std::string& p) {
   return std::filesystem::exists(beside) ? beside.string() : p;
 }
 
+bool lists_in(const std::vector<std::string>& names, const std::string& name) {
+  for (const auto& n : names) {
+    if (n == name) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 const std::vector<std::string>& known_services() {
-  static const std::vector<std::string> names{"sim", "servo", "supervisor", "logger"};
+  static const std::vector<std::string> names{"sim", "servo", "supervisor", "logger", "bridge", "telemetry"};
   return names;
 }
 
@@ -62,14 +69,21 @@ DeploymentConfig load_deployment(const std::string& path) {
 
   ConfigSection services = top.section("services");
   d.services = services.keys();
-  if (d.services.empty()) services.fail("", "lists no service (known: sim, servo, supervisor, logger)");
+  if (d.services.empty()) services.fail("", "lists no service (known: sim, servo, supervisor, logger, bridge, telemetry)");
   for (const auto& name : d.services) {
     bool known = false;
     for (const auto& k : known_services()) known = known || k == name;
-    if (!known) services.fail(name, "unknown service (known: sim, servo, supervisor, logger)");
+    if (!known) services.fail(name, "unknown service (known: sim, servo, supervisor, logger, bridge, telemetry)");
   }
   auto settings_of = [&](ConfigSection& s, const std::string& name) {
     d.settings[name].realtime = parse_realtime(s.section("realtime"));
+    if (s.has("dds")) {
+      d.settings[name].vendor = s.choice("dds", "cyclonedds", {"cyclonedds", "fastdds"}) == "fastdds"
+                                    ? transport::Vendor::fastdds
+                                    : transport::Vendor::cyclonedds;
+    } else {
+      (void)s.text("dds", "");
+    }
   };
 
   ConfigSection sim = services.section("sim");
@@ -104,6 +118,19 @@ DeploymentConfig load_deployment(const std::string& path) {
   d.log_overwrite = logger.boolean("overwrite", false);
   settings_of(logger, "logger");
   logger.finish();
+
+  ConfigSection bridge = services.section("bridge");
+  d.bridge_config = resolve(path, bridge.text("config", ""));
+  if (lists_in(d.services, "bridge") && d.bridge_config.empty()) {
+    bridge.fail("config", "the bridge needs its device configuration file (e.g. deploy/bridge-emulated.yaml)");
+  }
+  settings_of(bridge, "bridge");
+  bridge.finish();
+
+  ConfigSection telemetry = services.section("telemetry");
+  d.telemetry_rate = telemetry.number("rate", 100.0, 0.1, 1000.0);
+  settings_of(telemetry, "telemetry");
+  telemetry.finish();
 
   top.finish();
   return d;

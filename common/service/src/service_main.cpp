@@ -45,6 +45,10 @@ int run_service(const std::string& name, const std::string& summary, int argc, c
   ctx.name = name;
   try {
     ctx.deployment = load_deployment(config_path);
+    // Precedence: transport.dds < services.<name>.dds < HDRIVE_DDS < --dds.
+    if (const auto s = ctx.deployment.settings.find(name); s != ctx.deployment.settings.end() && s->second.vendor) {
+      ctx.deployment.transport.vendor = *s->second.vendor;
+    }
     transport::apply_transport_environment(ctx.deployment.transport);
     (void)transport::apply_transport_flags(ctx.deployment.transport, args);
     if (adjust) adjust(ctx.deployment.transport);

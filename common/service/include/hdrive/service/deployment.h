@@ -10,9 +10,13 @@
 //     servo:      {controller, current_limit, setpoint_timeout, sample_timeout, realtime}
 //     supervisor: {feedback, k0, k1, travel_limit, realtime}
 //     logger:     {out, overwrite, realtime}
+//     bridge:     {config, realtime}               # hardware bridge (docs/bridge.md)
+//     telemetry:  {rate, realtime}                 # decimated stream for remote viewers
+//   every service section may also set dds: cyclonedds|fastdds (this process's DDS vendor).
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +33,7 @@ enum class Timing {
 
 struct ServiceSettings {
   runtime::RealtimeConfig realtime{};
+  std::optional<transport::Vendor> vendor;  ///< services.<name>.dds; overrides transport.dds
 };
 
 struct DeploymentConfig {
@@ -44,6 +49,8 @@ struct DeploymentConfig {
                                             ///< treating it as missing
   std::string log_path = "run.db";          ///< logger output
   bool log_overwrite = false;
+  std::string bridge_config;                ///< services.bridge.config (resolved path)
+  double telemetry_rate = 100.0;            ///< [Hz] services.telemetry.rate
 };
 
 /// Known service names (binaries build/bin/hdrive-<name>).
