@@ -101,6 +101,28 @@ using u32 = std::uint32_t;
   F(double, i_y1, "A", "applied Y1 current")                          \
   F(double, i_y2, "A", "applied Y2 current")
 
+#define HDRIVE_TELEMETRY(F)                                            \
+  F(u64, seq, "", "telemetry sample number")                          \
+  F(double, t, "s", "t of the newest measured sample")                \
+  F(u64, measured_seq, "", "seq of that measured sample")             \
+  F(PlantSource, source, "", "0 none, 1 sim, 2 hardware")             \
+  F(SupervisorState, state, "", "0 idle, 1 hold, 2 running, 3 fault") \
+  F(double, x, "m", "X motor position")                               \
+  F(double, y1, "m", "Y1 motor position")                             \
+  F(double, y2, "m", "Y2 motor position")                             \
+  F(double, theta, "rad", "link angle")                               \
+  F(double, theta_dot, "rad/s", "link rate")                          \
+  F(double, r_x_ref, "m", "reference for r_x")                        \
+  F(double, r_y_ref, "m", "reference for r_y")                        \
+  F(double, e_r_x, "m", "tracking error, measured minus reference")   \
+  F(double, e_r_y, "m", "tracking error, measured minus reference")   \
+  F(double, e_x, "m", "X servo error, set-point minus measured")      \
+  F(double, e_y1, "m", "Y1 servo error")                              \
+  F(double, e_y2, "m", "Y2 servo error")                              \
+  F(double, i_x, "A", "commanded X current")                          \
+  F(double, i_y1, "A", "commanded Y1 current")                        \
+  F(double, i_y2, "A", "commanded Y2 current")
+
 #define HDRIVE_SERVICE_STATUS(F)                                       \
   F(u32, service_id, "", "stable hash of the name (the key)")         \
   F(Text31, name, "", "service name")                                 \
@@ -160,7 +182,8 @@ using u32 = std::uint32_t;
   X(OperatorCommand, HDRIVE_OPERATOR_COMMAND, "OperatorCommand", "hdrive/operator_command") \
   X(CommandAck, HDRIVE_COMMAND_ACK, "CommandAck", "hdrive/command_ack")                     \
   X(ParameterUpdate, HDRIVE_PARAMETER_UPDATE, "ParameterUpdate", "hdrive/parameter_update") \
-  X(Event, HDRIVE_EVENT, "Event", "hdrive/event")
+  X(Event, HDRIVE_EVENT, "Event", "hdrive/event")                                         \
+  X(Telemetry, HDRIVE_TELEMETRY, "Telemetry", "hdrive/telemetry")
 
 #define HDRIVE_DECLARE_MESSAGE(Name, LIST, idl_name, topic) \
   struct Name {                                             \

@@ -27,6 +27,7 @@ struct hdrive_msg_OperatorCommand;
 struct hdrive_msg_CommandAck;
 struct hdrive_msg_ParameterUpdate;
 struct hdrive_msg_Event;
+struct hdrive_msg_Telemetry;
 }
 
 namespace hdrive::transport {
@@ -39,7 +40,7 @@ struct TopicInfo {
   QosProfile profile;
 };
 
-inline constexpr std::array<TopicInfo, 11> kTopics{{
+inline constexpr std::array<TopicInfo, 12> kTopics{{
     {"hdrive/measured_state", "hdrive::msg::MeasuredState", QosProfile::fast_path},
     {"hdrive/current_command", "hdrive::msg::CurrentCommand", QosProfile::fast_path},
     {"hdrive/servo_setpoint", "hdrive::msg::ServoSetpoint", QosProfile::fast_path},
@@ -51,6 +52,7 @@ inline constexpr std::array<TopicInfo, 11> kTopics{{
     {"hdrive/command_ack", "hdrive::msg::CommandAck", QosProfile::command},
     {"hdrive/parameter_update", "hdrive::msg::ParameterUpdate", QosProfile::command},
     {"hdrive/event", "hdrive::msg::Event", QosProfile::command},
+    {"hdrive/telemetry", "hdrive::msg::Telemetry", QosProfile::telemetry},
 }};
 
 /// Topic<T>::index is the row of message type T in kTopics; undefined for non-topic types.
@@ -67,6 +69,7 @@ template <> struct Topic<hdrive_msg_OperatorCommand> { static constexpr std::siz
 template <> struct Topic<hdrive_msg_CommandAck> { static constexpr std::size_t index = 8; };
 template <> struct Topic<hdrive_msg_ParameterUpdate> { static constexpr std::size_t index = 9; };
 template <> struct Topic<hdrive_msg_Event> { static constexpr std::size_t index = 10; };
+template <> struct Topic<hdrive_msg_Telemetry> { static constexpr std::size_t index = 11; };
 
 /// Name, type and profile of message type T.
 template <class T>
