@@ -167,6 +167,11 @@ using u32 = std::uint32_t;
   F(u32, code, "", "event code")                                      \
   F(Text127, message, "", "text")
 
+#define HDRIVE_PLANT_SELECTION(F)                                      \
+  F(u64, selection, "", "+1 per change of the selected source")       \
+  F(u64, heartbeat, "", "+1 per publication")                         \
+  F(PlantSource, source, "", "the only source allowed to feed the loop")
+
 #define HDRIVE_DECLARE_FIELD(type, name, unit, description) type name{};
 
 // X(CppName, list macro, IDL struct name, topic name)
@@ -183,7 +188,8 @@ using u32 = std::uint32_t;
   X(CommandAck, HDRIVE_COMMAND_ACK, "CommandAck", "hdrive/command_ack")                     \
   X(ParameterUpdate, HDRIVE_PARAMETER_UPDATE, "ParameterUpdate", "hdrive/parameter_update") \
   X(Event, HDRIVE_EVENT, "Event", "hdrive/event")                                         \
-  X(Telemetry, HDRIVE_TELEMETRY, "Telemetry", "hdrive/telemetry")
+  X(Telemetry, HDRIVE_TELEMETRY, "Telemetry", "hdrive/telemetry")                         \
+  X(PlantSelection, HDRIVE_PLANT_SELECTION, "PlantSelection", "hdrive/plant_selection")
 
 #define HDRIVE_DECLARE_MESSAGE(Name, LIST, idl_name, topic) \
   struct Name {                                             \

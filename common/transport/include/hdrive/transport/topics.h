@@ -28,6 +28,7 @@ struct hdrive_msg_CommandAck;
 struct hdrive_msg_ParameterUpdate;
 struct hdrive_msg_Event;
 struct hdrive_msg_Telemetry;
+struct hdrive_msg_PlantSelection;
 }
 
 namespace hdrive::transport {
@@ -40,7 +41,7 @@ struct TopicInfo {
   QosProfile profile;
 };
 
-inline constexpr std::array<TopicInfo, 12> kTopics{{
+inline constexpr std::array<TopicInfo, 13> kTopics{{
     {"hdrive/measured_state", "hdrive::msg::MeasuredState", QosProfile::fast_path},
     {"hdrive/current_command", "hdrive::msg::CurrentCommand", QosProfile::fast_path},
     {"hdrive/servo_setpoint", "hdrive::msg::ServoSetpoint", QosProfile::fast_path},
@@ -53,6 +54,7 @@ inline constexpr std::array<TopicInfo, 12> kTopics{{
     {"hdrive/parameter_update", "hdrive::msg::ParameterUpdate", QosProfile::command},
     {"hdrive/event", "hdrive::msg::Event", QosProfile::command},
     {"hdrive/telemetry", "hdrive::msg::Telemetry", QosProfile::telemetry},
+    {"hdrive/plant_selection", "hdrive::msg::PlantSelection", QosProfile::supervision},
 }};
 
 /// Topic<T>::index is the row of message type T in kTopics; undefined for non-topic types.
@@ -70,6 +72,7 @@ template <> struct Topic<hdrive_msg_CommandAck> { static constexpr std::size_t i
 template <> struct Topic<hdrive_msg_ParameterUpdate> { static constexpr std::size_t index = 9; };
 template <> struct Topic<hdrive_msg_Event> { static constexpr std::size_t index = 10; };
 template <> struct Topic<hdrive_msg_Telemetry> { static constexpr std::size_t index = 11; };
+template <> struct Topic<hdrive_msg_PlantSelection> { static constexpr std::size_t index = 12; };
 
 /// Name, type and profile of message type T.
 template <class T>
