@@ -103,12 +103,14 @@ int launch(int argc, const char* const* argv) {
   for (const auto& a : args) {
     if (std::find(rest.begin(), rest.end(), a) == rest.end()) forwarded.push_back(a);
   }
-  std::string file;
+  std::string file, host;
   cli::ArgParser p("hdrive launch",
                    "Starts RouDi if needed and every service the deployment file lists, as child processes\n"
                    "with their output prefixed by service name. Stops them all on Ctrl-C, or when one fails\n"
-                   "(saying which and why, exit code 1). In lockstep the graph ends when the run is complete.");
+                   "(saying which and why, exit code 1). In lockstep the graph ends when the run is complete.\n"
+                   "With --host NAME only the services the file places on host NAME start (docs/deployment.md).");
   p.positional("FILE", &file, "deployment file (deploy/*.yaml)");
+  p.option("host", &host, "NAME", "start only this host's part (a key of the file's hosts: section)");
   p.epilog(kTransportHelp);
   if (const auto r = parse_rest(p, rest); !r.run) return r.exit_code;
   service::DeploymentConfig d;
@@ -116,13 +118,20 @@ int launch(int argc, const char* const* argv) {
     d = service::load_deployment(file);
     transport::apply_transport_environment(d.transport);
     (void)transport::apply_transport_flags(d.transport, forwarded);
+    (void)service::services_on(d, host);  // unknown host: a configuration error, before anything starts
   } catch (const std::exception& e) {
     std::cerr << "hdrive launch: " << e.what() << "\n";
     return 2;
   }
   log::install_stop_handlers();
-  Launcher launcher(d, {file, forwarded, executable_dir(), 5.0});
-  launcher.start();
+  LaunchOptions options{file, forwarded, executable_dir(), 5.0, host};
+  Launcher launcher(d, options);
+  try {
+    launcher.start();
+  } catch (const std::exception& e) {
+    std::cerr << "hdrive launch: " << e.what() << "\n";
+    return 1;
+  }
   return launcher.supervise();
 }
 

@@ -70,8 +70,29 @@ void Launcher::spawn(Child& c, const std::vector<std::string>& argv) {
 }
 
 void Launcher::ensure_roudi() {
-  if (deployment_.transport.shm == transport::ShmMode::off) return;
+  // On one machine (no --host) a RouDi serves every host entry that may use shared memory.
+  transport::ShmMode shm = transport::ShmMode::off;
+  bool system_roudi = false;
+  if (deployment_.hosts.empty()) {
+    shm = deployment_.transport.shm;
+  }
+  for (const auto& h : deployment_.hosts) {
+    if (!options_.host.empty() && h.name != options_.host) continue;
+    if (service::services_on(deployment_, h.name).empty()) continue;
+    const auto mode = service::shm_on_host(deployment_, h.name);
+    if (mode == transport::ShmMode::off) continue;
+    if (shm != transport::ShmMode::on) shm = mode;
+    system_roudi = system_roudi || h.roudi == service::RoudiProvider::system;
+  }
+  if (shm == transport::ShmMode::off) return;
   if (transport::roudi_reachable(deployment_.transport.roudi_socket)) return;
+  if (system_roudi) {  // RouDi is systemd's job here (deploy/systemd/iox-roudi.service)
+    const std::string problem = deployment_.path + ": hosts." + options_.host + ".roudi: system, but no RouDi answers on " +
+                                deployment_.transport.roudi_socket + " (systemctl start iox-roudi)";
+    if (shm == transport::ShmMode::on) throw std::runtime_error(problem);
+    std::fprintf(stderr, "hdrive launch: %s: services run without shared memory\n", problem.c_str());
+    return;
+  }
   const std::string config = roudi_config_path();
   if (access("/usr/bin/iox-roudi", X_OK) != 0 || config.empty()) {
     if (deployment_.transport.shm == transport::ShmMode::on) {
@@ -96,8 +117,10 @@ void Launcher::ensure_roudi() {
 }
 
 void Launcher::start() {
+  const std::vector<std::string> names = service::services_on(deployment_, options_.host);
+  if (names.empty()) throw std::runtime_error("host '" + options_.host + "' runs no service in " + deployment_.path);
   ensure_roudi();
-  for (const auto& name : deployment_.services) {
+  for (const auto& name : names) {
     Child c;
     c.name = name;
     std::vector<std::string> argv{options_.bin_dir + "/hdrive-" + name, "--config", options_.config_path};

@@ -1,4 +1,5 @@
-// Starts the services a deployment file lists as child processes, prefixes their output with
+// Starts the services a deployment file lists (all of them, or those placed on one host with
+// --host NAME) as child processes, prefixes their output with
 // the service name, and stops them all cleanly on a stop request or when one fails (saying which
 // and why). Starts RouDi first when shared memory is wanted and none runs.
 #pragma once
@@ -16,6 +17,7 @@ struct LaunchOptions {
   std::vector<std::string> forwarded;  ///< transport flags passed on to every service
   std::string bin_dir;                 ///< where hdrive-<name> binaries are
   double stop_timeout = 5.0;           ///< [s] SIGTERM -> SIGKILL
+  std::string host{};                  ///< hosts: entry to start; "" = every service here
 };
 
 class Launcher {
@@ -25,7 +27,8 @@ class Launcher {
   Launcher(const Launcher&) = delete;
   Launcher& operator=(const Launcher&) = delete;
 
-  /// Starts RouDi if needed and every listed service; throws std::runtime_error on failure.
+  /// Starts RouDi if needed and every listed service (of options.host when set); throws
+  /// std::runtime_error (or service::ConfigError for an unknown host) on failure.
   void start();
   /// Supervises until a stop is requested (SIGINT/SIGTERM via hdrive/log/stop_signal.h), a
   /// service fails, or (lockstep) the plant source finished its run. Returns the exit code:

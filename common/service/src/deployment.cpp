@@ -38,7 +38,114 @@ bool lists_in(const std::vector<std::string>& names, const std::string& name) {
   return false;
 }
 
+bool is_plant_source(const std::string& name) { return name == "sim" || name == "bridge"; }
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+std::vector<HostSettings> parse_hosts(ConfigSection hosts) {
+  std::vector<HostSettings> out;
+  for (const auto& name : hosts.keys()) {
+    ConfigSection h = hosts.section(name);
+    HostSettings host;
+    host.name = name;
+    host.address = h.text("address", "");
+    host.network_interface = h.text("interface", "");
+    if (h.has("shm")) {
+      const std::string shm = h.choice("shm", "auto", {"on", "off", "auto"});
+      host.shm = shm == "on" ? transport::ShmMode::on : shm == "off" ? transport::ShmMode::off : transport::ShmMode::automatic;
+    }
+    const std::string roudi = h.choice("roudi", "launch", {"launch", "system", "none"});
+    host.roudi = roudi == "system" ? RoudiProvider::system : roudi == "none" ? RoudiProvider::none : RoudiProvider::launch;
+    if (host.roudi == RoudiProvider::none && host.shm == transport::ShmMode::on) {
+      h.fail("shm", "is on but roudi is none: shared memory needs a RouDi on this host (roudi: launch or system)");
+    }
+    h.finish();
+    out.push_back(std::move(host));
+  }
+  if (out.empty()) hosts.fail("", "lists no host (leave hosts: out to run everything on one machine)");
+  return out;
+}
+
+/// Placement rules; `services` is the services: section (for error locations).
+void check_placement(const DeploymentConfig& d, ConfigSection& services) {
+  if (d.hosts.empty()) return;
+  for (const auto& h : d.hosts) {
+    if (h.roudi == RoudiProvider::none && !h.shm && d.transport.shm == transport::ShmMode::on) {
+      throw ConfigError(d.path + ": hosts." + h.name + ".roudi: none, but transport.shm is on: a host without RouDi "
+                        "cannot use shared memory (set hosts." + h.name + ".shm: off, or roudi: launch|system)");
+    }
+  }
+  std::vector<std::string> sources;
+  for (const auto& name : d.services) {
+    if (is_plant_source(name)) sources.push_back(name);
+  }
+  if (sources.size() == 2 && d.settings.at("sim").host != d.settings.at("bridge").host) {
+    services.fail("bridge.host", "sim and bridge are both plant sources: both may be listed (select-plant swaps them) "
+                                 "only on the same host, so the servo's fast path stays local; sim is on '" +
+                                     d.settings.at("sim").host + "', bridge on '" + d.settings.at("bridge").host + "'");
+  }
+  if (lists_in(d.services, "servo") && !sources.empty() && !d.fast_path_network) {
+    const std::string& servo_host = d.settings.at("servo").host;
+    const std::string& source_host = d.settings.at(sources.front()).host;
+    if (servo_host != source_host) {
+      services.fail("servo.host", "'" + servo_host + "' is away from the plant source " + sources.front() + " on '" +
+                                      source_host + "': the fast path (measured_state, current_command) would leave "
+                                      "shared memory; place them together or set graph.fast_path: network");
+    }
+  }
+}
+
 }  // namespace
+
+const HostSettings* find_host(const DeploymentConfig& d, const std::string& name) {
+  for (const auto& h : d.hosts) {
+    if (h.name == name) return &h;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> services_on(const DeploymentConfig& d, const std::string& host) {
+  if (host.empty()) return d.services;
+  if (find_host(d, host) == nullptr) {
+    std::vector<std::string> names;
+    for (const auto& h : d.hosts) names.push_back(h.name);
+    throw ConfigError(d.path + ": hosts: no host '" + host + "'" +
+                                           (names.empty() ? " (the file has no hosts: section)" : " (hosts: " + joined(names) + ")"));
+  }
+  std::vector<std::string> out;
+  for (const auto& name : d.services) {
+    if (d.settings.at(name).host == host) out.push_back(name);
+  }
+  return out;
+}
+
+transport::ShmMode shm_on_host(const DeploymentConfig& d, const std::string& host) {
+  const HostSettings* h = find_host(d, host);
+  if (h == nullptr) return d.transport.shm;
+  if (h->roudi == RoudiProvider::none) return transport::ShmMode::off;
+  return h->shm.value_or(d.transport.shm);
+}
+
+transport::TransportConfig transport_for(const DeploymentConfig& d, const std::string& service) {
+  transport::TransportConfig t = d.transport;
+  const auto s = d.settings.find(service);
+  if (s == d.settings.end()) return t;
+  if (s->second.vendor) t.vendor = *s->second.vendor;
+  if (const HostSettings* h = find_host(d, s->second.host)) {
+    if (!h->network_interface.empty()) t.network_interface = h->network_interface;
+    t.shm = shm_on_host(d, h->name);
+  }
+  if (!t.multicast && t.peers.empty()) {
+    for (const auto& h : d.hosts) {
+      if (!h.address.empty()) t.peers.push_back(h.address);
+    }
+  }
+  return t;
+}
 
 const std::vector<std::string>& known_services() {
   static const std::vector<std::string> names{"sim", "servo", "supervisor", "logger", "bridge", "telemetry"};
@@ -65,7 +172,10 @@ DeploymentConfig load_deployment(const std::string& path) {
   c.experiment = graph.choice("experiment", "periodic", {"periodic", "constant"});
   c.duration = graph.number("duration", 0.0, 0.0, 86400.0);
   d.lockstep_timeout = graph.number("lockstep_timeout", 2.0, 0.01, 60.0);
+  d.fast_path_network = graph.choice("fast_path", "host", {"host", "network"}) == "network";
   graph.finish();
+
+  if (top.has("hosts")) d.hosts = parse_hosts(top.section("hosts"));
 
   ConfigSection services = top.section("services");
   d.services = services.keys();
@@ -83,6 +193,20 @@ DeploymentConfig load_deployment(const std::string& path) {
                                     : transport::Vendor::cyclonedds;
     } else {
       (void)s.text("dds", "");
+    }
+    std::string& host = d.settings[name].host;
+    host = s.text("host", "");
+    if (!lists_in(d.services, name)) return;
+    if (d.hosts.empty()) {
+      if (!host.empty()) s.fail("host", "names host '" + host + "' but the file has no hosts: section");
+    } else if (host.empty() && d.hosts.size() == 1) {
+      host = d.hosts.front().name;
+    } else if (host.empty()) {
+      s.fail("host", "missing: with several hosts every service says where it runs");
+    } else if (find_host(d, host) == nullptr) {
+      std::vector<std::string> names;
+      for (const auto& h : d.hosts) names.push_back(h.name);
+      s.fail("host", "unknown host '" + host + "' (hosts: " + joined(names) + ")");
     }
   };
 
@@ -132,6 +256,7 @@ DeploymentConfig load_deployment(const std::string& path) {
   settings_of(telemetry, "telemetry");
   telemetry.finish();
 
+  check_placement(d, services);
   top.finish();
   return d;
 }

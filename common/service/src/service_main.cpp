@@ -10,7 +10,10 @@
 
 namespace hdrive::service {
 
-bool ServiceContext::stop_requested() const { return log::stop_requested(); }
+bool ServiceContext::stop_requested() const {
+  if (heartbeat) heartbeat->beat();
+  return log::stop_requested();
+}
 
 int run_service(const std::string& name, const std::string& summary, int argc, char** argv,
                 const std::function<int(ServiceContext&)>& body,
@@ -45,10 +48,8 @@ int run_service(const std::string& name, const std::string& summary, int argc, c
   ctx.name = name;
   try {
     ctx.deployment = load_deployment(config_path);
-    // Precedence: transport.dds < services.<name>.dds < HDRIVE_DDS < --dds.
-    if (const auto s = ctx.deployment.settings.find(name); s != ctx.deployment.settings.end() && s->second.vendor) {
-      ctx.deployment.transport.vendor = *s->second.vendor;
-    }
+    // Precedence: transport < services.<name>.dds and its host's settings < HDRIVE_* < flags.
+    ctx.deployment.transport = transport_for(ctx.deployment, name);
     transport::apply_transport_environment(ctx.deployment.transport);
     (void)transport::apply_transport_flags(ctx.deployment.transport, args);
     if (adjust) adjust(ctx.deployment.transport);
@@ -66,7 +67,9 @@ int run_service(const std::string& name, const std::string& summary, int argc, c
   try {
     ctx.participant = std::make_unique<transport::Participant>(ctx.deployment.transport);
     ctx.status = std::make_unique<StatusReporter>(*ctx.participant, name);
+    ctx.heartbeat = std::make_unique<LoopHeartbeat>();
     const int code = body(ctx);
+    ctx.heartbeat->stop();
     ctx.status->set_lifecycle(signals::Lifecycle::finalized);
     ctx.status->stop();
     return code;

@@ -12,7 +12,14 @@
 //     logger:     {out, overwrite, realtime}
 //     bridge:     {config, realtime}               # hardware bridge (docs/bridge.md)
 //     telemetry:  {rate, realtime}                 # decimated stream for remote viewers
-//   every service section may also set dds: cyclonedds|fastdds (this process's DDS vendor).
+//   every service section may also set dds: cyclonedds|fastdds (this process's DDS vendor) and
+//   host: NAME (where it runs, one of hosts:).
+//   hosts:                                     # optional; absent = everything on this machine
+//     NAME: {address, interface, shm, roudi}   # address feeds the peer list when multicast is off
+//   graph.fast_path: host|network              # may the servo run away from its plant source?
+// Placement rules (checked at load, docs/deployment.md "Validation"): every service on a known
+// host; the servo on its plant source's host unless graph.fast_path is network; sim and bridge
+// (both plant sources) together only on the same host; shm: on only where a RouDi is provided.
 #pragma once
 
 #include <map>
@@ -31,9 +38,25 @@ enum class Timing {
   lockstep,  ///< the plant source advances only when the command for its sample arrived
 };
 
+/// Who provides iceoryx's RouDi on a host (hosts.NAME.roudi).
+enum class RoudiProvider {
+  launch,  ///< `hdrive launch` starts one when none runs (default)
+  system,  ///< a system service (deploy/systemd/iox-roudi.service) must already run
+  none,    ///< no RouDi: shared memory is off for every process on that host
+};
+
+struct HostSettings {
+  std::string name;
+  std::string address;                    ///< hosts.NAME.address: IP or name others reach it by
+  std::string network_interface;          ///< hosts.NAME.interface: overrides transport.interface
+  std::optional<transport::ShmMode> shm;  ///< hosts.NAME.shm: overrides transport.shm
+  RoudiProvider roudi = RoudiProvider::launch;
+};
+
 struct ServiceSettings {
   runtime::RealtimeConfig realtime{};
   std::optional<transport::Vendor> vendor;  ///< services.<name>.dds; overrides transport.dds
+  std::string host;                         ///< services.<name>.host ("" when hosts: is absent)
 };
 
 struct DeploymentConfig {
@@ -43,6 +66,8 @@ struct DeploymentConfig {
   sim::SimulationConfig simulation{};       ///< experiment, rate, plant, controller, limits, ...
   std::vector<std::string> services;        ///< services listed, in file order
   std::map<std::string, ServiceSettings> settings;
+  std::vector<HostSettings> hosts;          ///< hosts:, in file order; empty = one machine
+  bool fast_path_network = false;           ///< graph.fast_path: network
   // Service-specific values not part of the control behaviour.
   int sample_timeout_periods = 20;          ///< servo/supervisor: samples missing this long = fault
   double lockstep_timeout = 2.0;            ///< [s] longest wait for a peer in lockstep before
@@ -61,5 +86,21 @@ struct DeploymentConfig {
 [[nodiscard]] DeploymentConfig load_deployment(const std::string& path);
 
 [[nodiscard]] const char* timing_name(Timing t);
+
+/// The host entry named `name`, or nullptr.
+[[nodiscard]] const HostSettings* find_host(const DeploymentConfig& d, const std::string& name);
+
+/// The services placed on `host` in file order; all services when `host` is "" (one machine runs
+/// the whole file). Throws ConfigError naming the file when `host` is not one of hosts:.
+[[nodiscard]] std::vector<std::string> services_on(const DeploymentConfig& d, const std::string& host);
+
+/// Whether shared memory can be used by processes on `host` ("" = the one machine): the
+/// effective shm mode after hosts.NAME.shm and hosts.NAME.roudi: none.
+[[nodiscard]] transport::ShmMode shm_on_host(const DeploymentConfig& d, const std::string& host);
+
+/// The transport settings of one service process, before environment and flags: the file's
+/// transport section, then services.<name>.dds, then its host's interface and shm, and, with
+/// multicast off and no transport.peers, the peer list made of every host's address.
+[[nodiscard]] transport::TransportConfig transport_for(const DeploymentConfig& d, const std::string& service);
 
 }  // namespace hdrive::service

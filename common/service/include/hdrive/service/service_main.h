@@ -1,6 +1,7 @@
 // What every service's main does before and after its loop: parse the command line (--config,
 // transport flags, --help), load the deployment file, apply the real-time settings, install the
-// SIGINT/SIGTERM handlers, create the participant. A service main is then a few lines:
+// SIGINT/SIGTERM handlers, create the participant, and (under systemd) report readiness and
+// watchdog pings for the loop (sd_notify.h). A service main is then a few lines:
 //
 //   return hdrive::service::run_service("servo", "summary", argc, argv, [](ServiceContext& ctx) {
 //     ServoService s(ctx); return s.run(); });
@@ -11,6 +12,7 @@
 #include <string>
 
 #include "hdrive/service/deployment.h"
+#include "hdrive/service/sd_notify.h"
 #include "hdrive/service/status_reporter.h"
 #include "hdrive/transport/participant.h"
 
@@ -21,7 +23,10 @@ struct ServiceContext {
   DeploymentConfig deployment;
   std::unique_ptr<transport::Participant> participant;
   std::unique_ptr<StatusReporter> status;
-  /// True once SIGINT/SIGTERM arrived: the loop should finish its cycle and return.
+  std::unique_ptr<LoopHeartbeat> heartbeat;  ///< systemd READY=1 / WATCHDOG=1 (sd_notify.h)
+  /// True once SIGINT/SIGTERM arrived: the loop should finish its cycle and return. Every loop
+  /// calls this once per iteration, so it is also the loop's heartbeat: the first call means
+  /// "the loop runs" (READY=1), later calls keep the systemd watchdog pings going.
   [[nodiscard]] bool stop_requested() const;
 };
 

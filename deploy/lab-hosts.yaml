@@ -1,0 +1,44 @@
+# The lab: rig (real-time PC wired to the rig), control (supervisor), desk (logger and operator
+# tools). docs/deployment.md describes every key.
+#   rig:     hdrive launch deploy/lab-hosts.yaml --host rig
+#   control: hdrive launch deploy/lab-hosts.yaml --host control
+#   desk:    hdrive launch deploy/lab-hosts.yaml --host desk
+#            hdrive status --multicast off --peer 10.80.0.1 --peer 10.80.0.2 --peer 10.80.0.3
+# On one machine `hdrive launch deploy/lab-hosts.yaml` starts everything.
+transport:
+  domain: 0
+  multicast: false       # lab networks: unicast discovery through the hosts' addresses
+  shm: auto
+hosts:
+  rig:
+    address: 10.80.0.1
+    interface: lab0
+    roudi: launch        # or system: deploy/systemd/iox-roudi.service
+  control:
+    address: 10.80.0.2
+    interface: lab0
+    roudi: none          # one process: UDP only
+  desk:
+    address: 10.80.0.3
+    interface: lab0
+    roudi: none
+graph:
+  rate: 2000
+  timing: realtime
+  experiment: periodic
+  duration: 20
+services:
+  logger:
+    host: desk
+    out: run.db
+    overwrite: true
+  sim:
+    host: rig
+    plant: rigid3
+    params: ../sim/params/rigid3-table-4-1.yaml
+  servo:
+    host: rig            # with its plant source: the fast path stays on shared memory
+    controller: vimfc
+    current_limit: 5
+  supervisor:
+    host: control

@@ -1,0 +1,97 @@
+// hosts: and placement validation of the deployment file (docs/deployment.md "Validation").
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "hdrive/service/config_section.h"
+#include "hdrive/service/deployment.h"
+
+namespace hdrive::service {
+namespace {
+
+const std::string kHosts =
+    "transport: {multicast: false}\n"
+    "hosts:\n"
+    "  rig: {address: 10.80.0.1, interface: lab0}\n"
+    "  control: {address: 10.80.0.2, roudi: none}\n"
+    "  desk: {address: 10.80.0.3, roudi: none}\n";
+
+std::string write(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / ("hdrive-mh-" + name + ".yaml");
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+/// The error message of loading `text`, or "" when it loads.
+std::string error_of(const std::string& name, const std::string& text) {
+  try {
+    (void)load_deployment(write(name, text));
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(DeploymentHosts, PlacementPeersAndHostSettings) {
+  const auto d = load_deployment(write("ok", kHosts +
+                                                 "services:\n  sim: {host: rig}\n  servo: {host: rig}\n"
+                                                 "  supervisor: {host: control}\n  logger: {host: desk}\n"));
+  ASSERT_EQ(d.hosts.size(), 3u);
+  EXPECT_EQ(services_on(d, "rig"), (std::vector<std::string>{"sim", "servo"}));
+  EXPECT_EQ(services_on(d, "control"), (std::vector<std::string>{"supervisor"}));
+  EXPECT_EQ(services_on(d, "").size(), 4u);
+  const auto servo = transport_for(d, "servo");
+  EXPECT_EQ(servo.network_interface, "lab0");
+  EXPECT_EQ(servo.shm, transport::ShmMode::automatic);
+  EXPECT_EQ(servo.peers, (std::vector<std::string>{"10.80.0.1", "10.80.0.2", "10.80.0.3"}));
+  EXPECT_EQ(transport_for(d, "supervisor").shm, transport::ShmMode::off);  // roudi: none
+  EXPECT_THROW((void)services_on(d, "lab"), ConfigError);
+}
+
+TEST(DeploymentHosts, OldFilesWithoutHostsStillLoad) {
+  const auto d = load_deployment(std::string(HDRIVE_SOURCE_DIR) + "/deploy/sim-graph.yaml");
+  EXPECT_TRUE(d.hosts.empty());
+  EXPECT_EQ(services_on(d, "").size(), d.services.size());
+  EXPECT_EQ(transport_for(d, "servo").peers, d.transport.peers);
+}
+
+TEST(DeploymentHosts, ClearErrors) {
+  struct Case {
+    const char* name;
+    std::string text;
+    const char* key;
+    const char* words;
+  };
+  const Case cases[] = {
+      {"unknown-host", kHosts + "services:\n  sim: {host: lab}\n", "services.sim.host", "unknown host 'lab'"},
+      {"missing-host", kHosts + "services:\n  sim: {host: rig}\n  logger: {}\n", "services.logger.host", "missing"},
+      {"no-hosts", "services:\n  sim: {host: rig}\n", "services.sim.host", "no hosts: section"},
+      {"unknown-service", kHosts + "services:\n  simulator: {host: rig}\n", "services", "unknown service"},
+      {"servo-away", kHosts + "services:\n  sim: {host: rig}\n  servo: {host: control}\n", "services.servo.host",
+       "graph.fast_path: network"},
+      {"two-sources", kHosts + "services:\n  sim: {host: rig}\n  bridge: {host: desk, config: x.yaml}\n",
+       "services.bridge.host", "both plant sources"},
+      {"shm-no-roudi", "hosts:\n  rig: {shm: on, roudi: none}\nservices:\n  sim: {}\n", "hosts.rig.shm", "roudi"},
+      {"global-shm-no-roudi", "transport: {shm: on}\n" + kHosts.substr(kHosts.find("hosts:")) +
+                                  "services:\n  sim: {host: rig}\n  supervisor: {host: control}\n",
+       "hosts.control.roudi", "shared memory"},
+      {"bad-roudi", "hosts:\n  rig: {roudi: maybe}\nservices:\n  sim: {}\n", "hosts.rig.roudi", ""},
+      {"bad-host-key", "hosts:\n  rig: {adress: 1.2.3.4}\nservices:\n  sim: {}\n", "adress", ""},
+  };
+  for (const auto& c : cases) {
+    const std::string e = error_of(c.name, c.text);
+    EXPECT_NE(e.find("hdrive-mh-" + std::string(c.name) + ".yaml"), std::string::npos) << c.name << ": " << e;
+    EXPECT_NE(e.find(c.key), std::string::npos) << c.name << ": " << e;
+    EXPECT_NE(e.find(c.words), std::string::npos) << c.name << ": " << e;
+  }
+  // The accepted variants of the rejected ones.
+  EXPECT_EQ(error_of("servo-network", kHosts + "graph: {fast_path: network}\nservices:\n  sim: {host: rig}\n"
+                                               "  servo: {host: control}\n"),
+            "");
+  EXPECT_EQ(error_of("one-host-default", "hosts:\n  rig: {}\nservices:\n  sim: {}\n  servo: {}\n"), "");
+}
+
+}  // namespace
+}  // namespace hdrive::service
