@@ -5,6 +5,7 @@
 
 #include "hdrive/control/experiments.h"
 #include "hdrive/nodes/sim_node.h"
+#include "hdrive/nodes/source_gate.h"
 #include "hdrive/runtime/loop_stats.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
@@ -17,11 +18,15 @@ using namespace std::chrono;
 using service::Publisher;
 using service::Subscriber;
 
+/// [s] a selection older than this makes the sim inactive (the supervisor republishes every 50 ms).
+constexpr double kSelectionTimeout = 0.5;
+
 struct SimIo {
-  explicit SimIo(transport::Participant& p) : measured(p), truth(p), commands(p) {}
+  explicit SimIo(transport::Participant& p) : measured(p), truth(p), commands(p), selection(p) {}
   Publisher<signals::MeasuredState> measured;
   Publisher<signals::PlantTruth> truth;
   Subscriber<signals::CurrentCommand> commands;
+  Subscriber<signals::PlantSelection> selection;
 };
 
 /// Lockstep: waits for the command answering sample `seq`. False when none came in time.
@@ -68,7 +73,12 @@ int run_sim(service::ServiceContext& ctx) {
                service::timing_name(d.timing), d.simulation.rate,
                d.simulation.plant == sim::PlantKind::tilt4 ? "tilt4" : "rigid3", d.simulation.experiment.c_str());
 
-  ctx.status->set_lifecycle(signals::Lifecycle::active);
+  // With the hardware bridge in the graph, the sim feeds the loop only while the supervisor
+  // selects it (docs/bridge.md "Runtime swap"); alone, it is the plant source as before.
+  const bool gated = service::lists(d, "bridge");
+  nodes::SourceGate gate(signals::PlantSource::sim, kSelectionTimeout);
+  bool active = !gated;
+  ctx.status->set_lifecycle(gated ? signals::Lifecycle::inactive : signals::Lifecycle::active);
   const double period = 1.0 / d.simulation.rate;
   runtime::LoopStats stats(period);
   runtime::PeriodicTimer timer(period);
@@ -77,6 +87,27 @@ int run_sim(service::ServiceContext& ctx) {
   while (!ctx.stop_requested()) {
     if (lockstep && node.seq() >= steps_total) break;
     const double start = runtime::monotonic_now();
+    if (gated) {
+      io.selection.take_each([&](const signals::PlantSelection& s) { gate.on_selection(s, start); });
+      if (gate.active(start) != active) {
+        active = !active;
+        ctx.status->set_lifecycle(active ? signals::Lifecycle::active : signals::Lifecycle::inactive);
+        ctx.status->post_event(signals::Severity::info, active ? 10u : 11u,
+                               active ? "plant source sim active (selected by the supervisor)"
+                                      : "plant source sim inactive: no measured state, no current",
+                               node.time());
+      }
+    }
+    if (!active) {  // publishes nothing into the loop, drains and ignores commands, holds zero current
+      stats.record(start, runtime::monotonic_now());
+      timer.wait_next();
+      io.commands.take_each([](const signals::CurrentCommand&) {});
+      signals::CurrentCommand off;
+      off.measured_seq = node.seq();
+      (void)node.apply(off);
+      (void)node.advance();
+      continue;
+    }
     io.measured.publish(node.measure());
     signals::CurrentCommand cmd;
     bool got = false;

@@ -2,11 +2,13 @@
 
 #include <chrono>
 #include <cstdio>
+#include <string>
 
 #include "hdrive/nodes/supervisor_node.h"
 #include "hdrive/runtime/loop_stats.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
+#include "hdrive/service/graph_wiring.h"
 
 namespace hdrive::services {
 namespace {
@@ -15,18 +17,55 @@ using namespace std::chrono;
 
 struct SupervisorIo {
   explicit SupervisorIo(transport::Participant& p)
-      : measured(p), commands(p), setpoints(p), telemetry(p), acks(p) {}
+      : measured(p), commands(p), setpoints(p), telemetry(p), acks(p), selection(p) {}
   service::Subscriber<signals::MeasuredState> measured;
   service::Subscriber<signals::OperatorCommand> commands;
   service::Publisher<signals::ServoSetpoint> setpoints;
   service::Publisher<signals::SupervisorTelemetry> telemetry;
   service::Publisher<signals::CommandAck> acks;
+  service::Publisher<signals::PlantSelection> selection;
 };
 
-void handle_commands(SupervisorIo& io, nodes::SupervisorNode& node, service::ServiceContext& ctx) {
+/// [s] the selection is republished at least this often (sources time it out after 0.5 s).
+constexpr double kSelectionPeriod = 0.05;
+
+/// [s] break before make: after a change no source is selected for this long, so the old source
+/// has stopped (and the servo's answers to it are drained) before the new one starts.
+constexpr double kHandoverGap = 0.2;
+
+/// Publishes the selected plant source on a change and every kSelectionPeriod; for kHandoverGap
+/// after a change it publishes `none` (docs/bridge.md "Runtime swap").
+class SelectionPublisher {
+ public:
+  void tick(SupervisorIo& io, const nodes::SupervisorNode& node, double now) {
+    if (node.selection() != msg_.selection) changed_at_ = now;
+    const signals::PlantSource source = now - changed_at_ < kHandoverGap ? signals::PlantSource::none : node.selected_source();
+    if (node.selection() == msg_.selection && source == msg_.source && msg_.heartbeat > 0 && now - last_ < kSelectionPeriod) {
+      return;
+    }
+    msg_.selection = node.selection();
+    msg_.source = source;
+    ++msg_.heartbeat;
+    io.selection.publish(msg_);
+    last_ = now;
+  }
+
+ private:
+  signals::PlantSelection msg_{};
+  double last_ = 0.0;
+  double changed_at_ = -1e9;
+};
+
+void handle_commands(SupervisorIo& io, nodes::SupervisorNode& node, service::ServiceContext& ctx, double t) {
   io.commands.take_each([&](const signals::OperatorCommand& c) {
+    const std::uint64_t selection = node.selection();
     const signals::CommandAck ack = node.handle(c);
     io.acks.publish(ack);
+    if (c.kind == signals::CommandKind::select_plant) {
+      // The swap in the log: request outcome now, completion at the new source's first sample.
+      ctx.status->post_event(ack.accepted ? signals::Severity::info : signals::Severity::warning,
+                             node.selection() != selection ? 20u : 21u, std::string(ack.reason.view()).c_str(), t);
+    }
     std::fprintf(stderr, "hdrive-supervisor: command %llu from %u: %s\n",
                  static_cast<unsigned long long>(c.command_id), c.client_id, std::string(ack.reason.view()).c_str());
     ctx.status->set_detail(nodes::state_name(node.state()));
@@ -46,7 +85,12 @@ int run_supervisor(service::ServiceContext& ctx) {
   const service::DeploymentConfig& d = ctx.deployment;
   const bool lockstep = d.timing == service::Timing::lockstep;
   const double period = 1.0 / d.simulation.rate;
-  nodes::SupervisorNode node(sim::supervisor_node_config(d.simulation));
+  nodes::SupervisorNodeConfig config = sim::supervisor_node_config(d.simulation);
+  // The plant source selected at start: the simulator when the graph has one, else the rig.
+  config.source = service::lists(d, "sim") || !service::lists(d, "bridge") ? signals::PlantSource::sim
+                                                                          : signals::PlantSource::hardware;
+  nodes::SupervisorNode node(config);
+  SelectionPublisher selection;
   SupervisorIo io(*ctx.participant);
   if (lockstep) {
     for (const auto& c : {command(signals::CommandKind::enable), command(signals::CommandKind::start, d.simulation.experiment)}) {
@@ -64,8 +108,9 @@ int run_supervisor(service::ServiceContext& ctx) {
   bool seen_sample = false;
   signals::SupervisorState last_state = node.state();
   while (!ctx.stop_requested()) {
-    handle_commands(io, node, ctx);
-    if (!io.measured.wait(seen_sample ? sample_timeout : nanoseconds(milliseconds(100)))) {
+    handle_commands(io, node, ctx, m.t);
+    selection.tick(io, node, runtime::monotonic_now());
+    if (!io.measured.wait(seen_sample ? sample_timeout : nanoseconds(milliseconds(50)))) {
       if (!seen_sample) continue;
       const auto out = node.on_missing_sample();
       io.setpoints.publish(out.setpoint);
@@ -73,9 +118,24 @@ int run_supervisor(service::ServiceContext& ctx) {
       seen_sample = false;  // one fault per outage; wait quietly for the source to return
     } else {
       const double start = runtime::monotonic_now();
-      if (!io.measured.take_latest(m)) continue;
+      // Newest sample of the selected source; any other source's samples never reach the node.
+      bool got = false;
+      io.measured.take_each([&](const signals::MeasuredState& s) {
+        if (node.accepts(s)) {
+          m = s;
+          got = true;
+        }
+      });
+      if (!got) continue;
       seen_sample = true;
       const auto out = node.on_sample(m);
+      if (node.take_swap_completed()) {
+        char text[128];
+        std::snprintf(text, sizeof text, "plant source %s feeds the loop from seq %llu (x %.4f, y1 %.4f, y2 %.4f m)",
+                      nodes::plant_source_name(m.source), static_cast<unsigned long long>(m.seq), m.x, m.y1, m.y2);
+        ctx.status->post_event(signals::Severity::info, 22, text, m.t);
+        std::fprintf(stderr, "hdrive-supervisor: %s\n", text);
+      }
       io.setpoints.publish(out.setpoint);
       io.telemetry.publish(out.telemetry);
       stats.record(start, runtime::monotonic_now());

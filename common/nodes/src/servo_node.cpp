@@ -59,8 +59,12 @@ ServoNodeOutput ServoNode::on_missing_sample() {
 
 ServoNodeOutput ServoNode::on_sample(const signals::MeasuredState& m, const signals::ServoSetpoint* sp) {
   ++cycle_;
+  // Another source is adopted only while nothing drives: servo disabled and set-point disabling.
+  const bool other_source = source_ && m.source != *source_;
+  const bool adopt = other_source && !enabled_ && (sp == nullptr || !sp->enable);
+  if (adopt) last_measured_seq_.reset();  // it counts its own seq
   const bool in_order = !last_measured_seq_ || m.seq > *last_measured_seq_;
-  if (!finite(m) || !in_order) {
+  if (!finite(m) || !in_order || (other_source && !adopt)) {
     fault_ = true;
     last_measured_seq_.reset();
     enabled_ = false;
@@ -68,6 +72,7 @@ ServoNodeOutput ServoNode::on_sample(const signals::MeasuredState& m, const sign
     return zero_output(st::invalid_input);
   }
   last_measured_seq_ = m.seq;
+  source_ = m.source;
   last_t_ = m.t;
   fault_ = false;  // a valid sample clears the fault, whether or not a set-point enables
   const MachinePosition measured = position_of(m);

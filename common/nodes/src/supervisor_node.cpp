@@ -40,6 +40,21 @@ const char* command_name(CommandKind kind) {
   return "unknown";
 }
 
+std::optional<signals::PlantSource> plant_source_from_name(std::string_view name) {
+  if (name == "sim") return signals::PlantSource::sim;
+  if (name == "hardware" || name == "bridge") return signals::PlantSource::hardware;
+  return std::nullopt;
+}
+
+const char* plant_source_name(signals::PlantSource source) {
+  switch (source) {
+    case signals::PlantSource::none: return "none";
+    case signals::PlantSource::sim: return "sim";
+    case signals::PlantSource::hardware: return "hardware";
+  }
+  return "unknown";
+}
+
 const char* state_name(SupervisorState state) {
   switch (state) {
     case SupervisorState::idle: return "idle";
@@ -51,7 +66,13 @@ const char* state_name(SupervisorState state) {
 }
 
 SupervisorNode::SupervisorNode(const SupervisorNodeConfig& config)
-    : config_(config), controller_(config.controller) {}
+    : config_(config), controller_(config.controller), source_(config.source) {}
+
+bool SupervisorNode::take_swap_completed() {
+  const bool done = swap_completed_;
+  swap_completed_ = false;
+  return done;
+}
 
 void SupervisorNode::enter_fault(const std::string& reason) {
   state_ = SupervisorState::fault;
@@ -83,6 +104,9 @@ signals::CommandAck SupervisorNode::handle(const signals::OperatorCommand& c) {
     case CommandKind::enable:
       if (state_ == SupervisorState::fault) return refuse("a fault is latched (" + fault_reason_ + "); send reset first");
       if (state_ != SupervisorState::idle) return refuse("already enabled");
+      if (swap_pending_) {
+        return refuse(std::string("no sample from the newly selected plant source (") + plant_source_name(source_) + ") yet");
+      }
       enter_hold();
       break;
     case CommandKind::disable:
@@ -113,8 +137,29 @@ signals::CommandAck SupervisorNode::handle(const signals::OperatorCommand& c) {
       state_ = SupervisorState::idle;
       fault_reason_.clear();
       break;
-    case CommandKind::select_plant:
-      return refuse("plant selection is not available in this version");
+    case CommandKind::select_plant: {
+      const auto source = plant_source_from_name(c.argument.view());
+      if (!source) return refuse("unknown plant source '" + std::string(c.argument.view()) + "' (known: sim, hardware)");
+      if (state_ == SupervisorState::running) return refuse("an experiment is running; stop and disable first (the swap needs the amplifiers off)");
+      if (state_ == SupervisorState::hold) return refuse("the amplifiers are enabled; send disable first (the swap needs idle)");
+      if (state_ == SupervisorState::fault) return refuse("a fault is latched (" + fault_reason_ + "); send reset first");
+      if (*source == source_) {
+        ack.accepted = true;
+        ack.state = state_;
+        ack.reason.assign(std::string("select-plant: ") + plant_source_name(source_) + " is already the plant source");
+        return ack;
+      }
+      source_ = *source;
+      ++selection_;
+      last_.reset();
+      swap_pending_ = true;
+      swap_completed_ = false;
+      ack.accepted = true;
+      ack.state = state_;
+      ack.reason.assign(std::string("select-plant done: ") + plant_source_name(source_) +
+                        " selected, amplifiers off; enable once its first sample arrived");
+      return ack;
+    }
     default:
       return refuse("unknown command kind " + std::to_string(static_cast<int>(c.kind)));
   }
@@ -136,6 +181,20 @@ SupervisorNodeOutput SupervisorNode::on_missing_sample() {
 SupervisorNodeOutput SupervisorNode::on_sample(const signals::MeasuredState& m) {
   ++cycle_;
   const bool enabled = state_ == SupervisorState::hold || state_ == SupervisorState::running;
+  if (!accepts(m)) {  // not the selected source: never reaches the controller
+    SupervisorNodeOutput out;
+    out.setpoint.seq = out.telemetry.seq = cycle_;
+    out.telemetry.state = state_;
+    return out;
+  }
+  if (swap_pending_) {
+    swap_pending_ = false;
+    swap_completed_ = true;
+  }
+  constexpr std::uint32_t latched = signals::flags::amp_fault | signals::flags::limit_switch | signals::flags::watchdog;
+  if (enabled && m.source == signals::PlantSource::hardware && (m.flags & latched) != 0u) {
+    enter_fault("hardware bridge interlock tripped (amplifiers disabled by the bridge)");
+  }
   if (!finite(m)) {
     if (enabled) enter_fault("measured state has a non-finite value");
     SupervisorNodeOutput out;

@@ -9,6 +9,11 @@
 //     calls on_missing_sample() when its wait times out): enable = false, zero current, fault.
 //     The fault clears on the next valid sample (a restarted source may count from 0 again);
 //     if the last set-point still enables, the servo then holds where the plant is, bumplessly.
+//   - plant source (MeasuredState.source): the servo follows one source at a time. A sample from
+//     another source is adopted only while nothing drives (servo disabled and the set-point
+//     disabling: the supervisor swaps sources in idle only); it then counts its own seq, so the servo resynchronises to it
+//     without a fault. While driving, a sample from another source is invalid (fault, zero
+//     current): a second source can never drive the loop.
 // Mode `ideal` bypasses the filters: the set-point's current feed-forward goes straight to the
 // amplifiers (the report's simulation without servo loops, "--controller ideal"), clipped to
 // loop.current_limit like every other command (ClosedLoop gives the ideal servo a limit no IO-law
@@ -48,6 +53,8 @@ class ServoNode {
 
   [[nodiscard]] bool faulted() const { return fault_; }
   [[nodiscard]] bool holding() const { return holding_; }
+  /// The plant source the servo follows (none before the first valid sample).
+  [[nodiscard]] signals::PlantSource source() const { return source_.value_or(signals::PlantSource::none); }
 
  private:
   ServoNodeOutput zero_output(std::uint32_t status) const;
@@ -58,6 +65,7 @@ class ServoNode {
   ServoLoop3 loop_;
   std::uint64_t cycle_ = 0;
   std::optional<std::uint64_t> last_measured_seq_;
+  std::optional<signals::PlantSource> source_;  // the source followed
   double last_t_ = 0.0;
   bool fault_ = false;
   bool enabled_ = false;

@@ -7,14 +7,24 @@
 // idle and fault: set-points disable the amplifiers. hold: the position latched on entering
 // hold (valid, zero feed-forward). running: the experiment's reference through (3.11), the IO
 // law and the virtual internal model, seeded from the measured state at the start (no jump).
-// Faults: a non-finite or out-of-travel measured state while enabled, a missing sample, or the
-// controller reporting invalid input. Commands that are invalid in the current state are refused
+// Faults: a non-finite or out-of-travel measured state while enabled, a missing sample, the
+// controller reporting invalid input, or (hardware source only) a sample flagged with a latched
+// bridge interlock (amp_fault, limit_switch, watchdog) while enabled.
+//
+// Plant selection (issue 6, docs/bridge.md "Runtime swap"): the node holds the selected plant
+// source and accepts measured samples only from it (accepts()); the service drops the others
+// before on_sample. `select-plant sim|hardware` is carried out only in idle (amplifiers off):
+// refused while running an experiment, in hold (enabled) and with a latched fault. It changes the
+// selection (selection() + 1), forgets the last sample, and refuses enable until the first
+// sample of the new source arrived (take_swap_completed() reports that sample once), so hold
+// later latches the new source's measured position: no set-point jump. Commands that are invalid in the current state are refused
 // with a reason; nothing changes then.
 #pragma once
 
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "hdrive/control/experiments.h"
 #include "hdrive/control/high_level_controller.h"
@@ -26,6 +36,7 @@ struct SupervisorNodeConfig {
   HighLevelConfig controller{};
   double travel_limit = 0.35;  ///< |r_x|, |r_y| beyond this while enabled is a fault [m]
   double experiment_duration = 0.0;  ///< [s]; 0: each experiment's own length
+  signals::PlantSource source = signals::PlantSource::sim;  ///< selected plant source at start
 };
 
 struct SupervisorNodeOutput {
@@ -48,6 +59,15 @@ class SupervisorNode {
   [[nodiscard]] signals::SupervisorState state() const { return state_; }
   [[nodiscard]] const std::string& fault_reason() const { return fault_reason_; }
   [[nodiscard]] const std::optional<Experiment>& experiment() const { return experiment_; }
+  /// The plant source whose samples feed the loop.
+  [[nodiscard]] signals::PlantSource selected_source() const { return source_; }
+  /// +1 per accepted change of the selected source (0 at start).
+  [[nodiscard]] std::uint64_t selection() const { return selection_; }
+  /// True when `measured` comes from the selected source (only those may reach on_sample).
+  [[nodiscard]] bool accepts(const signals::MeasuredState& measured) const { return measured.source == source_; }
+  /// After a select-plant: true once, at the first sample of the new source (then in last_sample()).
+  [[nodiscard]] bool take_swap_completed();
+  [[nodiscard]] const std::optional<signals::MeasuredState>& last_sample() const { return last_; }
 
  private:
   void enter_fault(const std::string& reason);
@@ -64,7 +84,15 @@ class SupervisorNode {
   MachinePosition hold_position_{};
   std::uint64_t cycle_ = 0;
   std::optional<signals::MeasuredState> last_;
+  signals::PlantSource source_ = signals::PlantSource::sim;
+  std::uint64_t selection_ = 0;
+  bool swap_pending_ = false;    // selected, no sample of the new source yet
+  bool swap_completed_ = false;  // the first sample of the new source arrived, not yet reported
 };
+
+/// "sim" / "hardware" (also "bridge") -> source; nullopt for another name.
+[[nodiscard]] std::optional<signals::PlantSource> plant_source_from_name(std::string_view name);
+[[nodiscard]] const char* plant_source_name(signals::PlantSource source);
 
 /// "enable", "start", ...: the operator-facing name of a command kind.
 [[nodiscard]] const char* command_name(signals::CommandKind kind);

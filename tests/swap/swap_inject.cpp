@@ -1,0 +1,71 @@
+// swap_inject: the test's hand on the running graph (tests/swap). It publishes what no service
+// would, to trip the bridge's interlocks:
+//   swap_inject DOMAIN late|nan|over    one CurrentCommand answering the newest bridge sample:
+//                                       late: measured_seq 100 samples old; nan: i_x = NaN;
+//                                       over: i_x = 100 A (beyond any trip_current)
+//   swap_inject DOMAIN param NAME VALUE a ParameterUpdate to target "bridge" (emulated fault inputs)
+// Exit 0 when published, 1 when no bridge sample was seen, 2 for bad usage.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <string>
+#include <thread>
+
+#include "hdrive/service/endpoints.h"
+#include "hdrive/transport/participant.h"
+
+using namespace std::chrono;
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: swap_inject DOMAIN late|nan|over | swap_inject DOMAIN param NAME VALUE\n");
+    return 2;
+  }
+  hdrive::transport::TransportConfig tc;
+  tc.domain = static_cast<std::uint32_t>(std::atoi(argv[1]));
+  tc.shm = hdrive::transport::ShmMode::off;
+  hdrive::transport::Participant participant(tc);
+  const std::string what = argv[2];
+  if (what == "param") {
+    if (argc != 5) return 2;
+    hdrive::service::Publisher<hdrive::signals::ParameterUpdate> pub(participant);
+    for (int i = 0; i < 300 && pub.writer().status().matched_readers < 1; ++i) std::this_thread::sleep_for(milliseconds(10));
+    hdrive::signals::ParameterUpdate u;
+    u.update_id = 1;
+    u.target.assign("bridge");
+    u.name.assign(argv[3]);
+    u.value = std::atof(argv[4]);
+    const bool ok = pub.publish(u);
+    std::this_thread::sleep_for(milliseconds(200));  // reliable delivery before the participant goes
+    return ok ? 0 : 1;
+  }
+  if (what != "late" && what != "nan" && what != "over") return 2;
+  hdrive::service::Subscriber<hdrive::signals::MeasuredState> measured(participant);
+  hdrive::service::Publisher<hdrive::signals::CurrentCommand> commands(participant);
+  for (int i = 0; i < 300 && commands.writer().status().matched_readers < 1; ++i) std::this_thread::sleep_for(milliseconds(10));
+  hdrive::signals::MeasuredState m;
+  bool seen = false;
+  const auto deadline = steady_clock::now() + seconds(5);
+  while (steady_clock::now() < deadline) {
+    (void)measured.wait(milliseconds(50));
+    hdrive::signals::MeasuredState s;
+    if (measured.take_latest(s) && s.source == hdrive::signals::PlantSource::hardware) {
+      m = s;
+      seen = true;
+      if (m.seq > 200) break;
+    }
+  }
+  if (!seen) return 1;
+  hdrive::signals::CurrentCommand c;
+  c.seq = 1;
+  c.t = m.t;
+  c.measured_seq = what == "late" ? m.seq - 100 : m.seq;
+  c.enable = true;
+  if (what == "nan") c.i_x = std::numeric_limits<double>::quiet_NaN();
+  if (what == "over") c.i_x = 100.0;
+  const bool ok = commands.publish(c);
+  std::this_thread::sleep_for(milliseconds(200));
+  return ok ? 0 : 1;
+}

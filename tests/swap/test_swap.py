@@ -1,0 +1,218 @@
+#!/usr/bin/env python3
+"""tests/swap: runtime sim <-> hardware swap and the bridge's interlocks, multi-process, asserted
+on the logged data (SQLite run log of hdrive-logger).
+
+usage: test_swap.py BIN_DIR REPO WORK_DIR DOMAIN Swap|Interlocks
+BIN_DIR holds hdrive, hdrive-{sim,servo,supervisor,logger,bridge} and swap_inject."""
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+import unittest
+
+BIN, REPO, WORK, DOMAIN = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4]
+RATE = 500.0
+FLAG_AMP_ENABLED, FLAG_AMP_FAULT, FLAG_LIMIT, FLAG_WATCHDOG, FLAG_INACTIVE = 1, 2, 4, 8, 16
+SIM, HARDWARE = 1, 2
+
+
+def write_files(work):
+    os.makedirs(work, exist_ok=True)
+    params = os.path.join(REPO, "sim/params/rigid3-table-4-1.yaml")
+    with open(os.path.join(REPO, "deploy/bridge-emulated.yaml")) as f:
+        bridge = f.read()
+    # Same rig at the test's rate; command interlocks with room for a loaded test machine.
+    bridge = (bridge.replace("period: 0.0005", "period: 0.002")
+              .replace("velocity_cutoff: 200.0", "velocity_cutoff: 50.0")
+              .replace("command_timeout_periods: 10", "command_timeout_periods: 50")
+              .replace("max_command_age_periods: 4", "max_command_age_periods: 25")
+              .replace("params: sim/params/rigid3-table-4-1.yaml", "params: " + params))
+    with open(os.path.join(work, "bridge.yaml"), "w") as f:
+        f.write(bridge)
+    deploy = f"""transport: {{domain: {DOMAIN}, shm: off}}
+graph: {{rate: {RATE:.0f}, timing: realtime, experiment: periodic, duration: 3}}
+services:
+  logger: {{out: {work}/run.db, overwrite: true}}
+  sim: {{plant: rigid3, params: {params}}}
+  supervisor: {{}}
+  servo: {{controller: vimfc, current_limit: 5}}
+  bridge: {{config: {work}/bridge.yaml}}
+"""
+    path = os.path.join(work, "graph.yaml")
+    with open(path, "w") as f:
+        f.write(deploy)
+    return path
+
+
+class Graph:
+    def __init__(self, work):
+        self.work = work
+        self.config = write_files(work)
+        self.procs = {}
+
+    def start(self):
+        for name in ["logger", "supervisor", "servo", "bridge", "sim"]:
+            log = open(os.path.join(self.work, name + ".log"), "w")
+            self.procs[name] = subprocess.Popen([os.path.join(BIN, "hdrive-" + name), "--config", self.config],
+                                                stdout=log, stderr=subprocess.STDOUT)
+            time.sleep(0.3)
+        self.pids = {n: p.pid for n, p in self.procs.items()}
+
+    def alive(self, names=("logger", "supervisor", "servo")):
+        return all(self.procs[n].poll() is None and self.procs[n].pid == self.pids[n] for n in names)
+
+    def cmd(self, *args):
+        p = subprocess.run([os.path.join(BIN, "hdrive"), "cmd", *args, "--domain", DOMAIN, "--timeout", "10"],
+                           capture_output=True, text=True, timeout=30)
+        return p.returncode, p.stdout + p.stderr
+
+    def inject(self, *args):
+        return subprocess.run([os.path.join(BIN, "swap_inject"), DOMAIN, *args], timeout=30).returncode
+
+    def stop(self):
+        for name in ["sim", "bridge", "servo", "supervisor", "logger"]:
+            p = self.procs.get(name)
+            if p and p.poll() is None:
+                p.send_signal(signal.SIGINT)
+                try:
+                    p.wait(timeout=15)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                    p.wait()
+
+    def db(self):
+        return sqlite3.connect(os.path.join(self.work, "run.db"))
+
+
+def ok(test, result):
+    code, text = result
+    test.assertEqual(code, 0, text)
+    return text
+
+
+class Swap(unittest.TestCase):
+    def test_swap_and_back(self):
+        g = Graph(os.path.join(WORK, "swap"))
+        try:
+            g.start()
+            time.sleep(2.0)
+            ok(self, g.cmd("enable"))
+            ok(self, g.cmd("start", "periodic"))
+            time.sleep(1.0)
+            code, text = g.cmd("select-plant", "hardware")  # while the experiment runs
+            self.assertNotEqual(code, 0)
+            self.assertIn("experiment is running", text)
+            time.sleep(2.5)  # the experiment ends -> hold
+            code, text = g.cmd("select-plant", "hardware")  # in hold
+            self.assertNotEqual(code, 0)
+            self.assertIn("amplifiers are enabled", text)
+            ok(self, g.cmd("disable"))
+            ok(self, g.cmd("select-plant", "hardware"))
+            time.sleep(1.0)
+            ok(self, g.cmd("enable"))
+            ok(self, g.cmd("start", "periodic"))
+            time.sleep(3.5)
+            ok(self, g.cmd("disable"))
+            ok(self, g.cmd("select-plant", "sim"))
+            time.sleep(1.0)
+            ok(self, g.cmd("enable"))
+            time.sleep(0.5)
+            ok(self, g.cmd("disable"))
+            time.sleep(0.3)
+            self.assertTrue(g.alive(), "servo, supervisor and logger kept running with the same pids")
+        finally:
+            g.stop()
+        db = g.db()
+        rows = db.execute("SELECT source, flags, seq FROM measured_state ORDER BY rowid").fetchall()
+        self.assertGreater(len(rows), 1000)
+        # The inactive source publishes nothing: no inactive flag, and the sources form exactly
+        # the segments sim, hardware, sim (never interleaved).
+        self.assertFalse(any(f & FLAG_INACTIVE for _, f, _ in rows))
+        segments = [rows[0][0]]
+        for s, _, _ in rows[1:]:
+            if s != segments[-1]:
+                segments.append(s)
+        self.assertEqual(segments, [SIM, HARDWARE, SIM])
+        # Every servo answer belongs to a sample the selected source published: servo telemetry
+        # follows the same segment order as measured_state (by its measured_seq continuity).
+        events = [m for (m,) in db.execute("SELECT message FROM event ORDER BY rowid")]
+        self.assertTrue(any("select-plant done: hardware selected" in m for m in events), events)
+        self.assertTrue(any("plant source hardware feeds the loop" in m for m in events), events)
+        self.assertTrue(any("plant source sim feeds the loop" in m for m in events), events)
+        acks = [r for (r,) in db.execute("SELECT reason FROM command_ack WHERE accepted = 0")]
+        self.assertTrue(any("experiment is running" in r for r in acks), acks)
+        # No set-point jump: the first enabling set-point after each disable equals the measured
+        # position of its sample, and consecutive enabled set-points move less than 5 mm.
+        sp = db.execute("SELECT enable, measured_seq, x_pos, y1_pos, y2_pos FROM servo_setpoint ORDER BY rowid").fetchall()
+        prev = None
+        enables = 0
+        for e, mseq, x, y1, y2 in sp:
+            if e and prev is not None and prev[0]:
+                self.assertLess(max(abs(x - prev[2]), abs(y1 - prev[3]), abs(y2 - prev[4])), 5e-3)
+            if e and (prev is None or not prev[0]):
+                enables += 1
+            prev = (e, mseq, x, y1, y2)
+        self.assertGreaterEqual(enables, 3)
+        # The servo never answered a sample while both sources ran: its telemetry rows are in
+        # measured_seq order within each segment (a second source would interleave seqs).
+        st = [m for (m,) in db.execute("SELECT measured_seq FROM servo_telemetry ORDER BY rowid")]
+        backwards = sum(1 for a, b in zip(st, st[1:]) if b < a and b != 0)
+        self.assertLessEqual(backwards, 2)  # the two swaps, where the new source counts on its own
+
+
+class Interlocks(unittest.TestCase):
+    def test_each_interlock_trips_and_resets(self):
+        g = Graph(os.path.join(WORK, "interlocks"))
+        tripped = {}
+        try:
+            g.start()
+            time.sleep(2.0)
+            ok(self, g.cmd("select-plant", "hardware"))
+            time.sleep(1.0)
+            triggers = [
+                ("command_timeout", lambda: (os.kill(g.procs["servo"].pid, signal.SIGSTOP), time.sleep(0.6),
+                                             os.kill(g.procs["servo"].pid, signal.SIGCONT))),
+                ("late_command", lambda: self.assertEqual(g.inject("late"), 0)),
+                ("non_finite_command", lambda: self.assertEqual(g.inject("nan"), 0)),
+                ("over_limit_command", lambda: self.assertEqual(g.inject("over"), 0)),
+                ("limit_switch", lambda: (g.inject("param", "emulated.limit_switch.3", "1"), time.sleep(0.3),
+                                          g.inject("param", "emulated.limit_switch.3", "0"))),
+                ("amp_fault", lambda: (g.inject("param", "emulated.amp_fault.1", "1"), time.sleep(0.3),
+                                       g.inject("param", "emulated.amp_fault.1", "0"))),
+            ]
+            for name, trigger in triggers:
+                ok(self, g.cmd("enable"))
+                time.sleep(0.5)
+                trigger()
+                time.sleep(0.5)
+                g.cmd("reset")  # bridge: latch cleared; supervisor: fault -> idle
+                time.sleep(0.3)
+                g.cmd("disable")
+            ok(self, g.cmd("enable"))  # after the resets the system runs again
+            time.sleep(0.5)
+            ok(self, g.cmd("disable"))
+            self.assertTrue(g.alive(("logger", "supervisor", "servo", "bridge")))
+        finally:
+            g.stop()
+        db = g.db()
+        events = [m for (m,) in db.execute("SELECT message FROM event ORDER BY rowid")]
+        for name, _ in [("command_timeout", 0), ("late_command", 0), ("non_finite_command", 0),
+                        ("over_limit_command", 0), ("limit_switch", 0), ("amp_fault", 0)]:
+            self.assertTrue(any(f"interlock {name} tripped" in m for m in events), (name, events))
+        rows = db.execute("SELECT flags FROM measured_state WHERE source = 2 ORDER BY rowid").fetchall()
+        faulted = [f for (f,) in rows if f & (FLAG_WATCHDOG | FLAG_LIMIT | FLAG_AMP_FAULT)]
+        # Every sample with a latched interlock shows the amplifiers disabled.
+        self.assertTrue(faulted)
+        self.assertFalse(any(f & FLAG_AMP_ENABLED for f in faulted))
+        for bit in (FLAG_WATCHDOG, FLAG_LIMIT, FLAG_AMP_FAULT):
+            self.assertTrue(any(f & bit for f in faulted), bit)
+        # After the last reset: enabled again, with no fault flag.
+        last_fault = max(i for i, (f,) in enumerate(rows) if f & (FLAG_WATCHDOG | FLAG_LIMIT | FLAG_AMP_FAULT))
+        self.assertTrue(any(f & FLAG_AMP_ENABLED for (f,) in rows[last_fault + 1:]))
+
+
+if __name__ == "__main__":
+    group = sys.argv[5]
+    unittest.main(argv=[sys.argv[0], group], verbosity=2)
