@@ -1,4 +1,4 @@
-foreach(component hdrive sim servo supervisor logger bridge)
+foreach(component hdrive sim servo supervisor logger bridge telemetry)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()

@@ -113,7 +113,7 @@ int run_logger(service::ServiceContext& ctx) {
                  std::type_identity<signals::SupervisorTelemetry>, std::type_identity<signals::PlantTruth>,
                  std::type_identity<signals::ServiceStatus>, std::type_identity<signals::OperatorCommand>,
                  std::type_identity<signals::CommandAck>, std::type_identity<signals::ParameterUpdate>,
-                 std::type_identity<signals::Event>>{});
+                 std::type_identity<signals::Event>, std::type_identity<signals::Telemetry>>{});
   writer.start();
   ctx.status->set_lifecycle(signals::Lifecycle::active);
   std::fprintf(stderr, "hdrive-logger: recording to %s\n", d.log_path.c_str());

@@ -4,10 +4,14 @@
  * (docs/topics.md): best-effort, KEEP_LAST 8, volatile, default partition.
  *
  *   hdrive-interop-cyclone-sub DOMAIN COUNT TIMEOUT_S
+ * HDRIVE_INTEROP_TOPIC=telemetry subscribes to hdrive/telemetry (Telemetry) instead;
+ * HDRIVE_INTEROP_RELIABLE=1 requests RELIABLE, which a telemetry writer cannot offer (the
+ * incompatible-QoS case: no sample arrives, the hdrive writer must report it).
  * Discovery comes from CYCLONEDDS_URI (e.g. loopback peers). Prints "samples=N last_seq=S" and
  * exits 0 when COUNT samples arrived within TIMEOUT_S seconds, 1 otherwise, 2 on DDS errors. */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "dds/dds.h"
 #include "hdrive.h"
@@ -22,10 +26,18 @@ int main(int argc, char** argv) {
   const double timeout = strtod(argv[3], NULL);
   const dds_entity_t participant = dds_create_participant(domain, NULL, NULL);
   if (participant < 0) return 2;
+  const char* which = getenv("HDRIVE_INTEROP_TOPIC");
+  const int viewer = which != NULL && strcmp(which, "telemetry") == 0;
+  const char* reliable = getenv("HDRIVE_INTEROP_RELIABLE");
   const dds_entity_t topic =
-      dds_create_topic(participant, &hdrive_msg_SupervisorTelemetry_desc, "hdrive/supervisor_telemetry", NULL, NULL);
+      viewer ? dds_create_topic(participant, &hdrive_msg_Telemetry_desc, "hdrive/telemetry", NULL, NULL)
+             : dds_create_topic(participant, &hdrive_msg_SupervisorTelemetry_desc, "hdrive/supervisor_telemetry", NULL, NULL);
   dds_qos_t* qos = dds_create_qos();
-  dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+  if (reliable != NULL && strcmp(reliable, "1") == 0) {
+    dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  } else {
+    dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+  }
   dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 8);
   dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
   const dds_entity_t reader = dds_create_reader(participant, topic, qos, NULL);
@@ -46,8 +58,13 @@ int main(int argc, char** argv) {
     const dds_return_t n = dds_take(reader, ptrs, infos, 8, 8);  /* NULL buffers: loaned */
     for (dds_return_t i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
-      const hdrive_msg_SupervisorTelemetry* s = ptrs[i];
-      last_seq = (unsigned long long)s->seq;
+      if (viewer) {
+        const hdrive_msg_Telemetry* s = ptrs[i];
+        last_seq = (unsigned long long)s->seq;
+      } else {
+        const hdrive_msg_SupervisorTelemetry* s = ptrs[i];
+        last_seq = (unsigned long long)s->seq;
+      }
       ++samples;
     }
     if (n > 0) dds_return_loan(reader, ptrs, n);

@@ -5,7 +5,8 @@
 //
 //   hdrive-interop-fastdds-sub DOMAIN COUNT TIMEOUT_S [PEER [INTERFACE_ADDR]]
 // Discovery: UDPv4 with PEER (e.g. 127.0.0.1) as initial peer when given, else Fast DDS
-// defaults; INTERFACE_ADDR restricts UDP to that interface (127.0.0.1 on loopback, where
+// defaults; HDRIVE_INTEROP_TOPIC=telemetry subscribes to hdrive/telemetry (Telemetry) instead,
+// HDRIVE_INTEROP_RELIABLE=1 requests RELIABLE (incompatible with the telemetry writers); INTERFACE_ADDR restricts UDP to that interface (127.0.0.1 on loopback, where
 // Fast DDS would otherwise announce only its non-loopback addresses). No type information is sent (Cyclone 0.10.2 would refuse it). Prints
 // "samples=N last_seq=S"; exit 0 when COUNT samples arrived within TIMEOUT_S, 1 otherwise.
 
@@ -22,6 +23,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <thread>
 
 #include "fastdds/hdrivePubSubTypes.h"
@@ -52,14 +54,19 @@ int main(int argc, char** argv) {
   }
   fdds::DomainParticipant* participant = fdds::DomainParticipantFactory::get_instance()->create_participant(domain, pq);
   if (participant == nullptr) return 2;
-  fdds::TypeSupport type(new hdrive::msg::SupervisorTelemetryPubSubType());
+  const char* which = std::getenv("HDRIVE_INTEROP_TOPIC");
+  const bool viewer = which != nullptr && std::strcmp(which, "telemetry") == 0;
+  const char* reliable = std::getenv("HDRIVE_INTEROP_RELIABLE");
+  fdds::TypeSupport type(viewer ? static_cast<fdds::TopicDataType*>(new hdrive::msg::TelemetryPubSubType())
+                                : new hdrive::msg::SupervisorTelemetryPubSubType());
   type->auto_fill_type_information(false);
   type->auto_fill_type_object(false);
   type.register_type(participant);
-  fdds::Topic* topic = participant->create_topic("hdrive/supervisor_telemetry", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Topic* topic = participant->create_topic(viewer ? "hdrive/telemetry" : "hdrive/supervisor_telemetry", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   fdds::Subscriber* subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   fdds::DataReaderQos rq = fdds::DATAREADER_QOS_DEFAULT;
-  rq.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+  const bool want_reliable = reliable != nullptr && std::strcmp(reliable, "1") == 0;
+  rq.reliability().kind = want_reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
   rq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   rq.history().depth = 8;
   rq.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
@@ -72,12 +79,14 @@ int main(int argc, char** argv) {
   long samples = 0;
   unsigned long long last_seq = 0;
   hdrive::msg::SupervisorTelemetry s;
+  hdrive::msg::Telemetry v;
   fdds::SampleInfo info;
   while (samples < want && std::chrono::steady_clock::now() < end) {
     if (!reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 100000000))) continue;
-    while (reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+    while (reader->take_next_sample(viewer ? static_cast<void*>(&v) : static_cast<void*>(&s), &info) ==
+           ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      last_seq = s.seq();
+      last_seq = viewer ? v.seq() : s.seq();
       ++samples;
     }
   }

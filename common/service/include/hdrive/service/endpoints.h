@@ -1,12 +1,19 @@
 // Typed endpoints on signals messages: a Publisher<T> converts into a loaned wire sample and
 // publishes it (zero-copy over SHM), a Subscriber<T> takes wire samples into a fixed buffer and
 // converts them. Allocation-free after construction; never throw on the hot path.
+// Every endpoint enters the process's EndpointRegistry while it lives, so the status thread
+// (StatusReporter) can check its matches and QoS counters without the service doing anything.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
+#include <mutex>
 #include <optional>
+#include <string_view>
+#include <vector>
 
 #include "hdrive/service/wire.h"
 #include "hdrive/transport/reader.h"
@@ -14,10 +21,55 @@
 
 namespace hdrive::service {
 
+/// What the status thread reads of one endpoint: topic, role, QoS profile and DDS counters.
+struct EndpointHealth {
+  std::string_view topic;
+  bool is_writer = false;
+  transport::QosProfile profile = transport::QosProfile::fast_path;
+  std::int32_t matched = 0;              ///< matched remote readers (writer) or writers (reader)
+  std::uint64_t incompatible_qos = 0;    ///< cumulative remote endpoints refused for their QoS
+};
+
+/// The live endpoints of this process. add/remove lock (construction and destruction only);
+/// the endpoints' counters are atomics, so reading them from the status thread is safe.
+class EndpointRegistry {
+ public:
+  using Probe = EndpointHealth (*)(const void* endpoint) noexcept;
+  static EndpointRegistry& instance() {
+    static EndpointRegistry registry;
+    return registry;
+  }
+  void add(const void* endpoint, Probe probe) {
+    const std::lock_guard lock(mutex_);
+    entries_.push_back({endpoint, probe});
+  }
+  void remove(const void* endpoint) {
+    const std::lock_guard lock(mutex_);
+    std::erase_if(entries_, [&](const Entry& e) { return e.endpoint == endpoint; });
+  }
+  /// Calls f(const void* endpoint, const EndpointHealth&) for every live endpoint.
+  template <typename F>
+  void for_each(F&& f) const {
+    const std::lock_guard lock(mutex_);
+    for (const Entry& e : entries_) f(e.endpoint, e.probe(e.endpoint));
+  }
+
+ private:
+  struct Entry {
+    const void* endpoint;
+    Probe probe;
+  };
+  mutable std::mutex mutex_;
+  std::vector<Entry> entries_;
+};
+
 template <typename T>
 class Publisher {
  public:
-  explicit Publisher(transport::Participant& p) : writer_(p) {}
+  explicit Publisher(transport::Participant& p) : writer_(p) { EndpointRegistry::instance().add(this, &probe); }
+  ~Publisher() { EndpointRegistry::instance().remove(this); }
+  Publisher(const Publisher&) = delete;
+  Publisher& operator=(const Publisher&) = delete;
 
   /// Publishes msg; false when the middleware refused it (counted in failures()).
   bool publish(const T& msg) noexcept {
@@ -37,6 +89,11 @@ class Publisher {
   [[nodiscard]] transport::Writer<Wire<T>>& writer() noexcept { return writer_; }
 
  private:
+  static EndpointHealth probe(const void* self) noexcept {
+    const transport::WriterStatus s = static_cast<const Publisher*>(self)->writer_.status();
+    const transport::TopicInfo& info = transport::topic_info<Wire<T>>();
+    return {info.name, true, info.profile, s.matched_readers, s.incompatible_qos};
+  }
   transport::Writer<Wire<T>> writer_;
   std::uint64_t failures_ = 0;
 };
@@ -45,7 +102,10 @@ template <typename T>
 class Subscriber {
  public:
   static constexpr std::size_t kBatch = 64;
-  explicit Subscriber(transport::Participant& p) : reader_(p) {}
+  explicit Subscriber(transport::Participant& p) : reader_(p) { EndpointRegistry::instance().add(this, &probe); }
+  ~Subscriber() { EndpointRegistry::instance().remove(this); }
+  Subscriber(const Subscriber&) = delete;
+  Subscriber& operator=(const Subscriber&) = delete;
 
   /// Waits up to `timeout` for data.
   [[nodiscard]] bool wait(std::chrono::nanoseconds timeout) noexcept {
@@ -72,6 +132,11 @@ class Subscriber {
   [[nodiscard]] transport::Reader<Wire<T>>& reader() noexcept { return reader_; }
 
  private:
+  static EndpointHealth probe(const void* self) noexcept {
+    const transport::ReaderStatus s = static_cast<const Subscriber*>(self)->reader_.status();
+    const transport::TopicInfo& info = transport::topic_info<Wire<T>>();
+    return {info.name, false, info.profile, s.matched_writers, s.incompatible_qos};
+  }
   transport::Reader<Wire<T>> reader_;
   std::array<Wire<T>, kBatch> buffer_{};
   T msg_{};

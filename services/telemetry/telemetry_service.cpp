@@ -1,0 +1,67 @@
+#include "telemetry_service.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "hdrive/runtime/loop_stats.h"
+#include "hdrive/runtime/periodic_timer.h"
+#include "hdrive/service/endpoints.h"
+#include "hdrive/service/graph_wiring.h"
+#include "telemetry_combiner.h"
+
+namespace hdrive::services {
+namespace {
+
+using namespace std::chrono;
+
+struct TelemetryIo {
+  explicit TelemetryIo(transport::Participant& p) : measured(p), supervisor(p), servo(p), out(p) {}
+  service::Subscriber<signals::MeasuredState> measured;
+  service::Subscriber<signals::SupervisorTelemetry> supervisor;
+  service::Subscriber<signals::ServoTelemetry> servo;
+  service::Publisher<signals::Telemetry> out;
+};
+
+}  // namespace
+
+int run_telemetry(service::ServiceContext& ctx) {
+  const service::DeploymentConfig& d = ctx.deployment;
+  TelemetryCombiner combiner(d.telemetry_rate, service::lists(d, "supervisor"), service::lists(d, "servo"));
+  TelemetryIo io(*ctx.participant);
+  ctx.status->set_lifecycle(signals::Lifecycle::active);
+  ctx.status->set_detail("publishing hdrive/telemetry");
+  std::fprintf(stderr, "hdrive-telemetry: hdrive/telemetry at %.6g Hz of source time\n", d.telemetry_rate);
+
+  // The service is only a reader of the fast path: best-effort output, no waiting for viewers,
+  // nothing it does can hold up the loop's writers (KEEP_LAST histories, see docs/transport.md).
+  runtime::LoopStats stats(combiner.period());
+  std::uint64_t published = 0;
+  auto publish = [&](const std::optional<signals::Telemetry>& s) {
+    if (s && io.out.publish(*s)) ++published;
+  };
+  double last_stats = runtime::monotonic_now();
+  while (!ctx.stop_requested()) {
+    (void)io.measured.wait(milliseconds(20));
+    const double start = runtime::monotonic_now();
+    io.measured.take_each([&](const signals::MeasuredState& m) {
+      publish(combiner.on_measured(m));
+      // Parts of this sample may already be queued: consume them before the next sample.
+      io.supervisor.take_each([&](const signals::SupervisorTelemetry& s) { combiner.on_supervisor(s); });
+      io.servo.take_each([&](const signals::ServoTelemetry& s) { combiner.on_servo(s); });
+      publish(combiner.take_complete());
+    });
+    io.supervisor.take_each([&](const signals::SupervisorTelemetry& s) { combiner.on_supervisor(s); });
+    io.servo.take_each([&](const signals::ServoTelemetry& s) { combiner.on_servo(s); });
+    publish(combiner.take_complete());
+    const double end = runtime::monotonic_now();
+    stats.record(start, end);
+    if (end - last_stats > 0.1) {
+      ctx.status->publish_stats(stats.snapshot());
+      last_stats = end;
+    }
+  }
+  std::fprintf(stderr, "hdrive-telemetry: %llu samples published\n", static_cast<unsigned long long>(published));
+  return 0;
+}
+
+}  // namespace hdrive::services
