@@ -1,0 +1,45 @@
+# The service graph as separate processes (issue 4): chapter-4 experiments through hdrive launch,
+# lockstep repeatability (also under CPU load) and agreement with hdrive simulate, faults (SIGKILL
+# of each service) and bad input in real time. Every assertion reads the logger's SQLite file.
+# Domain ids 30..59, one per test; CTest TIMEOUT on each; test_graph.py kills what it started
+# (children also die with it: PR_SET_PDEATHSIG). Needs the Debian python3 (sqlite3, yaml).
+add_executable(hdrive-graph-injector injector.cpp)
+hdrive_warnings(hdrive-graph-injector)
+target_link_libraries(hdrive-graph-injector PRIVATE hdrive_service)
+set_target_properties(hdrive-graph-injector PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+find_program(HDRIVE_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+set(_script ${CMAKE_CURRENT_SOURCE_DIR}/test_graph.py)
+# name domain timeout [extra label]
+set(_tests
+    "periodic_lockstep 30 240"
+    "constant_lockstep 31 180"
+    "repeatable_under_load 32 150"
+    "kill_supervisor_and_restart 33 90"
+    "kill_servo 34 90"
+    "kill_sim 35 90"
+    "kill_logger 36 90"
+    "bad_setpoints 37 90"
+    "bad_commands_and_config 38 90"
+    "realtime_2min_no_gaps 39 300 long")
+foreach(t ${_tests})
+  separate_arguments(t)
+  list(GET t 0 name)
+  list(GET t 1 domain)
+  list(GET t 2 timeout)
+  set(labels graph)
+  list(LENGTH t n)
+  if(n GREATER 3)
+    list(GET t 3 extra)
+    list(APPEND labels ${extra})
+  endif()
+  add_test(NAME services.${name}
+           COMMAND ${HDRIVE_SYSTEM_PYTHON3} ${_script} --bin $<TARGET_FILE_DIR:hdrive>
+                   --injector $<TARGET_FILE:hdrive-graph-injector>
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/work-${name} --domain ${domain} ${name})
+  set_tests_properties(services.${name} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout} FIXTURES_REQUIRED roudi)
+  # Real-time runs alone (lockstep results do not depend on load, so those may overlap).
+  if(NOT name MATCHES "lockstep|repeatable")
+    set_tests_properties(services.${name} PROPERTIES RUN_SERIAL TRUE)
+  endif()
+endforeach()

@@ -1,0 +1,166 @@
+"""Helpers for the multi-process graph tests (tests/services) and scripts/soak.
+
+Every process is started in its own session with PR_SET_PDEATHSIG = SIGKILL, so nothing
+outlives the test even when the test itself is killed (CTest timeout); Graph.close() stops what
+is still running (SIGTERM, then SIGKILL). Assertions read the SQLite run log, never printed text.
+"""
+import contextlib
+import ctypes
+import math
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+
+import yaml
+
+SRC = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+PARAMS = os.path.join(SRC, "sim", "params", "rigid3-table-4-1.yaml")
+W = 2 * math.pi * 0.25  # [rad/s] the circle's rate (section 4.2)
+# The per-cycle tables: every sample of the fast path and the plant (docs/log-format.md).
+FAST_TABLES = ("measured_state", "current_command", "servo_setpoint", "servo_telemetry",
+               "supervisor_telemetry", "plant_truth")
+
+_libc = ctypes.CDLL("libc.so.6", use_errno=True)
+
+
+def _die_with_parent():
+    os.setsid()
+    _libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+
+
+def write_config(path, domain, timing, experiment="periodic", duration=20.0, log="run.db", rate=2000,
+                 services=("logger", "sim", "supervisor", "servo"), extra=None):
+    """deploy/sim-graph.yaml with the test's choices; `extra` is merged into services.*."""
+    with open(os.path.join(SRC, "deploy", "sim-graph.yaml")) as f:
+        root = yaml.safe_load(f)
+    root["transport"]["domain"] = domain
+    root["graph"].update({"timing": timing, "experiment": experiment, "duration": duration, "rate": rate})
+    root["services"]["logger"]["out"] = os.path.abspath(log)
+    root["services"]["logger"]["overwrite"] = True
+    root["services"]["sim"]["params"] = PARAMS
+    root["services"] = {k: v for k, v in root["services"].items() if k in services}
+    for name, section in (extra or {}).items():
+        root["services"].setdefault(name, {}).update(section)
+    with open(path, "w") as f:
+        yaml.safe_dump(root, f, sort_keys=False)
+    return path
+
+
+class Graph:
+    """Processes of one test, each with its output in WORK/<name>.out."""
+
+    def __init__(self, bin_dir, work, domain):
+        self.bin, self.work, self.domain = bin_dir, work, domain
+        self.procs = {}
+        os.makedirs(work, exist_ok=True)
+
+    def start(self, name, argv):
+        out = open(os.path.join(self.work, name + ".out"), "w")
+        p = subprocess.Popen(argv, stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                             preexec_fn=_die_with_parent)
+        out.close()
+        self.procs[name] = p
+        return p
+
+    def service(self, name, config, label=None):
+        return self.start(label or name, [os.path.join(self.bin, "hdrive-" + name), "--config", config,
+                                          "--domain", str(self.domain)])
+
+    def hdrive(self, *args, timeout=30):
+        """Runs an hdrive subcommand on the test's domain; returns (exit code, output)."""
+        r = subprocess.run([os.path.join(self.bin, "hdrive"), *args, "--domain", str(self.domain)],
+                           capture_output=True, text=True, timeout=timeout, preexec_fn=_die_with_parent)
+        return r.returncode, r.stdout + r.stderr
+
+    def kill(self, name, sig=signal.SIGKILL):
+        p = self.procs[name]
+        if p.poll() is None:
+            os.killpg(p.pid, sig)
+        p.wait(timeout=20)
+
+    def stop(self, name, timeout=10):
+        p = self.procs[name]
+        if p.poll() is None:
+            p.send_signal(signal.SIGTERM)
+            try:
+                p.wait(timeout=timeout)
+            except subprocess.TimeoutExpired:
+                os.killpg(p.pid, signal.SIGKILL)
+                p.wait()
+        return p.returncode
+
+    def output(self, name):
+        with open(os.path.join(self.work, name + ".out")) as f:
+            return f.read()
+
+    def close(self):
+        for name, p in reversed(list(self.procs.items())):
+            if p.poll() is None:
+                with contextlib.suppress(Exception):
+                    self.stop(name, timeout=5)
+
+
+def wait_until(what, predicate, timeout, poll=0.05):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if predicate():
+            return
+        time.sleep(poll)
+    raise AssertionError("timed out after %.0f s waiting for %s" % (timeout, what))
+
+
+def rss_kib(pid):
+    with open("/proc/%d/status" % pid) as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+    return 0
+
+
+class Log:
+    """Read-only view of a run log."""
+
+    def __init__(self, path):
+        self.path = path
+        self.db = sqlite3.connect("file:%s?mode=ro" % path, uri=True)
+
+    def rows(self, sql, *args):
+        return self.db.execute(sql, args).fetchall()
+
+    def one(self, sql, *args):
+        r = self.db.execute(sql, args).fetchone()
+        return r[0] if r is not None and len(r) == 1 else r
+
+    def meta(self, key):
+        return self.one("SELECT value FROM _meta WHERE key = ?", key)
+
+    def table_rows(self, table):
+        """Every row of a table in seq order, columns in their stored order (exact values)."""
+        return self.rows('SELECT * FROM "%s" ORDER BY seq, rowid' % table)
+
+    def gaps(self):
+        return self.rows("SELECT topic, t, expected_seq, received_seq FROM _gaps")
+
+
+class Checks:
+    """Collects failures so one run reports every broken property, then exits 1."""
+
+    def __init__(self, name):
+        self.name, self.failures, self.passed = name, [], 0
+
+    def check(self, ok, what):
+        if ok:
+            self.passed += 1
+            print("  ok   %s" % what)
+        else:
+            self.failures.append(what)
+            print("  FAIL %s" % what)
+        sys.stdout.flush()
+        return ok
+
+    def finish(self):
+        print("%s: %d passed, %d failed" % (self.name, self.passed, len(self.failures)))
+        return 1 if self.failures else 0

@@ -1,0 +1,188 @@
+// hdrive-graph-injector: publishes crafted inputs into a running graph for tests/services.
+//   --role setpoints  plays the supervisor (the graph runs without one): answers every
+//                     hdrive/measured_state sample with a hdrive/servo_setpoint, valid hold at the
+//                     first measured position, except during the bad cases (NaN in each field,
+//                     huge and out-of-travel values, stale and future measured_seq), each lasting
+//                     kCaseSamples samples between valid stretches. Set-point seq stays gap-free.
+//   --role commands   sends hdrive/operator_command samples the supervisor must refuse (unknown
+//                     kind value, unknown or empty experiment, start before enable, select-plant).
+// Writes what it did to --cases FILE (one line per case: name first_measured_seq last_measured_seq,
+// or name command_id) for the test to check against the log. Exit 0 when it ran to the end.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hdrive/service/endpoints.h"
+#include "hdrive/signals/reflect.h"
+#include "hdrive/transport/transport_config.h"
+
+namespace {
+
+using namespace std::chrono;
+using namespace hdrive;
+
+constexpr std::uint64_t kCaseSamples = 200;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct SetpointCase {
+  std::string name;
+  std::function<void(signals::ServoSetpoint&)> spoil;
+};
+
+std::vector<SetpointCase> setpoint_cases() {
+  std::vector<SetpointCase> cases;
+  signals::ServoSetpoint probe{};
+  signals::Reflect<signals::ServoSetpoint>::visit(probe, [&](const char* name, const char*, const char*, const auto& f) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(f)>, double>) {
+      const std::string field = name;
+      cases.push_back({"nan_" + field, [field](signals::ServoSetpoint& s) {
+                         signals::Reflect<signals::ServoSetpoint>::visit(s, [&](const char* n, const char*, const char*, auto& g) {
+                           if constexpr (std::is_same_v<std::decay_t<decltype(g)>, double>) {
+                             if (field == n) g = kNaN;
+                           }
+                         });
+                       }});
+    }
+  });
+  cases.push_back({"inf_x_i_ff", [](signals::ServoSetpoint& s) { s.x_i_ff = std::numeric_limits<double>::infinity(); }});
+  cases.push_back({"huge_y1_i_ff", [](signals::ServoSetpoint& s) { s.y1_i_ff = 1e6; }});
+  cases.push_back({"huge_x_pos", [](signals::ServoSetpoint& s) { s.x_pos = 1e300; }});
+  cases.push_back({"out_of_travel_y", [](signals::ServoSetpoint& s) { s.y1_pos = s.y2_pos = 10.0; }});
+  cases.push_back({"huge_velocity", [](signals::ServoSetpoint& s) { s.x_vel = s.y1_acc = 1e9; }});
+  cases.push_back({"stale_measured_seq", [](signals::ServoSetpoint& s) { s.measured_seq -= s.measured_seq > 1000 ? 1000 : s.measured_seq; }});
+  cases.push_back({"future_measured_seq", [](signals::ServoSetpoint& s) { s.measured_seq += 1000; }});
+  cases.push_back({"max_measured_seq", [](signals::ServoSetpoint& s) { s.measured_seq = std::numeric_limits<std::uint64_t>::max(); }});
+  return cases;
+}
+
+int run_setpoints(transport::Participant& p, std::ofstream& out, double timeout) {
+  service::Subscriber<signals::MeasuredState> measured(p);
+  service::Publisher<signals::ServoSetpoint> setpoints(p);
+  const auto cases = setpoint_cases();
+  const std::uint64_t lead = 1000;  // valid hold before the first case and between cases
+  const std::uint64_t total = lead + cases.size() * (kCaseSamples + lead);
+  std::uint64_t answered = 0, seq = 0;
+  signals::MeasuredState first{};
+  std::uint64_t first_seq = 0;
+  auto last_data = steady_clock::now();
+  while (answered < total) {
+    if (!measured.wait(milliseconds(100))) {
+      if (steady_clock::now() - last_data > duration<double>(timeout)) {
+        std::fprintf(stderr, "injector: no measured sample for %.0f s\n", timeout);
+        return 1;
+      }
+      continue;
+    }
+    last_data = steady_clock::now();
+    measured.take_each([&](const signals::MeasuredState& m) {
+      if (answered == 0) {
+        first = m;
+        first_seq = m.seq;
+      }
+      signals::ServoSetpoint s{};
+      s.seq = ++seq;
+      s.t = m.t;
+      s.measured_seq = m.seq;
+      s.enable = s.valid = true;
+      s.x_pos = first.x;
+      s.y1_pos = first.y1;
+      s.y2_pos = first.y2;
+      const std::uint64_t k = answered;  // index of this answer
+      if (k >= lead) {
+        const std::uint64_t c = (k - lead) / (kCaseSamples + lead);
+        const std::uint64_t in_case = (k - lead) % (kCaseSamples + lead);
+        if (in_case < kCaseSamples) {
+          cases[c].spoil(s);
+          if (in_case == 0) out << cases[c].name << " " << m.seq;
+          if (in_case == kCaseSamples - 1) out << " " << m.seq << "\n" << std::flush;
+        }
+      }
+      (void)setpoints.publish(s);
+      ++answered;
+    });
+  }
+  std::fprintf(stderr, "injector: %llu set-points from measured seq %llu, %zu bad cases\n",
+               static_cast<unsigned long long>(seq), static_cast<unsigned long long>(first_seq), cases.size());
+  return 0;
+}
+
+int run_commands(transport::Participant& p, std::ofstream& out, double timeout) {
+  service::Publisher<signals::OperatorCommand> commands(p);
+  service::Subscriber<signals::CommandAck> acks(p);
+  const auto deadline = steady_clock::now() + duration<double>(timeout);
+  while (commands.writer().status().matched_readers < 1 || acks.reader().status().matched_writers < 1) {
+    if (steady_clock::now() > deadline) {
+      std::fprintf(stderr, "injector: no supervisor within %.0f s\n", timeout);
+      return 1;
+    }
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  struct Case {
+    const char* name;
+    std::int32_t kind;
+    const char* argument;
+  };
+  const Case cases[] = {
+      {"start_before_enable", static_cast<std::int32_t>(signals::CommandKind::start), "periodic"},
+      {"unknown_kind_99", 99, ""},
+      {"negative_kind", -1, ""},
+      {"enable", static_cast<std::int32_t>(signals::CommandKind::enable), ""},
+      {"unknown_experiment", static_cast<std::int32_t>(signals::CommandKind::start), "bogus"},
+      {"empty_experiment", static_cast<std::int32_t>(signals::CommandKind::start), ""},
+      {"long_experiment", static_cast<std::int32_t>(signals::CommandKind::start), "periodicperiodicperiodicperiodicperiodic"},
+      {"select_plant_bogus", static_cast<std::int32_t>(signals::CommandKind::select_plant), "moon"},
+      {"reset_without_fault", static_cast<std::int32_t>(signals::CommandKind::reset), ""},
+      {"disable", static_cast<std::int32_t>(signals::CommandKind::disable), ""},
+  };
+  std::uint64_t id = 7000;
+  for (const Case& c : cases) {
+    signals::OperatorCommand cmd{};
+    cmd.command_id = ++id;
+    cmd.client_id = 4242;
+    cmd.kind = static_cast<signals::CommandKind>(c.kind);
+    cmd.argument.assign(c.argument);
+    (void)commands.publish(cmd);
+    bool acked = false;
+    const auto ack_deadline = steady_clock::now() + seconds(5);
+    while (!acked && steady_clock::now() < ack_deadline) {
+      if (!acks.wait(milliseconds(100))) continue;
+      acks.take_each([&](const signals::CommandAck& a) { acked = acked || a.command_id == cmd.command_id; });
+    }
+    out << c.name << " " << cmd.command_id << "\n" << std::flush;
+    if (!acked) {
+      std::fprintf(stderr, "injector: no ack for %s\n", c.name);
+      return 1;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> rest;
+  transport::TransportConfig tc = transport::transport_config_from_args(argc, argv, &rest);
+  std::string role, cases_path = "cases.txt";
+  double timeout = 20.0;
+  for (std::size_t i = 0; i + 1 < rest.size(); i += 2) {
+    if (rest[i] == "--role") role = rest[i + 1];
+    else if (rest[i] == "--cases") cases_path = rest[i + 1];
+    else if (rest[i] == "--timeout") timeout = std::stod(rest[i + 1]);
+    else {
+      std::fprintf(stderr, "injector: unknown option %s\n", rest[i].c_str());
+      return 2;
+    }
+  }
+  std::ofstream out(cases_path);
+  transport::Participant participant(tc);
+  if (role == "setpoints") return run_setpoints(participant, out, timeout);
+  if (role == "commands") return run_commands(participant, out, timeout);
+  std::fprintf(stderr, "usage: hdrive-graph-injector --role setpoints|commands [--cases FILE] [--timeout S] [transport flags]\n");
+  return 2;
+}

@@ -1,0 +1,474 @@
+#!/usr/bin/python3
+"""The service graph as separate processes (issue 4), one CTest test per group:
+
+  test_graph.py --bin BIN --injector EXE --work DIR --domain N GROUP
+
+Every assertion reads the logger's SQLite file (or, for configurations that are refused before
+anything runs, the exit code and the error line). Physics bounds are derived in the comments from
+the model, not taken from a previous run; see tests/sim/test_closed_loop.cpp for the in-process
+counterparts.
+"""
+import argparse
+import math
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from graph_lib import FAST_TABLES, PARAMS, W, Checks, Graph, Log, wait_until, write_config  # noqa: E402
+
+STALE, HOLDING = 4, 8  # servo_telemetry status bits (signals/enums.h)
+RUNNING = 2            # SupervisorState::running
+LIMIT = 5.0            # [A] services.servo.current_limit of deploy/sim-graph.yaml
+# Real-time runs share 2 cores with compilers: the loops run SCHED_FIFO as on the rig
+# (docs/deployment.md), the logger below them; without it a descheduled sim misses the 10 ms
+# sample timeout of servo and supervisor and the graph faults, which is not what is tested here.
+REALTIME = {name: {"realtime": {"policy": "fifo", "priority": prio}}
+            for name, prio in (("sim", 80), ("servo", 80), ("supervisor", 80), ("logger", 60))}
+
+
+# --- lockstep through hdrive launch ------------------------------------------------------------
+
+def launch_lockstep(g, name, experiment, duration):
+    """hdrive launch of the five-process graph in lockstep; returns the Log."""
+    db = os.path.join(g.work, name + ".db")
+    cfg = write_config(os.path.join(g.work, name + ".yaml"), g.domain, "lockstep", experiment, duration, db)
+    p = g.start("launch-" + name, [os.path.join(g.bin, "hdrive"), "launch", cfg, "--domain", str(g.domain)])
+    code = p.wait(timeout=600)
+    if code != 0:
+        print(g.output("launch-" + name))
+        raise AssertionError("hdrive launch %s exited %d" % (name, code))
+    return Log(db)
+
+
+def simulate(g, name, experiment, duration):
+    db = os.path.join(g.work, name + ".db")
+    subprocess.run([os.path.join(g.bin, "hdrive"), "simulate", "--experiment", experiment, "--duration",
+                    str(duration), "--params", PARAMS, "--out", db, "--overwrite", "--quiet"],
+                   check=True, timeout=300, stdout=subprocess.DEVNULL)
+    return Log(db)
+
+
+def same_tables(c, a, b, what):
+    """The six fast-path tables of two logs hold the same rows, value for value (REAL compares bits)."""
+    for table in FAST_TABLES:
+        ra, rb = a.table_rows(table), b.table_rows(table)
+        if table == "current_command":
+            # The servo's last word on SIGTERM (amplifiers off, next seq) reaches the logger or not
+            # depending on the stop order; it is not part of the run: compare commands 1..N only.
+            n = a.one("SELECT COUNT(*) FROM measured_state")
+            ra, rb = ra[:n], rb[:n]
+        first = next((i for i, (x, y) in enumerate(zip(ra, rb)) if x != y), None)
+        detail = "" if first is None else " (first difference at row %d: %s vs %s)" % (first, ra[first], rb[first])
+        c.check(len(ra) == len(rb) and len(ra) > 0 and first is None,
+                "%s: %s identical (%d vs %d rows)%s" % (what, table, len(ra), len(rb), detail))
+
+
+def no_gaps(c, log, what):
+    c.check(log.gaps() == [] and log.meta("sequence_gaps") == "0",
+            "%s: no sequence gaps (_gaps %s, meta sequence_gaps %s)" % (what, log.gaps()[:3], log.meta("sequence_gaps")))
+
+
+def common_lockstep_checks(c, log, duration):
+    n = int(round(duration * 2000))
+    c.check(log.one("SELECT COUNT(*) FROM measured_state") == n, "every sample of %.0f s logged once (%d)" % (duration, n))
+    seqs = log.one("SELECT COUNT(DISTINCT measured_seq) FROM current_command")
+    c.check(seqs == n, "one command answers every sample (%d distinct measured_seq)" % seqs)
+    no_gaps(c, log, "graph")
+    peak = log.one("SELECT MAX(MAX(ABS(i_x), ABS(i_y1), ABS(i_y2))) FROM current_command")
+    c.check(peak <= LIMIT, "no command beyond the %.0f A limit (peak %.3f A)" % (LIMIT, peak))
+    states = log.rows("SELECT DISTINCT state FROM supervisor_telemetry")
+    c.check(states == [(RUNNING,)], "supervisor autostarted and stayed running (states %s)" % states)
+
+
+def periodic_lockstep(g, c):
+    """Periodic experiment (4.1), 40 s lockstep: servo error bounded, outputs on the circle, and the
+    link's mean rate tends to the circle's: only viscous friction damps the libration about the
+    synchronous rotation (time constant I / c_v = 46 s), so 30..40 s is within a few % of w and its
+    RMS deviation from -w is well below that of 10..20 s (e^(-20/46) = 0.65)."""
+    duration = 40.0
+    log = launch_lockstep(g, "periodic", "periodic", duration)
+    common_lockstep_checks(c, log, duration)
+    R = 0.2
+    # After the transient (t >= 2 s: saturation ends ~0.1 s, the servos recover by ~1.5 s).
+    radius = log.one("SELECT MAX(ABS(SQRT(r_x*r_x + r_y*r_y) - ?)) FROM plant_truth WHERE t >= 2", R)
+    c.check(radius < 1e-4, "outputs on the circle R = 0.2 m after 2 s (max radius error %.2e m)" % radius)
+    phase = log.one("SELECT MAX(SQRT((r_x - ?*sin(?*t))*(r_x - ?*sin(?*t)) + (r_y - ?*cos(?*t))*(r_y - ?*cos(?*t)))) "
+                    "FROM plant_truth WHERE t >= 2", R, W, R, W, R, W, R, W)
+    c.check(phase < 1e-4, "outputs track r = R (sin wt, cos wt) after 2 s (max %.2e m)" % phase)
+    track = log.one("SELECT MAX(SQRT(e_r_x*e_r_x + e_r_y*e_r_y)) FROM supervisor_telemetry WHERE t >= 2")
+    c.check(track < 1e-4, "logged tracking error after 2 s below 0.1 mm (%.2e m)" % track)
+    servo = log.one("SELECT MAX(MAX(ABS(e_x), ABS(e_y1), ABS(e_y2))) FROM servo_telemetry")
+    servo_late = log.one("SELECT MAX(MAX(ABS(e_x), ABS(e_y1), ABS(e_y2))) FROM servo_telemetry WHERE t >= 2")
+    # The rig starts 0.165 m from the circle's start; the virtual model cannot lead it by more.
+    c.check(servo < 0.2, "servo error bounded over the whole run (%.3e m < 0.2 m)" % servo)
+    c.check(servo_late < 1e-5, "servo error after 2 s below 10 um (%.2e m)" % servo_late)
+
+    def window(a, b):
+        rows = log.rows("SELECT t, theta, theta_dot FROM plant_truth WHERE t >= ? AND t < ? ORDER BY seq", a, b)
+        mean = (rows[-1][1] - rows[0][1]) / (rows[-1][0] - rows[0][0])
+        rms = math.sqrt(sum((r[2] + W) ** 2 for r in rows) / len(rows))
+        return mean, rms
+    mean_early, rms_early = window(10, 20)
+    mean_late, rms_late = window(30, 40)
+    c.check(mean_late < 0, "the link turns with the clockwise circle (mean rate 30..40 s %.4f rad/s)" % mean_late)
+    c.check(abs(abs(mean_late) - W) < 0.05 * W, "mean link rate 30..40 s within 5%% of w = %.4f (%.4f)" % (W, mean_late))
+    c.check(rms_late < 0.8 * rms_early, "libration decays: RMS(theta' + w) %.3f (30..40 s) < 0.8 * %.3f (10..20 s)"
+            % (rms_late, rms_early))
+    same_tables(c, log, simulate(g, "periodic-simulate", "periodic", duration), "graph vs hdrive simulate")
+
+
+def constant_lockstep(g, c):
+    """Constant experiment (third-order move, 30 s): the outputs rest at the target and the link,
+    set spinning by the move, is brought to rest by friction (zero dynamics (3.16)): |theta'|
+    small at the end and theta no longer moving over the last 2 s."""
+    duration = 30.0
+    log = launch_lockstep(g, "constant", "constant", duration)
+    common_lockstep_checks(c, log, duration)
+    peak_rate = log.one("SELECT MAX(ABS(theta_dot)) FROM plant_truth")
+    c.check(peak_rate > 1.0, "the move sets the link spinning (peak |theta'| %.2f rad/s)" % peak_rate)
+    ref_end = log.rows("SELECT r_x_ref, r_y_ref FROM supervisor_telemetry ORDER BY seq DESC LIMIT 1")[0]
+    late = log.rows("SELECT r_x, r_y, theta, theta_dot, t FROM plant_truth WHERE t >= 28 ORDER BY seq")
+    out_err = max(math.hypot(r[0] - ref_end[0], r[1] - ref_end[1]) for r in late)
+    c.check(out_err < 1e-5, "outputs at rest on the target over the last 2 s (max %.2e m)" % out_err)
+    c.check(abs(late[-1][3]) < 1e-3, "link at rest at the end (|theta'| %.2e rad/s)" % abs(late[-1][3]))
+    c.check(abs(late[-1][2] - late[0][2]) < 1e-2, "link angle settled over the last 2 s (moved %.2e rad)"
+            % abs(late[-1][2] - late[0][2]))
+    servo = log.one("SELECT MAX(MAX(ABS(e_x), ABS(e_y1), ABS(e_y2))) FROM servo_telemetry")
+    servo_late = log.one("SELECT MAX(MAX(ABS(e_x), ABS(e_y1), ABS(e_y2))) FROM servo_telemetry WHERE t >= 2")
+    c.check(servo < 0.2, "servo error bounded (%.3e m)" % servo)
+    c.check(servo_late < 1e-5, "servo error after 2 s below 10 um (%.2e m)" % servo_late)
+    same_tables(c, log, simulate(g, "constant-simulate", "constant", duration), "graph vs hdrive simulate")
+
+
+def busy_loops(g):
+    """Two busy processes loading both CPUs while a lockstep run goes on."""
+    hog = "import time\nend = time.monotonic() + 300\nwhile time.monotonic() < end: pass\n"
+    return [g.start("hog%d" % i, [sys.executable, "-c", hog]) for i in range(2)]
+
+
+def repeatable_under_load(g, c):
+    """Two 3 s periodic lockstep runs, the second with both CPUs loaded: same rows, and the same as
+    hdrive simulate with the same configuration (same --params file)."""
+    duration = 3.0
+    a = launch_lockstep(g, "quiet", "periodic", duration)
+    busy_loops(g)
+    b = launch_lockstep(g, "loaded", "periodic", duration)
+    for name in ("hog0", "hog1"):
+        g.kill(name)
+    common_lockstep_checks(c, b, duration)
+    same_tables(c, a, b, "run vs run under CPU load")
+    same_tables(c, a, simulate(g, "simulate3", "periodic", duration), "graph vs hdrive simulate")
+
+
+# --- real time, services started one by one -----------------------------------------------------
+
+class Realtime:
+    """The realtime graph started service by service (so each can be killed); operated with hdrive cmd."""
+
+    def __init__(self, g, name="rt", duration=600.0, services=("logger", "sim", "supervisor", "servo"), rate=2000):
+        self.g = g
+        self.db = os.path.join(g.work, name + ".db")
+        self.cfg = write_config(os.path.join(g.work, name + ".yaml"), g.domain, "realtime", "periodic", duration, self.db,
+                                rate=rate, extra=REALTIME)
+        for s in services:
+            g.service(s, self.cfg)
+
+    def cmd(self, *args, expect=0):
+        code, out = self.g.hdrive("cmd", *args, "--timeout", "15")
+        if code != expect:
+            raise AssertionError("hdrive cmd %s: exit %d, expected %d: %s" % (" ".join(args), code, expect, out))
+        return out
+
+    def start_experiment(self):
+        self.cmd("enable")
+        self.cmd("start", "periodic")
+
+    def finish(self):
+        for s in ("servo", "supervisor", "sim", "logger"):
+            if s in self.g.procs:
+                self.g.stop(s)
+        return Log(self.db)
+
+
+def logged_samples(log_path):
+    """Rows committed so far by a running logger (0 while the file is not there yet)."""
+    try:
+        return Log(log_path).one("SELECT COUNT(*) FROM measured_state")
+    except Exception:  # noqa: BLE001 - the file or table may not exist yet
+        return 0
+
+
+def wait_logged(rt, n, timeout=30):
+    wait_until("%d logged samples" % n, lambda: logged_samples(rt.db) >= n, timeout, poll=0.2)
+
+
+def kill_supervisor_and_restart(g, c):
+    rt = Realtime(g)
+    rt.start_experiment()
+    time.sleep(3.0)
+    g.kill("supervisor")
+    time.sleep(2.0)
+    g.service("supervisor", rt.cfg, label="supervisor2")
+    rt.cmd("enable")          # the restarted supervisor rejoins: idle, enable works again
+    time.sleep(0.5)
+    g.stop("supervisor2")
+    g.procs["supervisor"] = g.procs.pop("supervisor2")
+    log = rt.finish()
+    last_sp = log.one("SELECT MAX(measured_seq) FROM servo_setpoint WHERE valid = 1 AND t < "
+                      "(SELECT MAX(t) FROM supervisor_telemetry WHERE state = ?)", RUNNING)
+    c.check(last_sp is not None and last_sp > 2000, "the experiment ran before the kill (last running set-point at measured seq %s)" % last_sp)
+    hold = log.rows("SELECT measured_seq, status FROM servo_telemetry WHERE measured_seq > ? ORDER BY seq", last_sp)
+    first_hold = next((s for s, st in hold if st & HOLDING), None)
+    c.check(first_hold is not None and first_hold - last_sp <= 40,
+            "servo holds within 40 samples of the last set-point (setpoint_timeout 20): first holding at +%s"
+            % (None if first_hold is None else first_hold - last_sp))
+    # Until the restart the servo holds on every sample and keeps the amplifiers enabled.
+    restart_t = log.one("SELECT MIN(t) FROM command_ack WHERE accepted = 1 AND reason LIKE 'enable%' AND "
+                        "t > (SELECT MIN(t) FROM command_ack WHERE reason LIKE 'start%')")
+    window = log.rows("SELECT m.x, m.y1, m.y2, c.enable, s.status FROM measured_state m JOIN current_command c "
+                      "ON c.measured_seq = m.seq JOIN servo_telemetry s ON s.measured_seq = m.seq "
+                      "WHERE m.seq >= ? AND m.seq < ? + 3000 ORDER BY m.seq", first_hold or 0, first_hold or 0)
+    c.check(len(window) > 2500 and all(r[3] == 1 and r[4] & HOLDING for r in window),
+            "for 1.5 s after the kill every command enables and holds (%d rows)" % len(window))
+    at_kill = log.rows("SELECT x, y1, y2 FROM measured_state WHERE seq = ?", last_sp)[0]
+    # Braking from the circle's speed R w = 0.31 m/s at 5 A (372 N on >= 10 kg) takes < 5 mm.
+    dev = max(max(abs(r[i] - at_kill[i]) for i in range(3)) for r in window)
+    c.check(dev < 0.02, "the plant stays near where it was (max deviation %.2e m < 2 cm)" % dev)
+    settled = window[1000:]
+    spread = max(max(r[i] for r in settled) - min(r[i] for r in settled) for i in range(3))
+    c.check(spread < 1e-3, "and holds still after 0.5 s (spread %.2e m < 1 mm)" % spread)
+    c.check(restart_t is not None, "hdrive cmd enable accepted by the restarted supervisor (ack logged)")
+    acks = log.rows("SELECT accepted, state, reason FROM command_ack WHERE t >= ?", restart_t or 0)
+    c.check(acks[:1] == [(1, 1, "enable done, state hold")], "restarted supervisor was idle and enable took it to hold: %s" % acks[:1])
+    gaps = {r[0] for r in log.gaps()}
+    c.check(gaps <= {"servo_setpoint", "supervisor_telemetry"},
+            "sequence gaps only on the restarted supervisor's topics (%s)" % sorted(gaps))
+
+
+def kill_servo(g, c):
+    rt = Realtime(g)
+    rt.start_experiment()
+    time.sleep(3.0)
+    g.kill("servo")
+    time.sleep(1.0)
+    log = rt.finish()
+    last = log.one("SELECT MAX(measured_seq) FROM current_command")
+    end = log.one("SELECT MAX(seq) FROM plant_truth")
+    c.check(last is not None and end > last + 1000, "the sim ran on after the servo's last command (%s, %s)" % (last, end))
+    # watchdog_periods = 10: the sim zeroes the currents it holds 10 samples after the last command
+    # it applied (plant_truth of sample k shows the currents held after k, so zeros from last + 11);
+    # in real time that command may be applied a few samples after the one it answers: 5 slack.
+    nonzero = log.rows("SELECT seq, i_x, i_y1, i_y2 FROM plant_truth WHERE seq > ? + 10 + 5 AND "
+                       "(i_x != 0 OR i_y1 != 0 OR i_y2 != 0) LIMIT 3", last)
+    c.check(nonzero == [], "plant currents exactly 0 from watchdog_periods + 5 samples after the last command: %s" % nonzero)
+    before = log.one("SELECT COUNT(*) FROM plant_truth WHERE seq BETWEEN ? - 100 AND ? AND i_x != 0", last, last)
+    c.check(before > 50, "currents were flowing before the kill (%d of 100 samples)" % before)
+    wd = log.one("SELECT COUNT(*) FROM measured_state WHERE seq > ? + 20 AND (flags & 8) = 8", last)
+    c.check(wd > 1000, "measured_state reports the watchdog after the kill (%d samples)" % wd)
+
+
+def kill_sim(g, c):
+    rt = Realtime(g)
+    rt.start_experiment()
+    time.sleep(3.0)
+    g.kill("sim")
+    time.sleep(1.0)
+    log = rt.finish()
+    last = log.one("SELECT MAX(seq) FROM measured_state")
+    cycle = log.one("SELECT MAX(seq) FROM servo_telemetry WHERE measured_seq = ?", last)
+    after = log.rows("SELECT s.status, c.enable, c.i_x, c.i_y1, c.i_y2 FROM servo_telemetry s JOIN current_command c "
+                     "ON c.seq = s.seq WHERE s.seq > ? ORDER BY s.seq", cycle)
+    c.check(len(after) >= 5, "the servo keeps answering after the sim's last sample (%d rows)" % len(after))
+    c.check(all(r[0] & STALE for r in after), "every later servo_telemetry row has the stale bit")
+    c.check(all(r[1] == 0 and r[2:] == (0.0, 0.0, 0.0) for r in after),
+            "every later current_command has enable = 0 and zero current")
+    faults = log.rows("SELECT fault_code, lifecycle FROM status WHERE name = 'servo' AND t > "
+                      "(SELECT MAX(t) FROM measured_state) ORDER BY t DESC LIMIT 1")
+    c.check(faults and faults[0][0] != 0, "servo status reports a fault (%s)" % faults)
+    sup = log.rows("SELECT state FROM supervisor_telemetry WHERE measured_seq = 0 AND seq > "
+                   "(SELECT MAX(seq) FROM supervisor_telemetry WHERE measured_seq = ?)", last)
+    c.check(sup[:1] == [(3,)], "the supervisor faults on the missing samples too (%s)" % sup[:1])
+
+
+def kill_logger(g, c):
+    """A witness logger on the same domain records the run while the first logger is SIGKILLed:
+    control goes on undisturbed (every sample answered, no stale servo, supervisor running)."""
+    rt = Realtime(g)
+    witness_db = os.path.join(g.work, "witness.db")
+    witness_cfg = write_config(os.path.join(g.work, "witness.yaml"), g.domain, "realtime", "periodic", 600.0, witness_db,
+                               extra=REALTIME)
+    g.service("logger", witness_cfg, label="witness")
+    wait_until("the witness logger", lambda: os.path.exists(witness_db), 20)
+    rt.start_experiment()
+    time.sleep(2.0)
+    g.kill("logger")
+    time.sleep(2.0)
+    g.stop("servo"), g.stop("supervisor"), g.stop("sim")
+    g.stop("witness")
+    w = Log(witness_db)
+    killed = Log(rt.db).one("SELECT MAX(seq) FROM measured_state") or 0
+    c.check(killed > 0, "the first logger recorded until it was killed (last seq %d)" % killed)
+    no_gaps(c, w, "witness")
+    start = w.one("SELECT MIN(measured_seq) FROM supervisor_telemetry WHERE state = ?", RUNNING)
+    end = w.one("SELECT MAX(seq) FROM measured_state") - 100
+    c.check(end > killed + 2000, "the graph ran on 1 s past the kill (%d > %d)" % (end, killed))
+    answered = w.one("SELECT COUNT(DISTINCT measured_seq) FROM current_command WHERE measured_seq BETWEEN ? AND ?", start, end)
+    c.check(answered == end - start + 1, "every sample from start to end answered by the servo (%d of %d)" % (answered, end - start + 1))
+    bad = w.one("SELECT COUNT(*) FROM servo_telemetry WHERE measured_seq BETWEEN ? AND ? AND (status & 14) != 0", start, end)
+    c.check(bad == 0, "no invalid, stale or holding servo cycles while running (%d)" % bad)
+    states = w.rows("SELECT DISTINCT state FROM supervisor_telemetry WHERE measured_seq BETWEEN ? AND ?", start, end)
+    c.check(states == [(RUNNING,)], "supervisor running throughout (%s)" % states)
+    track = w.one("SELECT MAX(SQRT(e_r_x*e_r_x + e_r_y*e_r_y)) FROM supervisor_telemetry WHERE t >= "
+                  "(SELECT t FROM measured_state WHERE seq = ?) + 2 AND measured_seq <= ?", start, end)
+    c.check(track is not None and track < 1e-3, "tracking error 2 s after the start below 1 mm (%s m)" % track)
+
+
+def read_cases(path):
+    with open(path) as f:
+        return [line.split() for line in f if line.strip()]
+
+
+def bad_setpoints(g, c):
+    """The injector plays the supervisor and sends NaN in each field, huge and out-of-travel values
+    and stale/future measured_seq: the servo never commands a non-finite or over-limit current and
+    keeps the rig near its hold position; nothing is lost from the log."""
+    rt = Realtime(g, services=("logger", "sim", "servo"))
+    cases_path = os.path.join(g.work, "setpoint-cases.txt")
+    inj = g.start("injector", [g.injector, "--role", "setpoints", "--cases", cases_path, "--domain", str(g.domain)])
+    code = inj.wait(timeout=60)
+    c.check(code == 0, "injector ran to the end (exit %s)" % code)
+    time.sleep(0.3)
+    log = rt.finish()
+    cases = read_cases(cases_path)
+    c.check(len(cases) >= 20, "%d bad set-point cases sent" % len(cases))
+    no_gaps(c, log, "graph")
+    nonfinite = log.one("SELECT COUNT(*) FROM current_command WHERE NOT (ABS(i_x) <= ? AND ABS(i_y1) <= ? AND ABS(i_y2) <= ?)",
+                        LIMIT, LIMIT, LIMIT)
+    c.check(nonfinite == 0, "no current_command row non-finite (NULL) or beyond %.0f A (%d rows)" % (LIMIT, nonfinite))
+    c.check(log.one("SELECT COUNT(*) FROM plant_truth WHERE NOT (ABS(i_x) <= ? AND ABS(i_y1) <= ? AND ABS(i_y2) <= ?)",
+                    LIMIT, LIMIT, LIMIT) == 0, "no applied current non-finite or beyond the limit")
+    # The injector's valid set-points hold the first position it measured.
+    first = log.rows("SELECT x_pos, y1_pos, y2_pos FROM servo_setpoint ORDER BY seq LIMIT 1")[0]
+    for name, a, b in cases:
+        rows = log.rows("SELECT m.x, m.y1, m.y2, s.status, c.enable FROM measured_state m JOIN servo_telemetry s "
+                        "ON s.measured_seq = m.seq JOIN current_command c ON c.measured_seq = m.seq "
+                        "WHERE m.seq BETWEEN ? AND ? + 200", int(a), int(b))
+        dev = max(max(abs(r[i] - first[i]) for i in range(3)) for r in rows) if rows else float("inf")
+        ok = len(rows) > 300 and dev < 1e-3 and all(r[4] == 1 for r in rows)
+        if name.startswith("nan_") and name != "nan_t" or name in ("huge_x_pos", "out_of_travel_y", "stale_measured_seq",
+                                                                  "future_measured_seq", "max_measured_seq", "inf_x_i_ff"):
+            refused = sum(1 for r in rows[:190] if r[3] & HOLDING)
+            ok = ok and refused >= 150
+            name += " (refused: holding in %d of the first 190 samples)" % refused
+        c.check(ok, "%s: rig held within 1 mm of the hold position, amplifiers on (%d rows, %.1e m)" % (name, len(rows), dev))
+    events = log.rows("SELECT message FROM event WHERE message LIKE '%travel%'")
+    c.check(len(events) >= 1, "the servo logged its refusal of out-of-travel set-points (%s)" % events[:1])
+
+
+def bad_commands_and_config(g, c):
+    rt = Realtime(g)
+    cases_path = os.path.join(g.work, "command-cases.txt")
+    rt.cmd("start", "bogus", expect=1)  # before enable: refused
+    inj = g.start("injector", [g.injector, "--role", "commands", "--cases", cases_path, "--domain", str(g.domain)])
+    c.check(inj.wait(timeout=60) == 0, "injector got an ack for every command")
+    rt.cmd("enable")
+    rt.cmd("start", "nonexistent", expect=1)
+    time.sleep(0.5)
+    log = rt.finish()
+    acks = {r[0]: r[1:] for r in log.rows("SELECT command_id, accepted, state, reason FROM command_ack")}
+    expect = {"start_before_enable": "start refused in state idle", "unknown_kind_99": "unknown command kind 99",
+              "negative_kind": "unknown command kind -1", "unknown_experiment": "unknown experiment 'bogus'",
+              "empty_experiment": "unknown experiment ''", "long_experiment": "unknown experiment",
+              "select_plant_bogus": "refused", "reset_without_fault": "no fault to reset"}
+    for name, cid in read_cases(cases_path):
+        ack = acks.get(int(cid))
+        if name in expect:
+            c.check(ack is not None and ack[0] == 0 and expect[name] in ack[2],
+                    "%s refused with reason containing %r: %s" % (name, expect[name], ack))
+        else:
+            c.check(ack is not None and ack[0] == 1, "%s accepted: %s" % (name, ack))
+    logged = log.one("SELECT COUNT(*) FROM operator_command WHERE client_id = 4242")
+    c.check(logged == 10, "every injected command logged (%d of 10)" % logged)
+    enabled = log.one("SELECT COUNT(*) FROM current_command c JOIN servo_setpoint s ON s.measured_seq = c.measured_seq "
+                      "WHERE s.enable = 0 AND c.enable = 1")
+    c.check(enabled == 0, "the servo never enabled while the supervisor disabled (%d rows)" % enabled)
+    running = log.one("SELECT COUNT(*) FROM supervisor_telemetry WHERE state = ?", RUNNING)
+    c.check(running == 0, "no experiment was ever started (%d running rows)" % running)
+    no_gaps(c, log, "graph")
+    # Configurations refused before anything runs: exit 2 and an error naming the problem.
+    bad = {
+        "invalid_yaml": ("graph: {rate: [2000\n", "graph"),
+        "unknown_experiment": (None, "experiment"),
+        "rate_out_of_range": (None, "rate"),
+        "nan_rate": (None, "rate"),
+    }
+    for name, (text, word) in bad.items():
+        path = os.path.join(g.work, name + ".yaml")
+        if text is None:
+            write_config(path, g.domain, "realtime", log=os.path.join(g.work, name + ".db"))
+            with open(path) as f:
+                body = f.read()
+            body = {"unknown_experiment": body.replace("experiment: periodic", "experiment: spiral"),
+                    "rate_out_of_range": body.replace("rate: 2000", "rate: 1000000"),
+                    "nan_rate": body.replace("rate: 2000", "rate: .nan")}[name]
+            text = body
+        with open(path, "w") as f:
+            f.write(text)
+        for tool in (["hdrive", "launch", path], ["hdrive-servo", "--config", path], ["hdrive-supervisor", "--config", path]):
+            r = subprocess.run([os.path.join(g.bin, tool[0]), *tool[1:], "--domain", str(g.domain)], capture_output=True,
+                               text=True, timeout=30)
+            err = (r.stdout + r.stderr).strip().splitlines()
+            c.check(r.returncode == 2 and err and path in err[-1] and word in err[-1],
+                    "%s: %s exits 2 naming the file and %r: %s (exit %d)" % (name, tool[0], word, err[-1:], r.returncode))
+        c.check(not os.path.exists(os.path.join(g.work, name + ".db")), "%s: nothing started (no log written)" % name)
+
+
+def realtime_2min_no_gaps(g, c):
+    """Two minutes of the periodic experiment at 2 kHz in real time: the log has no sequence gaps."""
+    rt = Realtime(g, duration=115.0)
+    rt.start_experiment()
+    time.sleep(120.0)
+    log = rt.finish()
+    n = log.one("SELECT COUNT(*) FROM measured_state")
+    c.check(n > 200000, "two minutes logged (%d samples)" % n)
+    no_gaps(c, log, "graph")
+    seqs = log.one("SELECT MAX(seq) - MIN(seq) + 1 FROM measured_state")
+    c.check(seqs == n, "measured_state rows are consecutive (%d of %d)" % (n, seqs))
+    c.check(log.meta("rows_dropped") == "0", "no rows dropped by the writer (%s)" % log.meta("rows_dropped"))
+
+
+GROUPS = {f.__name__: f for f in (periodic_lockstep, constant_lockstep, repeatable_under_load, kill_supervisor_and_restart,
+                                  kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config,
+                                  realtime_2min_no_gaps)}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bin", required=True)
+    ap.add_argument("--injector", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--domain", type=int, required=True)
+    ap.add_argument("group", choices=sorted(GROUPS))
+    a = ap.parse_args()
+    shutil.rmtree(a.work, ignore_errors=True)
+    g = Graph(a.bin, a.work, a.domain)
+    g.injector = a.injector
+    c = Checks(a.group)
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(3))  # CTest timeout: clean up below
+    try:
+        GROUPS[a.group](g, c)
+    except Exception as e:  # noqa: BLE001 - report, clean up, fail
+        c.check(False, "%s: %s" % (type(e).__name__, e))
+        for name in g.procs:
+            print("--- %s output (tail) ---\n%s" % (name, g.output(name)[-2000:]))
+    finally:
+        g.close()
+    return c.finish()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
