@@ -1,6 +1,7 @@
 #include "servo_service.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "hdrive/nodes/servo_node.h"
@@ -8,6 +9,7 @@
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/graph_wiring.h"
+#include "hdrive/sim/closed_loop.h"
 
 namespace hdrive::services {
 namespace {
@@ -38,6 +40,17 @@ void collect_setpoint(ServoIo& io, std::uint64_t seq, nanoseconds wait, signals:
   }
 }
 
+/// A set-point whose positions lie outside the travel the supervisor allows (|r_x|, |r_y| up to
+/// travel_limit about the machine centre, machine_coordinates.h) cannot come from a healthy
+/// supervisor: the servo refuses it (treats it as invalid and holds) instead of driving there.
+/// Non-finite set-points are refused by ServoNode itself; huge feed-forward is clipped there.
+bool within_travel(const signals::ServoSetpoint& s, const nodes::SupervisorNodeConfig& limits) {
+  const MachineGeometry& g = limits.controller.geometry;
+  const double bound = limits.travel_limit;
+  auto inside = [&](double v, double centre) { return std::abs(v - centre) <= bound; };  // false for NaN
+  return inside(s.x_pos, g.x_centre) && inside(s.y1_pos, g.y_centre) && inside(s.y2_pos, g.y_centre);
+}
+
 }  // namespace
 
 int run_servo(service::ServiceContext& ctx) {
@@ -45,6 +58,7 @@ int run_servo(service::ServiceContext& ctx) {
   const bool lockstep = d.timing == service::Timing::lockstep;
   const double period = 1.0 / d.simulation.rate;
   nodes::ServoNode node(sim::servo_node_config(d.simulation));
+  const nodes::SupervisorNodeConfig limits = sim::supervisor_node_config(d.simulation);
   ServoIo io(*ctx.participant);
   const bool with_supervisor = service::lists(d, "supervisor");
   // In lockstep the servo waits for the set-point of the same sample (as `hdrive simulate`
@@ -57,11 +71,13 @@ int run_servo(service::ServiceContext& ctx) {
   runtime::LoopStats stats(period);
   signals::MeasuredState m;
   signals::ServoSetpoint sp;
-  bool have_sp = false, seen_sample = false, faulted = false;
+  bool have_sp = false, seen_sample = false, faulted = false, refusing = false;
+  std::uint64_t last_command_seq = 0;
   while (!ctx.stop_requested()) {
     if (!io.measured.wait(seen_sample ? sample_timeout : nanoseconds(milliseconds(100)))) {
       if (!seen_sample) continue;  // nothing to guard before the plant source starts
       const auto out = node.on_missing_sample();
+      last_command_seq = out.command.seq;
       io.commands.publish(out.command);
       io.telemetry.publish(out.telemetry);
       if (!faulted) {
@@ -77,7 +93,15 @@ int run_servo(service::ServiceContext& ctx) {
     if (!io.measured.take_latest(m)) continue;
     seen_sample = true;
     if (with_supervisor) collect_setpoint(io, m.seq, setpoint_wait, sp, have_sp);
-    const auto out = node.on_sample(m, have_sp ? &sp : nullptr);
+    signals::ServoSetpoint used = sp;
+    const bool refuse = have_sp && sp.valid && !within_travel(sp, limits);
+    if (refuse) used.valid = false;  // hold where the rig is
+    if (refuse && !refusing) {
+      ctx.status->post_event(signals::Severity::error, 3, "set-point outside the travel limit refused: holding", m.t);
+    }
+    refusing = refuse;
+    const auto out = node.on_sample(m, have_sp ? &used : nullptr);
+    last_command_seq = out.command.seq;
     io.commands.publish(out.command);
     io.telemetry.publish(out.telemetry);
     if (faulted && !node.faulted()) {
@@ -93,9 +117,10 @@ int run_servo(service::ServiceContext& ctx) {
     stats.record(start, runtime::monotonic_now());
     ctx.status->publish_stats(stats.snapshot());
   }
-  // Leave the amplifiers off on the way out.
+  // Leave the amplifiers off on the way out: the next command number, so the command stream
+  // stays gap-free for the logger (seq 0 here was logged as a sequence gap on every clean stop).
   signals::CurrentCommand off;
-  off.seq = 0;
+  off.seq = last_command_seq + 1;
   off.measured_seq = m.seq;
   off.t = m.t;
   io.commands.publish(off);
