@@ -32,3 +32,8 @@ endif()
 if(TARGET hdrive_log AND TARGET hdrive_signals AND TARGET hdrive_cli)
   hdrive_bench_program(hdrive-bench-log-rate log_rate.cpp hdrive_log hdrive_signals hdrive_cli)
 endif()
+
+# The closed loop of the running service graph, timed at the plant source (graph_plant.cpp).
+if(TARGET hdrive_service)
+  hdrive_bench_program(hdrive-bench-plant graph_plant.cpp hdrive_service)
+endif()
