@@ -81,9 +81,11 @@ using Recorders = std::tuple<std::unique_ptr<TopicRecorder<T>>...>;
 }  // namespace
 
 void deepen_histories(transport::TransportConfig& c) {
-  // 1024 samples: half a second at 2 kHz, so a descheduled logger catches up instead of
-  // losing samples; any loss that still happens is recorded as a gap.
-  c.qos.fast_path_depth = c.qos.telemetry_depth = 1024;
+  // Deep histories let a descheduled logger catch up instead of losing samples (any loss that
+  // still happens is recorded as a gap). Over shared memory every sample in a reader's history
+  // holds an iceoryx chunk, and a subscriber may hold at most 256: 200 samples (0.1 s at 2 kHz)
+  // there, 1024 over UDP.
+  c.qos.fast_path_depth = c.qos.telemetry_depth = c.shm == transport::ShmMode::off ? 1024 : 200;
 }
 
 int run_logger(service::ServiceContext& ctx) {

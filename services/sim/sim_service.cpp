@@ -1,6 +1,7 @@
 #include "sim_service.h"
 
 #include <chrono>
+#include <thread>
 #include <cstdio>
 
 #include "hdrive/control/experiments.h"
@@ -69,6 +70,9 @@ int run_sim(service::ServiceContext& ctx) {
                                [&] { return io.commands.reader().status().matched_writers; })) {
     return 0;
   }
+  // A match seen by this writer may not be complete on the reader's side yet (discovery is
+  // asymmetric): give every reader a moment so the first samples are not lost to any of them.
+  std::this_thread::sleep_for(milliseconds(500));
   std::fprintf(stderr, "hdrive-sim: %s at %.0f Hz, %s plant, experiment %s initial state\n",
                service::timing_name(d.timing), d.simulation.rate,
                d.simulation.plant == sim::PlantKind::tilt4 ? "tilt4" : "rigid3", d.simulation.experiment.c_str());

@@ -254,13 +254,27 @@ TEST(ServoNode, IdealModeRespectsTheCurrentLimit) {
   ServoNode servo(c);
   signals::ServoSetpoint sp = setpoint(0, 0.3, 0.5);
   sp.x_i_ff = 10.0;
-  sp.y1_i_ff = -1e300;
+  sp.y1_i_ff = -50.0;
   sp.y2_i_ff = 2.0;
   const auto out = servo.on_sample(measured(0), &sp);
   EXPECT_LE(std::abs(out.command.i_x), 3.0);
   EXPECT_LE(std::abs(out.command.i_y1), 3.0);
   EXPECT_EQ(out.command.i_y2, 2.0);
   EXPECT_TRUE(out.telemetry.status & st::saturated);
+}
+
+TEST(ServoNode, AbsurdFeedForwardIsRefusedNotSaturated) {
+  for (ServoMode mode : {ServoMode::ideal, ServoMode::vimfc}) {
+    ServoNodeConfig c = config(mode);
+    c.loop.current_limit = 3.0;
+    ServoNode servo(c);
+    signals::ServoSetpoint sp = setpoint(0, 0.3, 0.5);
+    sp.y1_i_ff = -(kFeedForwardLimitRatio * 3.0 + 1.0);
+    const auto out = servo.on_sample(measured(0), &sp);
+    EXPECT_TRUE(servo.holding());
+    EXPECT_TRUE(out.telemetry.status & st::holding);
+    EXPECT_EQ(out.command.i_y1, 0.0);  // holding where it is: no error, no current yet
+  }
 }
 
 /// Seeded fuzz: random set-points and samples with NaN, inf and huge values, out-of-order and

@@ -345,8 +345,17 @@ TEST_F(Supervisor, ResetRefusedWhenNotFaulted) {
   EXPECT_EQ(node.state(), SupervisorState::running);
 }
 
-TEST_F(Supervisor, SelectPlantAndUnknownKindsAreRefused) {
-  expect_refused(send(CommandKind::select_plant, "tilt4"), SupervisorState::idle, "not available");
+TEST_F(Supervisor, PlantSwapOnlyWhenIdle) {
+  to_hold();
+  expect_refused(send(CommandKind::select_plant, "hardware"), SupervisorState::hold, "disable first");
+  ASSERT_TRUE(send(CommandKind::start, "periodic").accepted);
+  expect_refused(send(CommandKind::select_plant, "hardware"), SupervisorState::running, "experiment is running");
+  ASSERT_TRUE(send(CommandKind::disable).accepted);
+  EXPECT_TRUE(send(CommandKind::select_plant, "hardware").accepted);
+}
+
+TEST_F(Supervisor, UnknownPlantsAndUnknownKindsAreRefused) {
+  expect_refused(send(CommandKind::select_plant, "tilt4"), SupervisorState::idle, "unknown plant source");
   signals::OperatorCommand bogus = cmd(CommandKind::enable);
   bogus.kind = static_cast<CommandKind>(99);
   const auto ack = node.handle(bogus);

@@ -147,14 +147,19 @@ int run_commands(transport::Participant& p, std::ofstream& out, double timeout) 
     cmd.client_id = 4242;
     cmd.kind = static_cast<signals::CommandKind>(c.kind);
     cmd.argument.assign(c.argument);
-    (void)commands.publish(cmd);
+    // DDS itself refuses an out-of-range enum value (Cyclone's serializer checks enum bounds):
+    // such a command never reaches the supervisor. Record that and go on.
+    if (!commands.publish(cmd)) {
+      out << c.name << " " << cmd.command_id << " rejected_by_dds\n" << std::flush;
+      continue;
+    }
     bool acked = false;
     const auto ack_deadline = steady_clock::now() + seconds(5);
     while (!acked && steady_clock::now() < ack_deadline) {
       if (!acks.wait(milliseconds(100))) continue;
       acks.take_each([&](const signals::CommandAck& a) { acked = acked || a.command_id == cmd.command_id; });
     }
-    out << c.name << " " << cmd.command_id << "\n" << std::flush;
+    out << c.name << " " << cmd.command_id << " sent\n" << std::flush;
     if (!acked) {
       std::fprintf(stderr, "injector: no ack for %s\n", c.name);
       return 1;

@@ -33,7 +33,7 @@ ServoNodeOutput ServoNode::zero_output(std::uint32_t status) const {
   ServoNodeOutput out;
   out.command.seq = cycle_;
   out.command.t = last_t_;
-  out.command.measured_seq = last_measured_seq_.value_or(0);
+  out.command.measured_seq = reported_seq_;
   out.command.enable = false;
   out.telemetry.seq = cycle_;
   out.telemetry.t = last_t_;
@@ -45,16 +45,22 @@ ServoNodeOutput ServoNode::zero_output(std::uint32_t status) const {
 bool ServoNode::setpoint_usable(const signals::MeasuredState& m, const signals::ServoSetpoint* sp) const {
   if (sp == nullptr || !sp->valid || !finite(*sp)) return false;
   if (sp->measured_seq > m.seq) return false;
+  // A feed-forward far beyond anything the amplifiers can give is a broken set-point, not a
+  // saturating one: hold instead of driving the rig at the current limit.
+  const double ff_limit = kFeedForwardLimitRatio * config_.loop.current_limit;
+  for (double ff : {sp->x_i_ff, sp->y1_i_ff, sp->y2_i_ff}) {
+    if (std::abs(ff) > ff_limit) return false;
+  }
   return m.seq - sp->measured_seq <= static_cast<std::uint64_t>(config_.setpoint_timeout);
 }
 
 ServoNodeOutput ServoNode::on_missing_sample() {
   ++cycle_;
   fault_ = true;
-  last_measured_seq_.reset();  // a restarted source may count from 0 again
   enabled_ = false;
   loop_.reset();
-  return zero_output(st::stale_sample);
+  last_measured_seq_.reset();  // a restarted source may count from 0 again
+  return zero_output(st::stale_sample);  // stamped with the last sample seen
 }
 
 ServoNodeOutput ServoNode::on_sample(const signals::MeasuredState& m, const signals::ServoSetpoint* sp) {
@@ -72,6 +78,7 @@ ServoNodeOutput ServoNode::on_sample(const signals::MeasuredState& m, const sign
     return zero_output(st::invalid_input);
   }
   last_measured_seq_ = m.seq;
+  reported_seq_ = m.seq;
   source_ = m.source;
   last_t_ = m.t;
   fault_ = false;  // a valid sample clears the fault, whether or not a set-point enables

@@ -175,6 +175,10 @@ SupervisorNodeOutput SupervisorNode::on_missing_sample() {
   SupervisorNodeOutput out;
   out.setpoint.seq = out.telemetry.seq = cycle_;
   out.telemetry.state = state_;
+  if (last_) {  // stamped with the last sample seen, so the log places the fault after it
+    out.setpoint.t = out.telemetry.t = last_->t;
+    out.setpoint.measured_seq = out.telemetry.measured_seq = last_->seq;
+  }
   return out;  // enable = false, valid = false
 }
 

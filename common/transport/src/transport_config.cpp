@@ -130,6 +130,11 @@ void validate(const TransportConfig& c, const std::string& source) {
   // transient-local history); deep reader histories let a descheduled logger catch up.
   if (q.fast_path_depth < 1 || q.fast_path_depth > 1024)
     throw ConfigError(source, "transport.qos.fast_path_depth", "must be 1..1024");
+  // Over SHM each sample in a reader's history holds an iceoryx chunk; iceoryx lets a
+  // subscriber hold at most 256 at once (TOO_MANY_CHUNKS_HELD_IN_PARALLEL beyond).
+  if (c.shm != ShmMode::off && (q.fast_path_depth > 256 || q.telemetry_depth > 256))
+    throw ConfigError(source, "transport.qos.fast_path_depth",
+                      "must be <= 256 with shared memory (iceoryx holds a chunk per history sample); use shm: off for deeper histories");
   if (q.telemetry_depth < 1 || q.telemetry_depth > 1024)
     throw ConfigError(source, "transport.qos.telemetry_depth", "must be 1..1024");
   if (!(q.supervision_deadline > 0.0 && q.supervision_deadline < 3600.0))

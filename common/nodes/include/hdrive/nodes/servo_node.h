@@ -30,6 +30,11 @@ namespace hdrive::nodes {
 
 enum class ServoMode { vimfc, ideal };
 
+/// Set-points whose current feed-forward exceeds this multiple of the current limit are refused
+/// (held). The IO law legitimately asks ~16x the 5 A limit in the periodic experiment's first
+/// sample (the report's "extraordinary large peak"); 20x leaves room for that.
+inline constexpr double kFeedForwardLimitRatio = 20.0;
+
 struct ServoNodeConfig {
   ServoLoop3Config loop{};
   ServoMode mode = ServoMode::vimfc;
@@ -64,7 +69,8 @@ class ServoNode {
   ServoNodeConfig config_;
   ServoLoop3 loop_;
   std::uint64_t cycle_ = 0;
-  std::optional<std::uint64_t> last_measured_seq_;
+  std::optional<std::uint64_t> last_measured_seq_;  // for the ordering check; reset by a fault
+  std::uint64_t reported_seq_ = 0;                   // last valid sample, stamps fault outputs
   std::optional<signals::PlantSource> source_;  // the source followed
   double last_t_ = 0.0;
   bool fault_ = false;
