@@ -97,6 +97,24 @@ bool apply_fault_input(bridge::EmulatedDevice& device, const signals::ParameterU
   return false;
 }
 
+/// The trip event and fault detail of `fault`: string literals, since the status reporter keeps
+/// the pointer until its thread publishes (status_reporter.h).
+const char* trip_message(BridgeFault fault) {
+  switch (fault) {
+    case BridgeFault::none: return "interlocks clear";
+    case BridgeFault::command_timeout: return "interlock command_timeout tripped: amplifiers disabled (send reset)";
+    case BridgeFault::late_command: return "interlock late_command tripped: amplifiers disabled (send reset)";
+    case BridgeFault::non_finite_command: return "interlock non_finite_command tripped: amplifiers disabled (send reset)";
+    case BridgeFault::over_limit_command: return "interlock over_limit_command tripped: amplifiers disabled (send reset)";
+    case BridgeFault::limit_switch: return "interlock limit_switch tripped: amplifiers disabled (send reset)";
+    case BridgeFault::amp_fault: return "interlock amp_fault tripped: amplifiers disabled (send reset)";
+    case BridgeFault::position_limit: return "interlock position_limit tripped: amplifiers disabled (send reset)";
+    case BridgeFault::skew_limit: return "interlock skew_limit tripped: amplifiers disabled (send reset)";
+    case BridgeFault::device_error: return "interlock device_error tripped: amplifiers disabled (send reset)";
+  }
+  return "interlock (unknown) tripped: amplifiers disabled (send reset)";
+}
+
 signals::Lifecycle service_lifecycle(const BridgeNode& node) {
   if (node.lifecycle() == signals::Lifecycle::active && !node.source_active()) return signals::Lifecycle::inactive;
   return node.lifecycle();
@@ -193,8 +211,7 @@ int run_bridge(service::ServiceContext& ctx) {
     (void)node.hold_period();
     if (node.fault() != reported) {
       reported = node.fault();
-      char text[128];
-      std::snprintf(text, sizeof text, "interlock %s tripped: amplifiers disabled (send reset)", bridge::to_string(reported));
+      const char* text = trip_message(reported);
       ctx.status->post_event(signals::Severity::error, 30u + 10u * static_cast<std::uint32_t>(reported), text, m.t);
       ctx.status->set_fault(static_cast<std::uint32_t>(reported), text);
       ctx.status->set_lifecycle(service_lifecycle(node));

@@ -56,6 +56,20 @@ class SelectionPublisher {
   double changed_at_ = -1e9;
 };
 
+// The swap's events. The status reporter keeps the message pointer until its thread publishes
+// (status_reporter.h: string literals only), so these are literals; the ack's full reason is in
+// hdrive/command_ack, the first sample's seq and positions in hdrive/measured_state.
+const char* selected_message(signals::PlantSource source) {
+  return source == signals::PlantSource::hardware
+             ? "select-plant done: hardware selected, amplifiers off; enable once its first sample arrived"
+             : "select-plant done: sim selected, amplifiers off; enable once its first sample arrived";
+}
+
+const char* feeds_message(signals::PlantSource source) {
+  return source == signals::PlantSource::hardware ? "plant source hardware feeds the loop (its first sample arrived)"
+                                                  : "plant source sim feeds the loop (its first sample arrived)";
+}
+
 void handle_commands(SupervisorIo& io, nodes::SupervisorNode& node, service::ServiceContext& ctx, double t) {
   io.commands.take_each([&](const signals::OperatorCommand& c) {
     const std::uint64_t selection = node.selection();
@@ -63,8 +77,12 @@ void handle_commands(SupervisorIo& io, nodes::SupervisorNode& node, service::Ser
     io.acks.publish(ack);
     if (c.kind == signals::CommandKind::select_plant) {
       // The swap in the log: request outcome now, completion at the new source's first sample.
-      ctx.status->post_event(ack.accepted ? signals::Severity::info : signals::Severity::warning,
-                             node.selection() != selection ? 20u : 21u, std::string(ack.reason.view()).c_str(), t);
+      const bool changed = node.selection() != selection;
+      const char* text = changed        ? selected_message(node.selected_source())
+                         : ack.accepted ? "select-plant: the source asked for is already the plant source"
+                                        : "select-plant refused (reason in the command_ack)";
+      ctx.status->post_event(ack.accepted ? signals::Severity::info : signals::Severity::warning, changed ? 20u : 21u,
+                             text, t);
     }
     std::fprintf(stderr, "hdrive-supervisor: command %llu from %u: %s\n",
                  static_cast<unsigned long long>(c.command_id), c.client_id, std::string(ack.reason.view()).c_str());
@@ -130,11 +148,9 @@ int run_supervisor(service::ServiceContext& ctx) {
       seen_sample = true;
       const auto out = node.on_sample(m);
       if (node.take_swap_completed()) {
-        char text[128];
-        std::snprintf(text, sizeof text, "plant source %s feeds the loop from seq %llu (x %.4f, y1 %.4f, y2 %.4f m)",
-                      nodes::plant_source_name(m.source), static_cast<unsigned long long>(m.seq), m.x, m.y1, m.y2);
-        ctx.status->post_event(signals::Severity::info, 22, text, m.t);
-        std::fprintf(stderr, "hdrive-supervisor: %s\n", text);
+        ctx.status->post_event(signals::Severity::info, 22, feeds_message(m.source), m.t);
+        std::fprintf(stderr, "hdrive-supervisor: plant source %s feeds the loop from seq %llu (x %.4f, y1 %.4f, y2 %.4f m)\n",
+                     nodes::plant_source_name(m.source), static_cast<unsigned long long>(m.seq), m.x, m.y1, m.y2);
       }
       io.setpoints.publish(out.setpoint);
       io.telemetry.publish(out.telemetry);
