@@ -36,9 +36,12 @@ services:
     host: rig
     plant: rigid3
     params: ../sim/params/rigid3-table-4-1.yaml
+    realtime: {policy: fifo, priority: 81}   # the loop's pace: above everything else on the rig
   servo:
     host: rig            # with its plant source: the fast path stays on shared memory
     controller: vimfc
     current_limit: 5
+    realtime: {policy: fifo, priority: 80}
   supervisor:
     host: control
+    realtime: {policy: fifo, priority: 70}   # a 10 ms stall of its answers faults the graph

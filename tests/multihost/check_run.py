@@ -30,8 +30,11 @@ else:
     settled = [r for r in run if r[0] > run[0][0] + 5.0]
     worst = max((max(abs(r[2]), abs(r[3])) for r in settled), default=float("nan"))
     print(f"running {run[-1][0] - run[0][0]:.1f} s after the outage; max |e_r| after 5 s: {worst:.3g} m")
-    if not settled or not worst < 0.01:
-        failures.append(f"tracking error after the transient {worst} m (bound 0.01 m)")
+    # Calibrated, not derived: one process (hdrive simulate, same file) tracks to 8e-8 m after 5 s;
+    # healthy three-host runs showed 1.25 mm and 1.7 mm (late/missing commands over the links of a
+    # loaded 2-core machine). 5 mm is about 3x the worst healthy run (docs/deployment.md).
+    if not settled or not worst < 0.005:
+        failures.append(f"tracking error after the transient {worst} m (bound 0.005 m)")
 for f in failures:
     print("FAIL:", f)
 sys.exit(1 if failures else 0)

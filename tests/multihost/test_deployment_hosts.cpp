@@ -50,6 +50,16 @@ TEST(DeploymentHosts, PlacementPeersAndHostSettings) {
   EXPECT_THROW((void)services_on(d, "lab"), ConfigError);
 }
 
+TEST(DeploymentHosts, DiscoveryServerClientsGetNoHostPeerList) {
+  const auto d = load_deployment(std::string(HDRIVE_SOURCE_DIR) + "/deploy/lab-hosts-ds.yaml");
+  for (const char* name : {"sim", "servo", "supervisor", "logger"}) {
+    const auto t = transport_for(d, name);
+    EXPECT_EQ(t.vendor, transport::Vendor::fastdds) << name;
+    EXPECT_EQ(t.discovery_server, "10.80.0.2:11811") << name;
+    EXPECT_TRUE(t.peers.empty()) << name;  // the server, not the hosts' addresses, finds the others
+  }
+}
+
 TEST(DeploymentHosts, OldFilesWithoutHostsStillLoad) {
   const auto d = load_deployment(std::string(HDRIVE_SOURCE_DIR) + "/deploy/sim-graph.yaml");
   EXPECT_TRUE(d.hosts.empty());

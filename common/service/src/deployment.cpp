@@ -139,7 +139,8 @@ transport::TransportConfig transport_for(const DeploymentConfig& d, const std::s
     if (!h->network_interface.empty()) t.network_interface = h->network_interface;
     t.shm = shm_on_host(d, h->name);
   }
-  if (!t.multicast && t.peers.empty()) {
+  // A Discovery Server client learns its peers from the server: no host-address peer list then.
+  if (!t.multicast && t.peers.empty() && t.discovery_server.empty()) {
     for (const auto& h : d.hosts) {
       if (!h.address.empty()) t.peers.push_back(h.address);
     }

@@ -100,7 +100,8 @@ struct DeploymentConfig {
 
 /// The transport settings of one service process, before environment and flags: the file's
 /// transport section, then services.<name>.dds, then its host's interface and shm, and, with
-/// multicast off and no transport.peers, the peer list made of every host's address.
+/// multicast off, no transport.peers and no transport.discovery_server, the peer list made of
+/// every host's address.
 [[nodiscard]] transport::TransportConfig transport_for(const DeploymentConfig& d, const std::string& service);
 
 }  // namespace hdrive::service

@@ -1,0 +1,52 @@
+# The lab of deploy/lab-hosts.yaml with Fast DDS Discovery Server discovery instead of peer
+# lists: every process is a Fast DDS client of one server on the control host, started there first:
+#   control: fast-discovery-server -i 0 -l 10.80.0.2 -p 11811   (Debian package fastdds-tools)
+#            hdrive launch deploy/lab-hosts-ds.yaml --host control
+#   rig:     hdrive launch deploy/lab-hosts-ds.yaml --host rig
+#   desk:    hdrive launch deploy/lab-hosts-ds.yaml --host desk
+#            hdrive status --dds fastdds --discovery-server 10.80.0.2:11811 --multicast off
+# Server id 0 is the one the clients expect (its default GUID prefix). docs/deployment.md.
+# Differences from lab-hosts.yaml (docs/deployment.md "Fast DDS Discovery Server"):
+# - control has no `interface:`: with an interface whitelist (lab0 only) a client on the server's
+#   own host never reaches the server (Fast DDS sends to a local address through loopback, which
+#   the whitelist excludes): the supervisor stayed unmatched.
+# - no realtime: fifo: Fast DDS's threads under SCHED_FIFO stalled the sim on a loaded machine
+#   (2 s of plant time in 15 s of wall time).
+transport:
+  domain: 0
+  multicast: false
+  dds: fastdds
+  discovery_server: 10.80.0.2:11811   # no peer list: the server tells each client the others
+  shm: auto
+hosts:
+  rig:
+    address: 10.80.0.1
+    interface: lab0
+    roudi: launch        # or system: deploy/systemd/iox-roudi.service
+  control:
+    address: 10.80.0.2     # no interface: (see above); the server listens here
+    roudi: none          # one process: UDP only
+  desk:
+    address: 10.80.0.3
+    interface: lab0
+    roudi: none
+graph:
+  rate: 2000
+  timing: realtime
+  experiment: periodic
+  duration: 20
+services:
+  logger:
+    host: desk
+    out: run.db
+    overwrite: true
+  sim:
+    host: rig
+    plant: rigid3
+    params: ../sim/params/rigid3-table-4-1.yaml
+  servo:
+    host: rig            # with its plant source: the fast path stays on shared memory
+    controller: vimfc
+    current_limit: 5
+  supervisor:
+    host: control
