@@ -18,6 +18,24 @@
 
 using namespace std::chrono;
 
+/// Waits until `writer` has a matched reader and its reader count has not changed for 300 ms:
+/// the topics have several readers (the bridge and the logger, ...), durability is volatile, and
+/// publishing at the first match loses the sample for the readers not matched yet.
+template <typename Writer>
+void wait_for_readers(const Writer& writer) {
+  const auto deadline = steady_clock::now() + seconds(5);
+  auto readers = writer.status().matched_readers;
+  auto stable_since = steady_clock::now();
+  while (steady_clock::now() < deadline && (readers < 1 || steady_clock::now() - stable_since < milliseconds(300))) {
+    std::this_thread::sleep_for(milliseconds(10));
+    const auto now = writer.status().matched_readers;
+    if (now != readers) {
+      readers = now;
+      stable_since = steady_clock::now();
+    }
+  }
+}
+
 int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr, "usage: swap_inject DOMAIN late|nan|over | swap_inject DOMAIN param NAME VALUE\n");
@@ -31,7 +49,7 @@ int main(int argc, char** argv) {
   if (what == "param") {
     if (argc != 5) return 2;
     hdrive::service::Publisher<hdrive::signals::ParameterUpdate> pub(participant);
-    for (int i = 0; i < 300 && pub.writer().status().matched_readers < 1; ++i) std::this_thread::sleep_for(milliseconds(10));
+    wait_for_readers(pub.writer());
     hdrive::signals::ParameterUpdate u;
     u.update_id = 1;
     u.target.assign("bridge");
@@ -44,7 +62,7 @@ int main(int argc, char** argv) {
   if (what != "late" && what != "nan" && what != "over") return 2;
   hdrive::service::Subscriber<hdrive::signals::MeasuredState> measured(participant);
   hdrive::service::Publisher<hdrive::signals::CurrentCommand> commands(participant);
-  for (int i = 0; i < 300 && commands.writer().status().matched_readers < 1; ++i) std::this_thread::sleep_for(milliseconds(10));
+  wait_for_readers(commands.writer());
   hdrive::signals::MeasuredState m;
   bool seen = false;
   const auto deadline = steady_clock::now() + seconds(5);
