@@ -27,8 +27,8 @@ def write_files(work):
     # Same rig at the test's rate; command interlocks with room for a loaded test machine.
     bridge = (bridge.replace("period: 0.0005", f"period: {1.0 / RATE}")
               .replace("velocity_cutoff: 200.0", "velocity_cutoff: 50.0")
-              .replace("command_timeout_periods: 10", "command_timeout_periods: 50")
-              .replace("max_command_age_periods: 4", "max_command_age_periods: 25")
+              .replace("command_timeout_periods: 10", f"command_timeout_periods: {round(0.1 * RATE)}")    # 100 ms
+              .replace("max_command_age_periods: 4", f"max_command_age_periods: {round(0.05 * RATE)}")   # 50 ms
               .replace("params: sim/params/rigid3-table-4-1.yaml", "params: " + params))
     with open(os.path.join(work, "bridge.yaml"), "w") as f:
         f.write(bridge)
