@@ -23,7 +23,7 @@ declare -A ADDR=([rig]=10.80.0.1 [control]=10.80.0.2 [desk]=10.80.0.3)
 PIDS=() DS_PID= DS=
 fail() { echo "FAIL: $*"; exit 1; }
 cleanup() {
-  for p in "${PIDS[@]}"; do kill -INT "$p" 2>/dev/null; done
+  for p in "${PIDS[@]}" $DS_PID; do kill -INT "$p" 2>/dev/null; done
   sleep 3
   for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null; done
   [ -n "$DS_PID" ] && kill -KILL "$DS_PID" 2>/dev/null
