@@ -31,6 +31,20 @@ bool OperatorClient::wait_for_supervisor(milliseconds timeout) {
     if (steady_clock::now() > deadline) return false;
     std::this_thread::sleep_for(milliseconds(10));
   }
+  // hdrive/operator_command has several readers (supervisor, logger, bridge) and volatile
+  // durability: publishing at the first match loses the command for every reader not matched
+  // yet, and a match seen here may not be complete on the reader's side (discovery is
+  // asymmetric). Wait until the reader count has been stable for a moment.
+  auto readers = commands_.writer().status().matched_readers;
+  auto stable_since = steady_clock::now();
+  while (steady_clock::now() - stable_since < milliseconds(300) && steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(milliseconds(10));
+    const auto now_readers = commands_.writer().status().matched_readers;
+    if (now_readers != readers) {
+      readers = now_readers;
+      stable_since = steady_clock::now();
+    }
+  }
   return true;
 }
 

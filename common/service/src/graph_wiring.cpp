@@ -10,7 +10,7 @@ bool lists(const DeploymentConfig& d, const std::string& service) {
 
 std::int32_t measured_state_readers(const DeploymentConfig& d) {
   std::int32_t n = 0;
-  for (const char* s : {"servo", "supervisor", "logger"}) n += lists(d, s) ? 1 : 0;
+  for (const char* s : {"servo", "supervisor", "logger", "telemetry"}) n += lists(d, s) ? 1 : 0;
   return n;
 }
 

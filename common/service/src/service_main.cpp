@@ -17,7 +17,7 @@ bool ServiceContext::stop_requested() const {
 
 int run_service(const std::string& name, const std::string& summary, int argc, char** argv,
                 const std::function<int(ServiceContext&)>& body,
-                const std::function<void(transport::TransportConfig&)>& adjust) {
+                const std::function<void(DeploymentConfig&)>& adjust) {
   const std::string program = "hdrive-" + name;
   std::vector<std::string> rest;
   transport::TransportConfig flags_probe;
@@ -52,7 +52,7 @@ int run_service(const std::string& name, const std::string& summary, int argc, c
     ctx.deployment.transport = transport_for(ctx.deployment, name);
     transport::apply_transport_environment(ctx.deployment.transport);
     (void)transport::apply_transport_flags(ctx.deployment.transport, args);
-    if (adjust) adjust(ctx.deployment.transport);
+    if (adjust) adjust(ctx.deployment);
     transport::validate(ctx.deployment.transport, config_path);
   } catch (const std::exception& e) {
     std::cerr << program << ": " << e.what() << "\n";

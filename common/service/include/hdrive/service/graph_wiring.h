@@ -13,7 +13,7 @@
 
 namespace hdrive::service {
 
-/// How many of the listed services read hdrive/measured_state (servo, supervisor, logger).
+/// How many of the listed services read hdrive/measured_state (servo, supervisor, logger, telemetry).
 [[nodiscard]] std::int32_t measured_state_readers(const DeploymentConfig& d);
 [[nodiscard]] bool lists(const DeploymentConfig& d, const std::string& service);
 

@@ -32,10 +32,10 @@ struct ServiceContext {
 
 /// Runs a service: returns the process exit code (0 clean stop, 1 runtime failure, 2 usage or
 /// configuration error). `body` runs the loop and returns the exit code.
-/// `adjust` may change the transport settings of this one process before its participant is
+/// `adjust` may change the settings of this one process (its transport above all) before its participant is
 /// created (e.g. the logger's deeper reader histories).
 int run_service(const std::string& name, const std::string& summary, int argc, char** argv,
                 const std::function<int(ServiceContext&)>& body,
-                const std::function<void(transport::TransportConfig&)>& adjust = {});
+                const std::function<void(DeploymentConfig&)>& adjust = {});
 
 }  // namespace hdrive::service
