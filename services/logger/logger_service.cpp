@@ -82,12 +82,6 @@ using Recorders = std::tuple<std::unique_ptr<TopicRecorder<T>>...>;
 
 void deepen_histories(service::DeploymentConfig& d) {
   transport::TransportConfig& c = d.transport;
-  if (d.timing == service::Timing::lockstep) {
-    // Lockstep: the logger reads over UDP, where reliable readers acknowledge, so the plant
-    // source's wait_for_acks paces the whole graph to the logger and no sample is lost however
-    // the logger is scheduled (SHM delivery has no acknowledgements to wait for).
-    c.shm = transport::ShmMode::off;
-  }
   // Deep histories let a descheduled logger catch up instead of losing samples (any loss that
   // still happens is recorded as a gap). Over shared memory every sample in a reader's history
   // holds an iceoryx chunk, and a subscriber may hold at most 256: 200 samples (0.1 s at 2 kHz)

@@ -16,9 +16,6 @@ namespace hdrive::services {
 namespace {
 
 using namespace std::chrono;
-
-/// Samples between lockstep acknowledgement waits: half the fast-path history depth (64).
-constexpr std::uint64_t kLockstepAckEvery = 32;
 using service::Publisher;
 using service::Subscriber;
 
@@ -149,13 +146,6 @@ int run_sim(service::ServiceContext& ctx) {
       ctx.status->set_fault(0, "commands resumed");
     }
     watchdog_reported = node.watchdog_tripped();
-    if (lockstep && node.seq() % kLockstepAckEvery == 0) {
-      // Flow control: in lockstep nothing else paces the graph, so let every reliable reader
-      // (the logger above all, maybe on another vendor over UDP) catch up before the writers'
-      // keep-last histories would overwrite samples it has not acknowledged.
-      (void)io.measured.writer().wait_for_acks(duration_cast<nanoseconds>(std::chrono::duration<double>(d.lockstep_timeout)));
-      (void)io.truth.writer().wait_for_acks(duration_cast<nanoseconds>(std::chrono::duration<double>(d.lockstep_timeout)));
-    }
     if (lockstep) stats.record(start, runtime::monotonic_now());
     ctx.status->publish_stats(stats.snapshot());
   }

@@ -86,8 +86,6 @@ class Writer {
   WriteResult write(const void* c_sample) noexcept;
   bool shm_in_use() const noexcept { return shm_; }
   bool loans_in_use() const noexcept { return loans_; }
-  /// Blocks until every matched reliable reader acknowledged all samples, at most `timeout`.
-  bool wait_for_acks(std::chrono::nanoseconds timeout) noexcept;
 
  private:
   class Listener;

@@ -64,10 +64,4 @@ WriteResult Writer::write(const void* c_sample) noexcept {
   return writer_->write(scratch_) ? WriteResult::ok : WriteResult::error;
 }
 
-bool Writer::wait_for_acks(std::chrono::nanoseconds timeout) noexcept {
-  const auto ns = timeout.count();
-  eprosima::fastrtps::Duration_t d(static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000));
-  return writer_->wait_for_acknowledgments(d) == ReturnCode_t::RETCODE_OK;
-}
-
 }  // namespace hdrive::transport::detail::fast

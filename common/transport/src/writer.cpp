@@ -123,11 +123,6 @@ WriteResult WriterCore::write(const void* sample) noexcept {
   return dds_write(writer_, sample) == DDS_RETCODE_OK ? WriteResult::ok : WriteResult::error;
 }
 
-bool WriterCore::wait_for_acks(std::chrono::nanoseconds timeout) noexcept {
-  if (fast_) return fast_->wait_for_acks(timeout);
-  return dds_wait_for_acks(writer_, static_cast<dds_duration_t>(timeout.count())) == DDS_RETCODE_OK;
-}
-
 bool WriterCore::wait_for_match(std::int32_t readers, std::chrono::nanoseconds timeout) const noexcept {
   return wait_for_count(counters_.matched, readers, timeout);
 }

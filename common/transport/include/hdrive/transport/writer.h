@@ -52,7 +52,6 @@ class WriterCore {
   bool loans_in_use() const noexcept { return loans_; }
   WriterStatus status() const noexcept { return counters_.snapshot(); }
   bool wait_for_match(std::int32_t readers, std::chrono::nanoseconds timeout) const noexcept;
-  bool wait_for_acks(std::chrono::nanoseconds timeout) noexcept;
   WriterCounters& counters() noexcept { return counters_; }
 
  private:
@@ -138,9 +137,6 @@ class Writer {
   bool loans_in_use() const noexcept { return core_->loans_in_use(); }
   WriterStatus status() const noexcept { return core_->status(); }
   /// Start-up helper: waits (polling) until `readers` readers are matched; false on timeout.
-  /// Blocks until every matched reliable reader acknowledged every sample written, at most
-  /// `timeout`; false on timeout. Flow control for lockstep runs, never for a real-time loop.
-  bool wait_for_acks(std::chrono::nanoseconds timeout) noexcept { return core_->wait_for_acks(timeout); }
   bool wait_for_match(std::int32_t readers, std::chrono::nanoseconds timeout) const noexcept {
     return core_->wait_for_match(readers, timeout);
   }
