@@ -21,7 +21,7 @@ set(_tests
     "kill_logger 36 90"
     "bad_setpoints 37 90"
     "bad_commands_and_config 38 90"
-    "realtime_2min_no_gaps 39 300 long")
+    "realtime_2min_no_gaps 39 300 long open")  # open: not yet passed on this machine (issue 4)
 foreach(t ${_tests})
   separate_arguments(t)
   list(GET t 0 name)
@@ -30,7 +30,7 @@ foreach(t ${_tests})
   set(labels graph)
   list(LENGTH t n)
   if(n GREATER 3)
-    list(GET t 3 extra)
+    list(SUBLIST t 3 -1 extra)
     list(APPEND labels ${extra})
   endif()
   add_test(NAME services.${name}

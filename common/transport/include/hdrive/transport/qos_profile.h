@@ -29,10 +29,10 @@ enum class QosProfile : std::uint8_t {
 
 /// Tunable numbers of the profiles (YAML transport.qos.*); durations in seconds [s].
 struct QosSettings {
-  /// KEEP_LAST depth of fast-path writers and readers. 64 samples (32 ms at 2 kHz) of slack for a
-  /// late reader: with Fast DDS data-sharing a reader takes from the writer's history, so the
-  /// writer's depth bounds how late a reader (the logger) may be without losing samples.
-  std::int32_t fast_path_depth = 64;
+  /// KEEP_LAST depth of fast-path writers and readers. Over SHM every sample kept in a writer's
+  /// or reader's history holds an iceoryx chunk, so depth multiplies the shared pool's use; the
+  /// logger alone reads with deep histories (services/logger).
+  std::int32_t fast_path_depth = 8;
   std::int32_t telemetry_depth = 8;       ///< KEEP_LAST depth of telemetry
   double supervision_deadline = 0.5;      ///< [s] max gap between samples of one instance
   double supervision_lease = 1.0;         ///< [s] AUTOMATIC liveliness lease of supervision writers
