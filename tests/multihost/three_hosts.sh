@@ -17,6 +17,15 @@
 set -u
 BIN=$1 WORK=$2 DOMAIN=$3 MODE=${4:-peers}
 SRC=$(cd "$(dirname "$0")/../.." && pwd)
+# Inside each host /tmp and /dev/shm are private tmpfs: whatever the hosts run or read must live
+# elsewhere. A checkout or build under /tmp (a CI clone, say) is staged to /var/tmp first.
+STAGE=/var/tmp/hdrive-mh-$$
+PARAMS_DIR=$SRC/sim/params
+case "$BIN$SRC$WORK" in *"/tmp/"*|/tmp*)
+  mkdir -p "$STAGE" && cp -a "$BIN" "$STAGE/bin" && cp -a "$SRC/sim/params" "$STAGE/params" || { echo "FAIL: cannot stage to $STAGE"; exit 1; }
+  BIN=$STAGE/bin PARAMS_DIR=$STAGE/params
+  case "$WORK" in /tmp/*|/dev/shm/*) WORK=$STAGE/work ;; esac ;;
+esac
 TAG=hm$$
 SW=$TAG-sw
 declare -A ADDR=([rig]=10.80.0.1 [control]=10.80.0.2 [desk]=10.80.0.3)
@@ -29,6 +38,7 @@ cleanup() {
   [ -n "$DS_PID" ] && kill -KILL "$DS_PID" 2>/dev/null
   for h in rig control desk; do ip netns del $TAG-$h 2>/dev/null; done
   ip netns del $SW 2>/dev/null
+  [ -d "$STAGE/bin" ] && rm -rf "$STAGE/bin" "$STAGE/params"
 }
 trap cleanup EXIT
 rm -rf "$WORK" && mkdir -p "$WORK" || fail "cannot create $WORK"
@@ -55,7 +65,7 @@ case "$MODE" in
          PEERS="--multicast off --dds fastdds --discovery-server $DS --domain $DOMAIN" ;;
   *)     fail "MODE must be peers or ds, got '$MODE'" ;;
 esac
-sed -e "s|out: run.db|out: $WORK/run.db|" -e "s|params: ../sim|params: $SRC/sim|" \
+sed -e "s|out: run.db|out: $WORK/run.db|" -e "s|params: ../sim/params|params: $PARAMS_DIR|" \
     -e "s|duration: 20|duration: ${HDRIVE_MH_DURATION:-16}|" "$SRC/deploy/$FILE" > "$WORK/lab.yaml"
 grep -q "^  discovery_server: $DS" "$WORK/lab.yaml" 2>/dev/null || [ "$MODE" = peers ] || fail "$FILE names another server"
 
