@@ -4,20 +4,26 @@
 # and says so on stderr. The 10 s hang guard catches the 60 s iceoryx wait-and-abort.
 source "$(dirname "$0")/lib.sh"
 [ "$(id -u)" = 0 ] || { echo "needs root for unshare -m"; exit 77; }
-cat > "$WORK_DIR/inner.sh" <<INNER
+# /tmp is replaced inside the namespace: a build or checkout under /tmp (a CI clone) would vanish,
+# so the probe and the outputs live in /var/tmp while the namespace runs.
+OUT=/var/tmp/hdrive-roudi-absent-$$
+mkdir -p "$OUT" && cp "$PROBE" "$OUT/probe" || fail "cannot stage to $OUT"
+trap 'cleanup; rm -rf "$OUT"' EXIT
+cat > "$OUT/inner.sh" <<INNER
 set -u
 mount -t tmpfs tmpfs /tmp && mount -t tmpfs tmpfs /dev/shm || exit 90
 F="--domain 207 --interface lo --multicast off --peer 127.0.0.1"
 start=\$(date +%s.%N)
-timeout 10 "$PROBE" --role pub --count 1 --linger 0 \$F --shm on > "$WORK_DIR/on.out" 2>&1
-echo "rc=\$? elapsed=\$(echo "\$(date +%s.%N) - \$start" | bc)" >> "$WORK_DIR/on.out"
-timeout 30 "$PROBE" --role sub --count 20 --tag 31 --timeout 20 \$F --shm auto > "$WORK_DIR/auto_sub.out" 2>&1 &
+timeout 10 "$OUT/probe" --role pub --count 1 --linger 0 \$F --shm on > "$OUT/on.out" 2>&1
+echo "rc=\$? elapsed=\$(echo "\$(date +%s.%N) - \$start" | bc)" >> "$OUT/on.out"
+timeout 30 "$OUT/probe" --role sub --count 20 --tag 31 --timeout 20 \$F --shm auto > "$OUT/auto_sub.out" 2>&1 &
 sub=\$!
-timeout 30 "$PROBE" --role pub --count 20 --rate 50 --tag 31 \$F --shm auto > "$WORK_DIR/auto_pub.out" 2>&1
-echo "rc=\$?" >> "$WORK_DIR/auto_pub.out"
-wait \$sub; echo "rc=\$?" >> "$WORK_DIR/auto_sub.out"
+timeout 30 "$OUT/probe" --role pub --count 20 --rate 50 --tag 31 \$F --shm auto > "$OUT/auto_pub.out" 2>&1
+echo "rc=\$?" >> "$OUT/auto_pub.out"
+wait \$sub; echo "rc=\$?" >> "$OUT/auto_sub.out"
 INNER
-unshare -m bash "$WORK_DIR/inner.sh" || fail "namespace set-up failed ($?)"
+unshare -m bash "$OUT/inner.sh" || fail "namespace set-up failed ($?)"
+cp "$OUT"/*.out "$WORK_DIR"/
 cat "$WORK_DIR/on.out"
 expect on "^rc=2 "
 expect on "RouDi is not running .* Start it with \`iox-roudi -c deploy/roudi.toml\`"
