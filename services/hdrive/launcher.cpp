@@ -85,7 +85,13 @@ void Launcher::ensure_roudi() {
     system_roudi = system_roudi || h.roudi == service::RoudiProvider::system;
   }
   if (shm == transport::ShmMode::off) return;
-  if (transport::roudi_reachable(deployment_.transport.roudi_socket)) return;
+  if (transport::roudi_reachable(deployment_.transport.roudi_socket)) {
+    // A stuck RouDi: the services' own check reports it (shm: on fails, auto falls back to UDP).
+    if (transport::roudi_stuck(deployment_.transport.roudi_socket))
+      std::fprintf(stderr, "hdrive launch: %s\n",
+                   transport::roudi_stuck_message(deployment_.transport.roudi_socket, roudi_config_path()).c_str());
+    return;
+  }
   if (system_roudi) {  // RouDi is systemd's job here (deploy/systemd/iox-roudi.service)
     const std::string problem = deployment_.path + ": hosts." + options_.host + ".roudi: system, but no RouDi answers on " +
                                 deployment_.transport.roudi_socket + " (systemctl start iox-roudi)";

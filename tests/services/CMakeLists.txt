@@ -3,6 +3,7 @@
 # of each service) and bad input in real time. Every assertion reads the logger's SQLite file.
 # Domain ids 30..59, one per test; CTest TIMEOUT on each; test_graph.py kills what it started
 # (children also die with it: PR_SET_PDEATHSIG). Needs the Debian python3 (sqlite3, yaml).
+# As root each test runs in a mount namespace with its own RouDi; otherwise on the fixture's.
 add_executable(hdrive-graph-injector injector.cpp)
 hdrive_warnings(hdrive-graph-injector)
 target_link_libraries(hdrive-graph-injector PRIVATE hdrive_service)
@@ -33,8 +34,10 @@ foreach(t ${_tests})
     list(SUBLIST t 3 -1 extra)
     list(APPEND labels ${extra})
   endif()
+  # Each test on a RouDi of its own: a SIGKILL can wedge RouDi (tests/transport/private_roudi.sh).
   add_test(NAME services.${name}
-           COMMAND ${HDRIVE_SYSTEM_PYTHON3} ${_script} --bin $<TARGET_FILE_DIR:hdrive>
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/transport/private_roudi.sh ${PROJECT_SOURCE_DIR}/deploy/roudi.toml
+                   ${HDRIVE_SYSTEM_PYTHON3} ${_script} --bin $<TARGET_FILE_DIR:hdrive>
                    --injector $<TARGET_FILE:hdrive-graph-injector>
                    --work ${CMAKE_CURRENT_BINARY_DIR}/work-${name} --domain ${domain} ${name})
   set_tests_properties(services.${name} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout} FIXTURES_REQUIRED roudi)

@@ -210,6 +210,9 @@ def wait_logged(rt, n, timeout=30):
 
 
 def kill_supervisor_and_restart(g, c):
+    # Over UDP: the restarted supervisor must register with RouDi, and iceoryx 2.0.3's RouDi wedges
+    # for good when a process dies holding a publisher port's lock (docs/transport.md, "Known limits").
+    os.environ["HDRIVE_SHM"] = "off"
     rt = Realtime(g)
     rt.start_experiment()
     time.sleep(3.0)
@@ -281,7 +284,12 @@ def kill_sim(g, c):
     g.kill("sim")
     time.sleep(1.0)
     log = rt.finish()
-    last = log.one("SELECT MAX(seq) FROM measured_state")
+    # The last sample each service saw, by its own telemetry: a SIGKILL during the sim's publish
+    # can leave the newest sample delivered to some readers and not to others (the logger's).
+    last = log.one("SELECT MAX(measured_seq) FROM servo_telemetry")
+    logged = log.one("SELECT MAX(seq) FROM measured_state")
+    c.check(last is not None and logged is not None and abs(last - logged) <= 1,
+            "the servo's last sample is the logger's last, give or take the one in flight (%s, %s)" % (last, logged))
     # The answer to the last sample; later rows (stamped with that sample too) are the missing-sample cycles.
     cycle = log.one("SELECT MIN(seq) FROM servo_telemetry WHERE measured_seq = ?", last)
     after = log.rows("SELECT s.status, c.enable, c.i_x, c.i_y1, c.i_y2 FROM servo_telemetry s JOIN current_command c "
@@ -294,7 +302,8 @@ def kill_sim(g, c):
                       "(SELECT MAX(t) FROM measured_state) ORDER BY t DESC LIMIT 1")
     c.check(faults and faults[0][0] != 0, "servo status reports a fault (%s)" % faults)
     # The missing-sample cycles are stamped with the last sample seen.
-    sup = log.rows("SELECT state FROM supervisor_telemetry WHERE measured_seq = ? ORDER BY seq DESC LIMIT 1", last)
+    sup_last = log.one("SELECT MAX(measured_seq) FROM supervisor_telemetry")
+    sup = log.rows("SELECT state FROM supervisor_telemetry WHERE measured_seq = ? ORDER BY seq DESC LIMIT 1", sup_last)
     c.check(sup[:1] == [(3,)], "the supervisor faults on the missing samples too (%s)" % sup[:1])
 
 

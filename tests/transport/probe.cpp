@@ -6,7 +6,7 @@
 //   probe --role pub --topic status --count 0 --rate 20             (until killed)
 //   probe --role pub --topic status --silent-after 20 --linger 10   (goes silent, stays alive)
 //   probe --role sub --topic status --wait-event liveliness|deadline --timeout 15
-//   probe --role check-roudi                                        (exit 0 if RouDi runs)
+//   probe --role check-roudi                         (exit 0 RouDi answers, 1 absent, 3 stuck)
 //   probe --role sub --topic current_command --require-zero-copy   (Fast DDS data-sharing proof)
 //   probe --role sub --topic status --wait-event incompatible      (QoS mismatch reported)
 //   probe --role pub --topic status --expect-incompatible          (writer side of the same)
@@ -235,7 +235,10 @@ int run(int argc, char** argv) {
   std::vector<std::string> rest;
   const TransportConfig config = transport_config_from_args(argc, argv, &rest);
   const Options o = parse(rest);
-  if (o.role == "check-roudi") return roudi_reachable(config.roudi_socket) ? 0 : 1;
+  if (o.role == "check-roudi") {  // 0 answering, 1 absent, 3 stuck
+    if (!roudi_reachable(config.roudi_socket)) return 1;
+    return roudi_stuck(config.roudi_socket) ? 3 : 0;
+  }
   Participant participant(config);
   print_flush("domain=%u participant_shm=%d\n", config.domain, participant.shm_enabled() ? 1 : 0);
   const double tag = static_cast<double>(o.tag);

@@ -6,7 +6,9 @@ PIDFILE="$WORK/roudi-fixture.pid"
 mkdir -p "$WORK"
 case "$1" in
   start)
-    if "$PROBE" --role check-roudi; then echo "RouDi already running; using it"; exit 0; fi
+    "$PROBE" --role check-roudi; rc=$?
+    if [ $rc = 0 ]; then echo "RouDi already running; using it"; exit 0; fi
+    if [ $rc = 3 ]; then echo "a RouDi runs but is stuck (not reading its socket): restart it (docs/transport.md)"; exit 1; fi
     setsid iox-roudi -c "$SRC/deploy/roudi.toml" > "$WORK/roudi.log" 2>&1 < /dev/null &
     echo $! > "$PIDFILE"
     for i in $(seq 50); do "$PROBE" --role check-roudi && { echo "started RouDi pid $(cat "$PIDFILE")"; exit 0; }; sleep 0.1; done

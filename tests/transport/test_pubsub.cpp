@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <string>
@@ -120,6 +121,35 @@ TEST(Roudi, DetectsABoundSocketOnly) {
   EXPECT_TRUE(roudi_reachable(path));
   ::close(fd);
   EXPECT_FALSE(roudi_reachable(path));  // stale socket file, nobody bound
+  ::unlink(path.c_str());
+}
+
+TEST(Roudi, StuckWhenNobodyReadsTheQueue) {
+  const std::string path = "/tmp/hdrive-transport-stuck-" + std::to_string(::getpid());
+  ::unlink(path.c_str());
+  EXPECT_FALSE(roudi_stuck(path, 10));  // absent is not stuck
+  const int daemon = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_NONBLOCK, 0);
+  ASSERT_GE(daemon, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::strncpy(addr.sun_path, path.c_str(), sizeof(addr.sun_path) - 1);
+  ASSERT_EQ(::bind(daemon, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)), 0);
+  EXPECT_FALSE(roudi_stuck(path, 10));  // bound, empty queue
+  // A client that keeps sending to a daemon that never reads, as RouDi's clients do.
+  const int client = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_NONBLOCK, 0);
+  ASSERT_GE(client, 0);
+  ASSERT_EQ(::connect(client, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)), 0);
+  int sent = 0;
+  while (sent < 100000 && ::send(client, "keepalive", 9, 0) == 9) ++sent;
+  EXPECT_EQ(errno, EAGAIN);
+  EXPECT_TRUE(roudi_stuck(path, 50)) << sent << " datagrams queued";
+  char buf[64];
+  int drained = 0;
+  while (::recv(daemon, buf, sizeof(buf), 0) > 0) ++drained;
+  EXPECT_EQ(drained, sent);
+  EXPECT_FALSE(roudi_stuck(path, 50));  // reading again
+  ::close(client);
+  ::close(daemon);
   ::unlink(path.c_str());
 }
 

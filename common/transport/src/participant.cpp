@@ -51,7 +51,13 @@ void release_domain(std::uint32_t domain) {
 
 bool decide_shm(const TransportConfig& c) {
   if (c.shm == ShmMode::off) return false;
-  if (roudi_reachable(c.roudi_socket)) return true;
+  if (roudi_reachable(c.roudi_socket)) {
+    if (!roudi_stuck(c.roudi_socket)) return true;
+    if (c.shm == ShmMode::on) throw TransportError(roudi_stuck_message(c.roudi_socket, c.roudi_config));
+    std::fprintf(stderr, "hdrive transport: %s; shm: auto, so running without shared memory (UDP only)\n",
+                 roudi_stuck_message(c.roudi_socket, c.roudi_config).c_str());
+    return false;
+  }
   if (c.shm == ShmMode::on) throw TransportError(roudi_missing_message(c.roudi_socket, c.roudi_config));
   std::fprintf(stderr, "hdrive transport: RouDi is not running (%s); shm: auto, so running without shared memory (UDP only)\n",
                c.roudi_socket.c_str());
