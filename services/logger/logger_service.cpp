@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "hdrive/log/async_log_writer.h"
+#include "hdrive/nodes/log_backpressure.h"
 #include "hdrive/params/plant_params.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
@@ -51,10 +52,15 @@ class TopicRecorder {
           seen_ = true;
         }
       }
-      (void)writer_.push(table_, signals::to_row(msg, row_, now));
+      if (writer_.push(table_, signals::to_row(msg, row_, now)) == log::PushStatus::ok) ++queued_;
       ++rows_;
+      if constexpr (std::is_same_v<T, signals::MeasuredState>) newest_ = msg.seq;
     });
   }
+  /// The newest seq taken (MeasuredState only); none before the first sample.
+  [[nodiscard]] std::optional<std::uint64_t> newest() const { return newest_; }
+  /// Rows handed to the file writer's ring so far.
+  [[nodiscard]] std::uint64_t queued() const { return queued_; }
   [[nodiscard]] std::uint64_t gaps() const { return gaps_; }
   [[nodiscard]] std::uint64_t rows() const { return rows_; }
   [[nodiscard]] std::string_view name() const { return signals::Reflect<T>::topic; }
@@ -64,7 +70,8 @@ class TopicRecorder {
   log::AsyncLogWriter& writer_;
   log::TableHandle table_;
   signals::Row row_{};
-  std::uint64_t expected_ = 0, gaps_ = 0, rows_ = 0;
+  std::uint64_t expected_ = 0, gaps_ = 0, rows_ = 0, queued_ = 0;
+  std::optional<std::uint64_t> newest_;
   bool seen_ = false;
 };
 
@@ -128,8 +135,21 @@ int run_logger(service::ServiceContext& ctx) {
     std::apply([&](auto&... r) { ((n += r->drain(now)), ...); }, recorders);
     return n;
   };
+  // Progress for the lockstep plant source. The file writer keeps up while fewer rows wait in
+  // its rings than half of one table's ring: no ring can then overflow.
+  service::Publisher<signals::LoggerProgress> progress(p);
+  nodes::ProgressReporter reporter;
+  const auto& measured = *std::get<0>(recorders);
+  auto report = [&] {
+    std::uint64_t queued = 0;
+    std::apply([&](auto&... r) { ((queued += r->queued()), ...); }, recorders);
+    const bool queue_ok = queued - std::min(queued, writer.rows_written()) < options.ring_rows / 2;
+    if (auto m = reporter.update(measured.newest(), queue_ok, runtime::monotonic_now())) progress.publish(*m);
+  };
   while (!ctx.stop_requested()) {
-    if (drain_all() == 0) std::this_thread::sleep_for(milliseconds(1));
+    const std::size_t n = drain_all();
+    report();
+    if (n == 0) std::this_thread::sleep_for(milliseconds(1));
   }
   // Samples already delivered are still taken after the stop request.
   for (int i = 0; i < 20 && drain_all() > 0; ++i) {

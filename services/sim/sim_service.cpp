@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "hdrive/control/experiments.h"
+#include "hdrive/nodes/log_backpressure.h"
 #include "hdrive/nodes/sim_node.h"
 #include "hdrive/nodes/source_gate.h"
 #include "hdrive/runtime/loop_stats.h"
@@ -23,12 +24,28 @@ using service::Subscriber;
 constexpr double kSelectionTimeout = 0.5;
 
 struct SimIo {
-  explicit SimIo(transport::Participant& p) : measured(p), truth(p), commands(p), selection(p) {}
+  explicit SimIo(transport::Participant& p) : measured(p), truth(p), commands(p), selection(p), progress(p) {}
   Publisher<signals::MeasuredState> measured;
   Publisher<signals::PlantTruth> truth;
   Subscriber<signals::CurrentCommand> commands;
   Subscriber<signals::PlantSelection> selection;
+  Subscriber<signals::LoggerProgress> progress;
 };
+
+/// Lockstep with a logger: takes its progress until `caught_up()`. False when it did not catch up
+/// within `timeout` (the caller stops waiting for it).
+template <typename CaughtUp>
+bool wait_for_logger(SimIo& io, nodes::LogBackpressure& bp, CaughtUp caught_up, double timeout) {
+  const auto deadline = steady_clock::now() + duration<double>(timeout);
+  io.progress.take_each([&](const signals::LoggerProgress& p) { bp.on_progress(p); });
+  while (!caught_up()) {
+    const auto left = deadline - steady_clock::now();
+    if (left <= nanoseconds(0)) return false;
+    if (io.progress.wait(duration_cast<nanoseconds>(left)))
+      io.progress.take_each([&](const signals::LoggerProgress& p) { bp.on_progress(p); });
+  }
+  return true;
+}
 
 /// Lockstep: waits for the command answering sample `seq`. False when none came in time.
 bool wait_command(SimIo& io, std::uint64_t seq, double timeout, signals::CurrentCommand& out) {
@@ -63,6 +80,14 @@ int run_sim(service::ServiceContext& ctx) {
   const std::int32_t readers = service::measured_state_readers(d);
   if (!service::wait_for_peers(ctx, readers, "readers of hdrive/measured_state",
                                [&] { return io.measured.writer().status().matched_readers; })) {
+    return 0;
+  }
+  // Lockstep runs as fast as the graph can; the logger paces it (nodes/log_backpressure.h).
+  bool pace_by_logger = lockstep && service::lists(d, "logger");
+  nodes::LogBackpressure backpressure;
+  if (pace_by_logger &&
+      !service::wait_for_peers(ctx, 1, "the logger's hdrive/logger_progress",
+                               [&] { return io.progress.reader().status().matched_writers; })) {
     return 0;
   }
   if (service::lists(d, "servo") &&
@@ -112,6 +137,14 @@ int run_sim(service::ServiceContext& ctx) {
       (void)node.advance();
       continue;
     }
+    if (pace_by_logger &&
+        !wait_for_logger(io, backpressure, [&] { return backpressure.may_publish(node.seq()); }, d.lockstep_timeout)) {
+      pace_by_logger = false;
+      ctx.status->post_event(signals::Severity::warning, 4,
+                             "logger stopped reporting progress: lockstep goes on without waiting for it", node.time());
+      std::fprintf(stderr, "hdrive-sim: the logger is %llu samples behind for %.1f s: no longer waiting for it\n",
+                   static_cast<unsigned long long>(node.seq() - backpressure.recorded_until()), d.lockstep_timeout);
+    }
     io.measured.publish(node.measure());
     signals::CurrentCommand cmd;
     bool got = false;
@@ -148,6 +181,13 @@ int run_sim(service::ServiceContext& ctx) {
     watchdog_reported = node.watchdog_tripped();
     if (lockstep) stats.record(start, runtime::monotonic_now());
     ctx.status->publish_stats(stats.snapshot());
+  }
+  // The graph stops when the sim exits: first let the logger record the last samples.
+  if (pace_by_logger && !ctx.stop_requested() &&
+      !wait_for_logger(io, backpressure, [&] { return backpressure.recorded_until() >= node.seq(); }, d.lockstep_timeout)) {
+    std::fprintf(stderr, "hdrive-sim: the logger has recorded samples below %llu only, of %llu\n",
+                 static_cast<unsigned long long>(backpressure.recorded_until()),
+                 static_cast<unsigned long long>(node.seq()));
   }
   std::fprintf(stderr, "hdrive-sim: stopped at sample %llu (t = %.3f s); %llu late and %llu missing commands\n",
                static_cast<unsigned long long>(node.seq()), node.time(), static_cast<unsigned long long>(late),

@@ -470,7 +470,36 @@ def realtime_2min_no_gaps(g, c):
     c.check(log.meta("rows_dropped") == "0", "no rows dropped by the writer (%s)" % log.meta("rows_dropped"))
 
 
-GROUPS = {f.__name__: f for f in (periodic_lockstep, constant_lockstep, repeatable_under_load, kill_supervisor_and_restart,
+def lockstep_waits_for_logger(g, c):
+    """A lockstep graph runs flat out; a logger stopped for 0.8 s (SIGSTOP: ~2000 samples at this
+    pace, ten times its SHM reader history) holds the sim (hdrive/logger_progress) instead of
+    losing rows: the log is complete, without a sequence gap."""
+    duration = 6.0
+    db = os.path.join(g.work, "paced.db")
+    cfg = write_config(os.path.join(g.work, "paced.yaml"), g.domain, "lockstep", "periodic", duration, db)
+    for s in ("logger", "supervisor", "servo", "sim"):
+        g.service(s, cfg)
+    wait_until("500 logged samples", lambda: logged_samples(db) >= 500, 60, poll=0.05)
+    logger = g.procs["logger"].pid
+    os.kill(logger, signal.SIGSTOP)
+    time.sleep(0.8)  # below RouDi's 1.5 s keep-alive limit and the 2 s lockstep_timeout
+    os.kill(logger, signal.SIGCONT)
+    code = g.procs["sim"].wait(timeout=120)
+    c.check(code == 0, "the sim ran the experiment to its end (exit %s)" % code)
+    sim_out = g.output("sim")
+    c.check("no longer waiting" not in sim_out, "the sim never gave up waiting for the logger")
+    for s in ("servo", "supervisor", "logger"):
+        g.stop(s)
+    log = Log(db)
+    n = int(round(duration * 2000))
+    for table in FAST_TABLES:
+        rows = log.one("SELECT COUNT(*) FROM %s" % table)
+        c.check(rows >= n, "%s: every sample logged (%d of %d)" % (table, rows, n))
+    no_gaps(c, log, "paced")
+    c.check(log.meta("rows_dropped") == "0", "no rows dropped by the writer (%s)" % log.meta("rows_dropped"))
+
+
+GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, constant_lockstep, repeatable_under_load, kill_supervisor_and_restart,
                                   kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config,
                                   realtime_2min_no_gaps)}
 

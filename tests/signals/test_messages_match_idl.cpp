@@ -75,7 +75,7 @@ TEST(Messages, EveryStructMatchesTheIdl) {
     EXPECT_EQ(i, fields.size()) << "fields missing in the C++ list";
     ++checked;
   });
-  EXPECT_EQ(checked, 13u);  // every message of HDRIVE_MESSAGES
+  EXPECT_EQ(checked, 14u);  // every message of HDRIVE_MESSAGES
   EXPECT_GE(idl.size(), checked);
 }
 

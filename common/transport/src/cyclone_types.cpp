@@ -24,6 +24,7 @@ const std::array<const dds_topic_descriptor_t*, kTopics.size()> kDescriptors{{
     &hdrive_msg_Event_desc,
     &hdrive_msg_Telemetry_desc,
     &hdrive_msg_PlantSelection_desc,
+    &hdrive_msg_LoggerProgress_desc,
 }};
 
 }  // namespace

@@ -172,6 +172,11 @@ using u32 = std::uint32_t;
   F(u64, heartbeat, "", "+1 per publication")                         \
   F(PlantSource, source, "", "the only source allowed to feed the loop")
 
+#define HDRIVE_LOGGER_PROGRESS(F)                                      \
+  F(u64, recorded_until, "", "measured_state samples below this seq are queued for the file") \
+  F(u64, heartbeat, "", "+1 per publication")                         \
+  F(bool, queue_ok, "", "false while the file writer lags")
+
 #define HDRIVE_DECLARE_FIELD(type, name, unit, description) type name{};
 
 // X(CppName, list macro, IDL struct name, topic name)
@@ -189,7 +194,8 @@ using u32 = std::uint32_t;
   X(ParameterUpdate, HDRIVE_PARAMETER_UPDATE, "ParameterUpdate", "hdrive/parameter_update") \
   X(Event, HDRIVE_EVENT, "Event", "hdrive/event")                                         \
   X(Telemetry, HDRIVE_TELEMETRY, "Telemetry", "hdrive/telemetry")                         \
-  X(PlantSelection, HDRIVE_PLANT_SELECTION, "PlantSelection", "hdrive/plant_selection")
+  X(PlantSelection, HDRIVE_PLANT_SELECTION, "PlantSelection", "hdrive/plant_selection")   \
+  X(LoggerProgress, HDRIVE_LOGGER_PROGRESS, "LoggerProgress", "hdrive/logger_progress")
 
 #define HDRIVE_DECLARE_MESSAGE(Name, LIST, idl_name, topic) \
   struct Name {                                             \

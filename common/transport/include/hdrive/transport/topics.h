@@ -29,6 +29,7 @@ struct hdrive_msg_ParameterUpdate;
 struct hdrive_msg_Event;
 struct hdrive_msg_Telemetry;
 struct hdrive_msg_PlantSelection;
+struct hdrive_msg_LoggerProgress;
 }
 
 namespace hdrive::transport {
@@ -41,7 +42,7 @@ struct TopicInfo {
   QosProfile profile;
 };
 
-inline constexpr std::array<TopicInfo, 13> kTopics{{
+inline constexpr std::array<TopicInfo, 14> kTopics{{
     {"hdrive/measured_state", "hdrive::msg::MeasuredState", QosProfile::fast_path},
     {"hdrive/current_command", "hdrive::msg::CurrentCommand", QosProfile::fast_path},
     {"hdrive/servo_setpoint", "hdrive::msg::ServoSetpoint", QosProfile::fast_path},
@@ -55,6 +56,7 @@ inline constexpr std::array<TopicInfo, 13> kTopics{{
     {"hdrive/event", "hdrive::msg::Event", QosProfile::command},
     {"hdrive/telemetry", "hdrive::msg::Telemetry", QosProfile::telemetry},
     {"hdrive/plant_selection", "hdrive::msg::PlantSelection", QosProfile::supervision},
+    {"hdrive/logger_progress", "hdrive::msg::LoggerProgress", QosProfile::supervision},
 }};
 
 /// Topic<T>::index is the row of message type T in kTopics; undefined for non-topic types.
@@ -73,6 +75,7 @@ template <> struct Topic<hdrive_msg_ParameterUpdate> { static constexpr std::siz
 template <> struct Topic<hdrive_msg_Event> { static constexpr std::size_t index = 10; };
 template <> struct Topic<hdrive_msg_Telemetry> { static constexpr std::size_t index = 11; };
 template <> struct Topic<hdrive_msg_PlantSelection> { static constexpr std::size_t index = 12; };
+template <> struct Topic<hdrive_msg_LoggerProgress> { static constexpr std::size_t index = 13; };
 
 /// Name, type and profile of message type T.
 template <class T>

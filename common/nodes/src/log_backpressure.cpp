@@ -1,0 +1,37 @@
+#include "hdrive/nodes/log_backpressure.h"
+
+#include <stdexcept>
+
+namespace hdrive::nodes {
+
+ProgressReporter::ProgressReporter(std::uint64_t step, double period) : step_(step), period_(period) {
+  if (step == 0) throw std::invalid_argument("ProgressReporter: step must be > 0");
+  if (!(period > 0.0)) throw std::invalid_argument("ProgressReporter: period must be > 0 s");
+}
+
+std::optional<signals::LoggerProgress> ProgressReporter::update(std::optional<std::uint64_t> taken, bool queue_ok,
+                                                                double now) noexcept {
+  signals::LoggerProgress next = last_;
+  next.queue_ok = queue_ok;
+  if (queue_ok && taken && *taken + 1 > next.recorded_until) next.recorded_until = *taken + 1;
+  const bool due = !published_ || next.recorded_until >= last_.recorded_until + step_ ||
+                   next.queue_ok != last_.queue_ok || now - published_at_ >= period_;
+  if (!due) return std::nullopt;
+  next.heartbeat = last_.heartbeat + (published_ ? 1 : 0);
+  last_ = next;
+  published_ = true;
+  published_at_ = now;
+  return next;
+}
+
+LogBackpressure::LogBackpressure(std::uint64_t window) : window_(window) {
+  if (window == 0) throw std::invalid_argument("LogBackpressure: window must be > 0 samples");
+}
+
+void LogBackpressure::on_progress(const signals::LoggerProgress& p) noexcept {
+  if (p.recorded_until > recorded_until_) recorded_until_ = p.recorded_until;
+}
+
+bool LogBackpressure::may_publish(std::uint64_t seq) const noexcept { return seq < recorded_until_ + window_; }
+
+}  // namespace hdrive::nodes

@@ -1,0 +1,92 @@
+// Lockstep back-pressure: the logger's progress reports and the plant source's hold.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "hdrive/nodes/log_backpressure.h"
+
+namespace hdrive::nodes {
+namespace {
+
+TEST(ProgressReporter, FirstUpdatePublishesThenEveryStepOrPeriod) {
+  ProgressReporter r(16, 0.1);
+  auto first = r.update(std::nullopt, true, 0.0);
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->recorded_until, 0u);  // nothing recorded yet
+  EXPECT_EQ(first->heartbeat, 0u);
+  EXPECT_FALSE(r.update(14, true, 0.01));  // 15 recorded: below the step
+  auto stepped = r.update(15, true, 0.02);  // 16 recorded
+  ASSERT_TRUE(stepped);
+  EXPECT_EQ(stepped->recorded_until, 16u);
+  EXPECT_EQ(stepped->heartbeat, 1u);
+  EXPECT_FALSE(r.update(16, true, 0.05));
+  auto periodic = r.update(16, true, 0.121);  // the period passed: 17 recorded
+  ASSERT_TRUE(periodic);
+  EXPECT_EQ(periodic->recorded_until, 17u);
+  EXPECT_EQ(periodic->heartbeat, 2u);
+}
+
+TEST(ProgressReporter, HoldsProgressWhileTheFileWriterLags) {
+  ProgressReporter r(16, 0.1);
+  (void)r.update(99, true, 0.0);
+  auto lag = r.update(500, false, 0.001);  // the change of queue_ok is published at once
+  ASSERT_TRUE(lag);
+  EXPECT_FALSE(lag->queue_ok);
+  EXPECT_EQ(lag->recorded_until, 100u);  // held where it was
+  auto still = r.update(900, false, 0.2);
+  ASSERT_TRUE(still);
+  EXPECT_EQ(still->recorded_until, 100u);
+  auto caught_up = r.update(900, true, 0.201);
+  ASSERT_TRUE(caught_up);
+  EXPECT_TRUE(caught_up->queue_ok);
+  EXPECT_EQ(caught_up->recorded_until, 901u);
+}
+
+TEST(ProgressReporter, NeverGoesBackwards) {
+  ProgressReporter r(1, 0.1);
+  (void)r.update(50, true, 0.0);
+  auto older = r.update(10, true, 1.0);  // a late joiner's older sample
+  ASSERT_TRUE(older);
+  EXPECT_EQ(older->recorded_until, 51u);
+}
+
+TEST(LogBackpressure, HoldsASampleAWindowAheadOfTheLog) {
+  LogBackpressure bp(64);
+  EXPECT_TRUE(bp.may_publish(0));
+  EXPECT_TRUE(bp.may_publish(63));
+  EXPECT_FALSE(bp.may_publish(64));  // nothing recorded yet
+  signals::LoggerProgress p;
+  p.recorded_until = 10;
+  bp.on_progress(p);
+  EXPECT_TRUE(bp.may_publish(73));
+  EXPECT_FALSE(bp.may_publish(74));
+  p.recorded_until = 5;  // out of date: ignored
+  bp.on_progress(p);
+  EXPECT_EQ(bp.recorded_until(), 10u);
+}
+
+TEST(LogBackpressure, ReporterAndHoldNeverDeadlock) {
+  // The plant source stops at the first sample it may not publish; the logger then has taken
+  // everything before it, and its report must release that sample.
+  ProgressReporter r(16, 0.1);
+  LogBackpressure bp(64);
+  std::uint64_t seq = 0;
+  double t = 0.0;
+  for (int round = 0; round < 100; ++round) {
+    while (bp.may_publish(seq)) ++seq;  // publishes 0..seq-1, the logger has not reported yet
+    auto m = r.update(seq - 1, true, t += 1e-4);
+    ASSERT_TRUE(m) << "no report releases sample " << seq;
+    bp.on_progress(*m);
+    ASSERT_TRUE(bp.may_publish(seq));
+  }
+  EXPECT_GE(seq, 100u * 64u);
+}
+
+TEST(LogBackpressure, RejectsBadSettings) {
+  EXPECT_THROW(LogBackpressure(0), std::invalid_argument);
+  EXPECT_THROW(ProgressReporter(0, 0.1), std::invalid_argument);
+  EXPECT_THROW(ProgressReporter(16, 0.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hdrive::nodes
