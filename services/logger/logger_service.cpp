@@ -14,6 +14,7 @@
 #include "hdrive/params/plant_params.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
+#include "hdrive/service/graph_wiring.h"
 #include "hdrive/signals/log_rows.h"
 
 namespace hdrive::services {
@@ -87,15 +88,6 @@ using Recorders = std::tuple<std::unique_ptr<TopicRecorder<T>>...>;
 
 }  // namespace
 
-void deepen_histories(service::DeploymentConfig& d) {
-  transport::TransportConfig& c = d.transport;
-  // Deep histories let a descheduled logger catch up instead of losing samples (any loss that
-  // still happens is recorded as a gap). Over shared memory every sample in a reader's history
-  // holds an iceoryx chunk, and a subscriber may hold at most 256: 200 samples (0.1 s at 2 kHz)
-  // there, 1024 over UDP.
-  c.qos.fast_path_depth = c.qos.telemetry_depth = c.shm == transport::ShmMode::off ? 1024 : 200;
-}
-
 int run_logger(service::ServiceContext& ctx) {
   const service::DeploymentConfig& d = ctx.deployment;
   if (d.log_overwrite) std::filesystem::remove(d.log_path);
@@ -124,8 +116,11 @@ int run_logger(service::ServiceContext& ctx) {
                  std::type_identity<signals::ServiceStatus>, std::type_identity<signals::OperatorCommand>,
                  std::type_identity<signals::CommandAck>, std::type_identity<signals::ParameterUpdate>,
                  std::type_identity<signals::Event>, std::type_identity<signals::Telemetry>>{});
+  // Progress for the lockstep plant source. The file writer keeps up while fewer rows wait in
+  // its rings than half of one table's ring: no ring can then overflow.
+  service::Publisher<signals::LoggerProgress> progress(p);
   writer.start();
-  ctx.status->set_lifecycle(signals::Lifecycle::active);
+  (void)service::await_wiring(ctx);  // on a stop request the loop below ends at once
   std::fprintf(stderr, "hdrive-logger: recording to %s\n", d.log_path.c_str());
 
   const double t0 = runtime::monotonic_now();
@@ -135,20 +130,17 @@ int run_logger(service::ServiceContext& ctx) {
     std::apply([&](auto&... r) { ((n += r->drain(now)), ...); }, recorders);
     return n;
   };
-  // Progress for the lockstep plant source. The file writer keeps up while fewer rows wait in
-  // its rings than half of one table's ring: no ring can then overflow.
-  service::Publisher<signals::LoggerProgress> progress(p);
   nodes::ProgressReporter reporter;
   const auto& measured = *std::get<0>(recorders);
-  auto report = [&] {
+  auto report = [&](bool idle) {
     std::uint64_t queued = 0;
     std::apply([&](auto&... r) { ((queued += r->queued()), ...); }, recorders);
     const bool queue_ok = queued - std::min(queued, writer.rows_written()) < options.ring_rows / 2;
-    if (auto m = reporter.update(measured.newest(), queue_ok, runtime::monotonic_now())) progress.publish(*m);
+    if (auto m = reporter.update(measured.newest(), queue_ok, idle, runtime::monotonic_now())) progress.publish(*m);
   };
   while (!ctx.stop_requested()) {
     const std::size_t n = drain_all();
-    report();
+    report(n == 0);
     if (n == 0) std::this_thread::sleep_for(milliseconds(1));
   }
   // Samples already delivered are still taken after the stop request.

@@ -3,6 +3,7 @@
 // events. Sequence gaps of the per-cycle topics are counted and recorded (_gaps); rows go through
 // lock-free rings to a background writer committing in batches; SIGINT/SIGTERM leave a complete file.
 //   subscribes every hdrive/* topic
+#include "hdrive/service/graph_wiring.h"
 #include "hdrive/service/service_main.h"
 #include "logger_service.h"
 
@@ -10,5 +11,5 @@ int main(int argc, char** argv) {
   return hdrive::service::run_service(
       "logger", "The logger service: records every topic of the graph into one SQLite run log.", argc, argv,
       [](hdrive::service::ServiceContext& ctx) { return hdrive::services::run_logger(ctx); },
-      hdrive::services::deepen_histories);
+      hdrive::service::deepen_histories);
 }

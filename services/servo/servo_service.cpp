@@ -67,7 +67,7 @@ int run_servo(service::ServiceContext& ctx) {
   const auto sample_timeout = duration_cast<nanoseconds>(
       duration<double>(lockstep ? d.lockstep_timeout : d.sample_timeout_periods * period));
 
-  ctx.status->set_lifecycle(signals::Lifecycle::active);
+  if (!service::await_wiring(ctx)) return 0;
   runtime::LoopStats stats(period);
   signals::MeasuredState m;
   signals::ServoSetpoint sp;

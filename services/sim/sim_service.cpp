@@ -1,8 +1,10 @@
 #include "sim_service.h"
 
 #include <chrono>
-#include <thread>
 #include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "hdrive/control/experiments.h"
 #include "hdrive/nodes/log_backpressure.h"
@@ -24,13 +26,27 @@ using service::Subscriber;
 constexpr double kSelectionTimeout = 0.5;
 
 struct SimIo {
-  explicit SimIo(transport::Participant& p) : measured(p), truth(p), commands(p), selection(p), progress(p) {}
+  explicit SimIo(transport::Participant& p)
+      : measured(p), truth(p), commands(p), selection(p), progress(p), status(p) {}
   Publisher<signals::MeasuredState> measured;
   Publisher<signals::PlantTruth> truth;
   Subscriber<signals::CurrentCommand> commands;
   Subscriber<signals::PlantSelection> selection;
   Subscriber<signals::LoggerProgress> progress;
+  Subscriber<signals::ServiceStatus> status;
 };
+
+/// Lockstep start: the listed peers whose newest status is not yet active (each turns active once
+/// its endpoints are matched on its own side, service::await_wiring), or "" when none.
+std::string inactive_peer(SimIo& io, const std::vector<std::string>& peers, std::vector<bool>& active) {
+  io.status.take_each([&](const signals::ServiceStatus& s) {
+    for (std::size_t i = 0; i < peers.size(); ++i)
+      if (s.name.view() == peers[i]) active[i] = s.lifecycle == signals::Lifecycle::active;
+  });
+  for (std::size_t i = 0; i < peers.size(); ++i)
+    if (!active[i]) return "hdrive-" + peers[i] + " not active yet";
+  return "";
+}
 
 /// Lockstep with a logger: takes its progress until `caught_up()`. False when it did not catch up
 /// within `timeout` (the caller stops waiting for it).
@@ -84,7 +100,7 @@ int run_sim(service::ServiceContext& ctx) {
   }
   // Lockstep runs as fast as the graph can; the logger paces it (nodes/log_backpressure.h).
   bool pace_by_logger = lockstep && service::lists(d, "logger");
-  nodes::LogBackpressure backpressure;
+  nodes::LogBackpressure backpressure(service::lockstep_log_window(d));
   if (pace_by_logger &&
       !service::wait_for_peers(ctx, 1, "the logger's hdrive/logger_progress",
                                [&] { return io.progress.reader().status().matched_writers; })) {
@@ -94,6 +110,22 @@ int run_sim(service::ServiceContext& ctx) {
       !service::wait_for_peers(ctx, 1, "the servo's hdrive/current_command",
                                [&] { return io.commands.reader().status().matched_writers; })) {
     return 0;
+  }
+  if (lockstep) {
+    // Both sides of every loop topic matched before sample 0 (cross-vendor matching is
+    // asymmetric by seconds): this process's endpoints, then every peer's (their status).
+    const std::vector<std::string> peers = service::lockstep_peers(d);
+    std::vector<bool> active(peers.size(), false);
+    auto next_note = steady_clock::now() + seconds(3);
+    std::string missing;
+    while (!(missing = service::unwired_endpoint(d)).empty() || !(missing = inactive_peer(io, peers, active)).empty()) {
+      if (ctx.stop_requested()) return 0;
+      if (steady_clock::now() > next_note) {
+        std::fprintf(stderr, "hdrive-sim: waiting for the graph: %s\n", missing.c_str());
+        next_note = steady_clock::now() + seconds(5);
+      }
+      std::this_thread::sleep_for(milliseconds(10));
+    }
   }
   // A match seen by this writer may not be complete on the reader's side yet (discovery is
   // asymmetric): give every reader a moment so the first samples are not lost to any of them.

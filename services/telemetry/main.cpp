@@ -3,11 +3,13 @@
 //   publishes  hdrive/telemetry (telemetry profile: best-effort) at services.telemetry.rate
 // A separate process, so a slow or misconfigured viewer never reaches the control loop's
 // processes: it reads the fast path like the logger does and writes best-effort.
+#include "hdrive/service/graph_wiring.h"
 #include "hdrive/service/service_main.h"
 #include "telemetry_service.h"
 
 int main(int argc, char** argv) {
   return hdrive::service::run_service(
       "telemetry", "The telemetry service: one combined hdrive/telemetry sample per 1/rate s for remote viewers.",
-      argc, argv, [](hdrive::service::ServiceContext& ctx) { return hdrive::services::run_telemetry(ctx); });
+      argc, argv, [](hdrive::service::ServiceContext& ctx) { return hdrive::services::run_telemetry(ctx); },
+      hdrive::service::deepen_histories);
 }

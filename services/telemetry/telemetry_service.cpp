@@ -28,7 +28,7 @@ int run_telemetry(service::ServiceContext& ctx) {
   const service::DeploymentConfig& d = ctx.deployment;
   TelemetryCombiner combiner(d.telemetry_rate, service::lists(d, "supervisor"), service::lists(d, "servo"));
   TelemetryIo io(*ctx.participant);
-  ctx.status->set_lifecycle(signals::Lifecycle::active);
+  if (!service::await_wiring(ctx)) return 0;
   ctx.status->set_detail("publishing hdrive/telemetry");
   std::fprintf(stderr, "hdrive-telemetry: hdrive/telemetry at %.6g Hz of source time\n", d.telemetry_rate);
 

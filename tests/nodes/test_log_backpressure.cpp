@@ -10,17 +10,17 @@ namespace {
 
 TEST(ProgressReporter, FirstUpdatePublishesThenEveryStepOrPeriod) {
   ProgressReporter r(16, 0.1);
-  auto first = r.update(std::nullopt, true, 0.0);
+  auto first = r.update(std::nullopt, true, false, 0.0);
   ASSERT_TRUE(first);
   EXPECT_EQ(first->recorded_until, 0u);  // nothing recorded yet
   EXPECT_EQ(first->heartbeat, 0u);
-  EXPECT_FALSE(r.update(14, true, 0.01));  // 15 recorded: below the step
-  auto stepped = r.update(15, true, 0.02);  // 16 recorded
+  EXPECT_FALSE(r.update(14, true, false, 0.01));  // 15 recorded: below the step
+  auto stepped = r.update(15, true, false, 0.02);  // 16 recorded
   ASSERT_TRUE(stepped);
   EXPECT_EQ(stepped->recorded_until, 16u);
   EXPECT_EQ(stepped->heartbeat, 1u);
-  EXPECT_FALSE(r.update(16, true, 0.05));
-  auto periodic = r.update(16, true, 0.121);  // the period passed: 17 recorded
+  EXPECT_FALSE(r.update(16, true, false, 0.05));
+  auto periodic = r.update(16, true, false, 0.121);  // the period passed: 17 recorded
   ASSERT_TRUE(periodic);
   EXPECT_EQ(periodic->recorded_until, 17u);
   EXPECT_EQ(periodic->heartbeat, 2u);
@@ -28,15 +28,15 @@ TEST(ProgressReporter, FirstUpdatePublishesThenEveryStepOrPeriod) {
 
 TEST(ProgressReporter, HoldsProgressWhileTheFileWriterLags) {
   ProgressReporter r(16, 0.1);
-  (void)r.update(99, true, 0.0);
-  auto lag = r.update(500, false, 0.001);  // the change of queue_ok is published at once
+  (void)r.update(99, true, false, 0.0);
+  auto lag = r.update(500, false, false, 0.001);  // the change of queue_ok is published at once
   ASSERT_TRUE(lag);
   EXPECT_FALSE(lag->queue_ok);
   EXPECT_EQ(lag->recorded_until, 100u);  // held where it was
-  auto still = r.update(900, false, 0.2);
+  auto still = r.update(900, false, false, 0.2);
   ASSERT_TRUE(still);
   EXPECT_EQ(still->recorded_until, 100u);
-  auto caught_up = r.update(900, true, 0.201);
+  auto caught_up = r.update(900, true, false, 0.201);
   ASSERT_TRUE(caught_up);
   EXPECT_TRUE(caught_up->queue_ok);
   EXPECT_EQ(caught_up->recorded_until, 901u);
@@ -44,8 +44,8 @@ TEST(ProgressReporter, HoldsProgressWhileTheFileWriterLags) {
 
 TEST(ProgressReporter, NeverGoesBackwards) {
   ProgressReporter r(1, 0.1);
-  (void)r.update(50, true, 0.0);
-  auto older = r.update(10, true, 1.0);  // a late joiner's older sample
+  (void)r.update(50, true, false, 0.0);
+  auto older = r.update(10, true, false, 1.0);  // a late joiner's older sample
   ASSERT_TRUE(older);
   EXPECT_EQ(older->recorded_until, 51u);
 }
@@ -65,21 +65,31 @@ TEST(LogBackpressure, HoldsASampleAWindowAheadOfTheLog) {
   EXPECT_EQ(bp.recorded_until(), 10u);
 }
 
-TEST(LogBackpressure, ReporterAndHoldNeverDeadlock) {
-  // The plant source stops at the first sample it may not publish; the logger then has taken
-  // everything before it, and its report must release that sample.
+TEST(ProgressReporter, AnIdleLoggerReportsAnyAdvance) {
   ProgressReporter r(16, 0.1);
-  LogBackpressure bp(64);
+  (void)r.update(9, true, false, 0.0);
+  EXPECT_FALSE(r.update(12, true, false, 0.001));  // busy, 3 samples on: waits for the step
+  auto idle = r.update(12, true, true, 0.002);      // took everything there was
+  ASSERT_TRUE(idle);
+  EXPECT_EQ(idle->recorded_until, 13u);
+  EXPECT_FALSE(r.update(12, true, true, 0.003));  // idle without an advance: nothing new to say
+}
+
+TEST(LogBackpressure, ReporterAndHoldNeverDeadlock) {
+  // The plant source stops at the first sample it may not publish, with a window (6, for the
+  // default fast-path depth 8) below the reporter's step; the logger then takes everything
+  // before it, goes idle, and its report must release that sample at once.
+  ProgressReporter r(16, 0.1);
+  LogBackpressure bp(6);
   std::uint64_t seq = 0;
   double t = 0.0;
   for (int round = 0; round < 100; ++round) {
     while (bp.may_publish(seq)) ++seq;  // publishes 0..seq-1, the logger has not reported yet
-    auto m = r.update(seq - 1, true, t += 1e-4);
-    ASSERT_TRUE(m) << "no report releases sample " << seq;
-    bp.on_progress(*m);
-    ASSERT_TRUE(bp.may_publish(seq));
+    if (auto busy = r.update(seq - 1, true, false, t += 1e-5)) bp.on_progress(*busy);  // taken while busy
+    if (auto idle = r.update(seq - 1, true, true, t += 1e-5)) bp.on_progress(*idle);   // then nothing new
+    ASSERT_TRUE(bp.may_publish(seq)) << "no report released sample " << seq;
   }
-  EXPECT_GE(seq, 100u * 64u);
+  EXPECT_GE(seq, 100u * 6u);
 }
 
 TEST(LogBackpressure, RejectsBadSettings) {

@@ -9,6 +9,8 @@ hdrive_warnings(hdrive-graph-injector)
 target_link_libraries(hdrive-graph-injector PRIVATE hdrive_service)
 set_target_properties(hdrive-graph-injector PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
+hdrive_gtest(test_graph_wiring SOURCES test_graph_wiring.cpp LIBS hdrive_service LABELS nodes)
+
 find_program(HDRIVE_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 set(_script ${CMAKE_CURRENT_SOURCE_DIR}/test_graph.py)
 # name domain timeout [extra label]

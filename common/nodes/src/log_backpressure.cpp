@@ -10,11 +10,12 @@ ProgressReporter::ProgressReporter(std::uint64_t step, double period) : step_(st
 }
 
 std::optional<signals::LoggerProgress> ProgressReporter::update(std::optional<std::uint64_t> taken, bool queue_ok,
-                                                                double now) noexcept {
+                                                                bool idle, double now) noexcept {
   signals::LoggerProgress next = last_;
   next.queue_ok = queue_ok;
   if (queue_ok && taken && *taken + 1 > next.recorded_until) next.recorded_until = *taken + 1;
   const bool due = !published_ || next.recorded_until >= last_.recorded_until + step_ ||
+                   (idle && next.recorded_until > last_.recorded_until) ||
                    next.queue_ok != last_.queue_ok || now - published_at_ >= period_;
   if (!due) return std::nullopt;
   next.heartbeat = last_.heartbeat + (published_ ? 1 : 0);

@@ -49,6 +49,8 @@ const TypeOps& type_ops(std::size_t topic_index);
 /// used when the type is bounded and unkeyed and the peer is on this host).
 dds::DataWriterQos writer_qos(QosProfile profile, const QosSettings& settings, bool data_sharing);
 dds::DataReaderQos reader_qos(QosProfile profile, const QosSettings& settings, bool data_sharing);
+/// History depth of a fast-path writer over data-sharing (its pool; see writer_qos).
+inline constexpr std::int32_t kDataSharingFastPathDepth = 128;
 /// Whether a profile is meant to go through shared memory (fast_path, telemetry), as on Cyclone.
 bool profile_uses_shm(QosProfile profile) noexcept;
 

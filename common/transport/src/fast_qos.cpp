@@ -5,6 +5,8 @@
 
 #include "fast_detail.h"
 
+#include <algorithm>
+
 namespace hdrive::transport::detail::fast {
 
 namespace {
@@ -79,6 +81,11 @@ dds::DataWriterQos writer_qos(QosProfile profile, const QosSettings& s, bool dat
   dds::DataWriterQos q = apply(common(profile, s, data_sharing), dds::DATAWRITER_QOS_DEFAULT);
   // Repair UDP losses within ~0.1 s like Cyclone, not Fast DDS's default 3 s heartbeat.
   q.reliable_writer_qos().times.heartbeatPeriod = seconds(0.1);
+  // Over data-sharing a reader takes from the writer's own pool, sized by the writer's history:
+  // a reader that lags by more than that loses samples whatever its own depth. Fast-path writers
+  // keep enough for the logger's lag in a paced lockstep run (64 samples, nodes/log_backpressure.h).
+  if (q.data_sharing().kind() != dds::OFF && profile == QosProfile::fast_path)
+    q.history().depth = std::max(q.history().depth, kDataSharingFastPathDepth);
   return q;
 }
 

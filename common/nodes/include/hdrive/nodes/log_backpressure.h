@@ -3,8 +3,9 @@
 // one, so a lockstep graph running flat out can outrun a logger whose CPU or disk lags, and the
 // log loses rows. The logger reports how far it has recorded (ProgressReporter); the plant source
 // holds sample k until every sample below k - window is recorded (LogBackpressure). The window
-// stays well inside the logger's reader histories (200 samples over SHM). Pure logic: messages
-// and time come from the caller.
+// must stay inside the shortest history a lost sample can be repaired from: the writers' own
+// (fast_path_depth, 8 by default) when a path goes over UDP. Pure logic: messages and time come
+// from the caller.
 #pragma once
 
 #include <cstdint>
@@ -17,15 +18,18 @@ namespace hdrive::nodes {
 /// Logger side: what to publish on hdrive/logger_progress, and when.
 class ProgressReporter {
  public:
-  /// Publishes on an advance of at least `step` samples, on a change of queue_ok, and at least
-  /// every `period` [s]. Throws std::invalid_argument for step 0 or period <= 0.
+  /// Publishes on an advance of at least `step` samples, on any advance once the logger is idle
+  /// (it has taken everything: a waiting plant source is released at once, whatever its window),
+  /// on a change of queue_ok, and at least every `period` [s]. Throws std::invalid_argument for
+  /// step 0 or period <= 0.
   explicit ProgressReporter(std::uint64_t step = 16, double period = 0.1);
 
   /// After a drain at time `now` [s]: `taken` is the newest measured seq taken (none before the
-  /// first), `queue_ok` whether the file writer keeps up. While it does not, the reported
-  /// progress is held where it was. Returns the message to publish now, if any.
+  /// first), `queue_ok` whether the file writer keeps up, `idle` whether the drain found nothing
+  /// new. While the writer lags, the reported progress is held where it was. Returns the message
+  /// to publish now, if any.
   [[nodiscard]] std::optional<signals::LoggerProgress> update(std::optional<std::uint64_t> taken, bool queue_ok,
-                                                              double now) noexcept;
+                                                              bool idle, double now) noexcept;
 
  private:
   std::uint64_t step_;
@@ -39,7 +43,7 @@ class ProgressReporter {
 class LogBackpressure {
  public:
   /// `window` > 0 samples (throws std::invalid_argument otherwise).
-  explicit LogBackpressure(std::uint64_t window = 64);
+  explicit LogBackpressure(std::uint64_t window);
 
   void on_progress(const signals::LoggerProgress& p) noexcept;
   /// True when sample `seq` is less than `window` ahead of what the logger has recorded.

@@ -7,6 +7,8 @@
 #include <thread>
 #include <cstdint>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "hdrive/service/deployment.h"
 #include "hdrive/service/service_main.h"
@@ -16,6 +18,35 @@ namespace hdrive::service {
 /// How many of the listed services read hdrive/measured_state (servo, supervisor, logger, telemetry).
 [[nodiscard]] std::int32_t measured_state_readers(const DeploymentConfig& d);
 [[nodiscard]] bool lists(const DeploymentConfig& d, const std::string& service);
+
+/// The matches an endpoint on `topic` needs before a lockstep run may start, from who writes and
+/// who reads each per-cycle topic (docs/topics.md): a reader one writer when a writer of the
+/// topic is listed, a writer every listed reader. 0 for topics outside the loop (supervision,
+/// commands), which have nothing to wait for.
+[[nodiscard]] std::int32_t expected_matches(const DeploymentConfig& d, std::string_view topic, bool is_writer);
+
+/// The first endpoint of this process short of its expected matches ("" when none): across
+/// vendors a writer can match a reader seconds before the reader matches the writer, and what
+/// is written meanwhile is lost; a lockstep run must not start before both sides are matched.
+[[nodiscard]] std::string unwired_endpoint(const DeploymentConfig& d);
+
+/// Lockstep: keeps this service inactive until every endpoint has its expected matches, then
+/// makes it active (the sim starts once every listed service is active). Other timings: makes
+/// it active at once. Returns false when a stop was requested first.
+bool await_wiring(ServiceContext& ctx);
+
+/// How far (samples) a lockstep sim may run ahead of the logger (nodes/log_backpressure.h): two
+/// less than the writers' fast-path history, from which a sample lost on UDP is repaired.
+[[nodiscard]] std::uint64_t lockstep_log_window(const DeploymentConfig& d);
+
+/// For the processes that only read the whole fast path (logger, telemetry), before their
+/// participant is created: deep histories let a descheduled reader catch up instead of losing
+/// samples. Over shared memory every sample in a reader's history holds an iceoryx chunk, and
+/// a subscriber may hold at most 256: 200 samples (0.1 s at 2 kHz) there, 1024 over UDP.
+void deepen_histories(DeploymentConfig& d);
+
+/// The listed services a lockstep sim waits for (servo, supervisor, logger, telemetry).
+[[nodiscard]] std::vector<std::string> lockstep_peers(const DeploymentConfig& d);
 
 /// Polls `matched()` until it returns at least `count`, printing what it waits for every few
 /// seconds. Returns false when a stop was requested first.
