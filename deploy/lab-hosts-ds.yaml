@@ -10,8 +10,9 @@
 # - control has no `interface:`: with an interface whitelist (lab0 only) a client on the server's
 #   own host never reaches the server (Fast DDS sends to a local address through loopback, which
 #   the whitelist excludes): the supervisor stayed unmatched.
-# - no realtime: fifo: Fast DDS's threads under SCHED_FIFO stalled the sim on a loaded machine
-#   (2 s of plant time in 15 s of wall time).
+# - realtime: fifo for the supervisor only, set on its loop thread after the participant (on Fast
+#   DDS): Fast DDS's threads under SCHED_FIFO stalled the sim on a loaded machine (2 s of plant
+#   time in 15 s of wall time), and FIFO loop threads on the rig made the servo overrun.
 transport:
   domain: 0
   multicast: false
@@ -50,3 +51,4 @@ services:
     current_limit: 5
   supervisor:
     host: control
+    realtime: {policy: fifo, priority: 70}

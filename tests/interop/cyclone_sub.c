@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
     void* ptrs[8] = {NULL};
     dds_sample_info_t infos[8];
     const dds_return_t n = dds_take(reader, ptrs, infos, 8, 8);  /* NULL buffers: loaned */
-    for (dds_return_t i = 0; i < n; ++i) {
+    for (dds_return_t i = 0; i < n && samples < want; ++i) { /* counts exactly COUNT */
       if (!infos[i].valid_data) continue;
       if (viewer) {
         const hdrive_msg_Telemetry* s = ptrs[i];

@@ -83,8 +83,9 @@ int main(int argc, char** argv) {
   fdds::SampleInfo info;
   while (samples < want && std::chrono::steady_clock::now() < end) {
     if (!reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 100000000))) continue;
-    while (reader->take_next_sample(viewer ? static_cast<void*>(&v) : static_cast<void*>(&s), &info) ==
-           ReturnCode_t::RETCODE_OK) {
+    while (samples < want &&  // counts exactly COUNT
+           reader->take_next_sample(viewer ? static_cast<void*>(&v) : static_cast<void*>(&s), &info) ==
+               ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       last_seq = viewer ? v.seq() : s.seq();
       ++samples;

@@ -13,5 +13,4 @@ set_tests_properties(multihost.three_hosts PROPERTIES LABELS multihost TIMEOUT 1
 # the control host (fastdds-tools' fast-discovery-server) instead of peer lists.
 add_test(NAME multihost.three_hosts_discovery_server
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/three_hosts.sh $<TARGET_FILE_DIR:hdrive> ${CMAKE_CURRENT_BINARY_DIR}/work-three-hosts-ds 82 ds)
-# open: the 2 kHz Fast DDS network fast path misses its sample timeout under load (issue 7).
-set_tests_properties(multihost.three_hosts_discovery_server PROPERTIES LABELS "multihost;open" TIMEOUT 180 RUN_SERIAL TRUE)
+set_tests_properties(multihost.three_hosts_discovery_server PROPERTIES LABELS "multihost" TIMEOUT 180 RUN_SERIAL TRUE)

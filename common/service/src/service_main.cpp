@@ -61,11 +61,15 @@ int run_service(const std::string& name, const std::string& summary, int argc, c
 
   log::install_stop_handlers();
   const auto it = ctx.deployment.settings.find(name);
-  if (it != ctx.deployment.settings.end()) {
+  auto apply_realtime = [&] {
+    if (it == ctx.deployment.settings.end()) return;
     for (const auto& w : runtime::apply_realtime(it->second.realtime)) std::cerr << program << ": warning: " << w << "\n";
-  }
+  };
+  const bool fastdds = ctx.deployment.transport.vendor == transport::Vendor::fastdds;
+  if (!fastdds) apply_realtime();
   try {
     ctx.participant = std::make_unique<transport::Participant>(ctx.deployment.transport);
+    if (fastdds) apply_realtime();
     ctx.status = std::make_unique<StatusReporter>(*ctx.participant, name);
     ctx.heartbeat = std::make_unique<LoopHeartbeat>();
     const int code = body(ctx);
