@@ -90,13 +90,6 @@ void handle_commands(SupervisorIo& io, nodes::SupervisorNode& node, service::Ser
   });
 }
 
-signals::OperatorCommand command(signals::CommandKind kind, const std::string& argument = "") {
-  signals::OperatorCommand c;
-  c.kind = kind;
-  c.argument.assign(argument);
-  return c;
-}
-
 }  // namespace
 
 int run_supervisor(service::ServiceContext& ctx) {
@@ -111,7 +104,8 @@ int run_supervisor(service::ServiceContext& ctx) {
   SelectionPublisher selection;
   SupervisorIo io(*ctx.participant);
   if (lockstep) {
-    for (const auto& c : {command(signals::CommandKind::enable), command(signals::CommandKind::start, d.simulation.experiment)}) {
+    for (const auto& c : {nodes::operator_command(signals::CommandKind::enable),
+                          nodes::operator_command(signals::CommandKind::start, d.simulation.experiment)}) {
       const auto ack = node.handle(c);
       if (!ack.accepted) throw std::runtime_error(std::string(ack.reason.view()));
     }

@@ -3,25 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hdrive/signals/reflect.h"
+
 namespace hdrive::nodes {
 namespace {
 
 namespace st = signals::servo_status;
-
-bool finite(const signals::MeasuredState& m) {
-  for (double v : {m.t, m.x, m.y1, m.y2, m.theta, m.x_dot, m.y1_dot, m.y2_dot, m.theta_dot}) {
-    if (!std::isfinite(v)) return false;
-  }
-  return true;
-}
-
-bool finite(const signals::ServoSetpoint& s) {
-  for (double v : {s.x_pos, s.x_vel, s.x_acc, s.x_i_ff, s.y1_pos, s.y1_vel, s.y1_acc, s.y1_i_ff,
-                   s.y2_pos, s.y2_vel, s.y2_acc, s.y2_i_ff}) {
-    if (!std::isfinite(v)) return false;
-  }
-  return true;
-}
 
 MachinePosition position_of(const signals::MeasuredState& m) { return {m.x, m.y1, m.y2, m.theta}; }
 
@@ -43,7 +30,7 @@ ServoNodeOutput ServoNode::zero_output(std::uint32_t status) const {
 }
 
 bool ServoNode::setpoint_usable(const signals::MeasuredState& m, const signals::ServoSetpoint* sp) const {
-  if (sp == nullptr || !sp->valid || !finite(*sp)) return false;
+  if (sp == nullptr || !sp->valid || !signals::all_finite(*sp)) return false;
   if (sp->measured_seq > m.seq) return false;
   // A feed-forward far beyond anything the amplifiers can give is a broken set-point, not a
   // saturating one: hold instead of driving the rig at the current limit.
@@ -70,7 +57,7 @@ ServoNodeOutput ServoNode::on_sample(const signals::MeasuredState& m, const sign
   const bool adopt = other_source && !enabled_ && (sp == nullptr || !sp->enable);
   if (adopt) last_measured_seq_.reset();  // it counts its own seq
   const bool in_order = !last_measured_seq_ || m.seq > *last_measured_seq_;
-  if (!finite(m) || !in_order || (other_source && !adopt)) {
+  if (!signals::all_finite(m) || !in_order || (other_source && !adopt)) {
     fault_ = true;
     last_measured_seq_.reset();
     enabled_ = false;

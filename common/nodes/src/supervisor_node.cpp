@@ -3,19 +3,13 @@
 #include <cmath>
 
 #include "hdrive/model/machine_coordinates.h"
+#include "hdrive/signals/reflect.h"
 
 namespace hdrive::nodes {
 namespace {
 
 using signals::CommandKind;
 using signals::SupervisorState;
-
-bool finite(const signals::MeasuredState& m) {
-  for (double v : {m.t, m.x, m.y1, m.y2, m.theta, m.x_dot, m.y1_dot, m.y2_dot, m.theta_dot}) {
-    if (!std::isfinite(v)) return false;
-  }
-  return true;
-}
 
 Rigid3State link_state(const MachineGeometry& g, const signals::MeasuredState& m) {
   Rigid3State x;
@@ -25,6 +19,13 @@ Rigid3State link_state(const MachineGeometry& g, const signals::MeasuredState& m
 }
 
 }  // namespace
+
+signals::OperatorCommand operator_command(signals::CommandKind kind, const std::string& argument) {
+  signals::OperatorCommand c;
+  c.kind = kind;
+  c.argument.assign(argument);
+  return c;
+}
 
 const char* command_name(CommandKind kind) {
   switch (kind) {
@@ -199,7 +200,7 @@ SupervisorNodeOutput SupervisorNode::on_sample(const signals::MeasuredState& m) 
   if (enabled && m.source == signals::PlantSource::hardware && (m.flags & latched) != 0u) {
     enter_fault("hardware bridge interlock tripped (amplifiers disabled by the bridge)");
   }
-  if (!finite(m)) {
+  if (!signals::all_finite(m)) {
     if (enabled) enter_fault("measured state has a non-finite value");
     SupervisorNodeOutput out;
     out.setpoint.seq = out.telemetry.seq = cycle_;

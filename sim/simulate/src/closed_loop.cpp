@@ -21,13 +21,6 @@ void validate(const SimulationConfig& c) {
   if (!(c.current_limit >= 0.0) || !std::isfinite(c.current_limit)) throw std::invalid_argument("current limit must be >= 0 A");
 }
 
-signals::OperatorCommand command(signals::CommandKind kind, const std::string& argument = "") {
-  signals::OperatorCommand c;
-  c.kind = kind;
-  c.argument.assign(argument);
-  return c;
-}
-
 }  // namespace
 
 std::unique_ptr<Plant> make_plant(const SimulationConfig& c) {
@@ -76,7 +69,8 @@ ClosedLoop::ClosedLoop(const SimulationConfig& c)
       servo_(servo_node_config(c)) {
   const Experiment e = find_experiment(c);
   plant_.reset(link_state_of(e.x0));
-  for (const auto& cmd : {command(signals::CommandKind::enable), command(signals::CommandKind::start, c.experiment)}) {
+  for (const auto& cmd : {nodes::operator_command(signals::CommandKind::enable),
+                          nodes::operator_command(signals::CommandKind::start, c.experiment)}) {
     const auto ack = supervisor_.handle(cmd);
     if (!ack.accepted) throw std::invalid_argument(std::string(ack.reason.view()));
   }

@@ -44,6 +44,10 @@ struct SupervisorNodeOutput {
   signals::SupervisorTelemetry telemetry{};
 };
 
+/// An operator command of `kind` with `argument` (an experiment name for start), as `hdrive cmd`
+/// sends it: a lockstep graph and `hdrive simulate` start their experiment with these.
+[[nodiscard]] signals::OperatorCommand operator_command(signals::CommandKind kind, const std::string& argument = "");
+
 class SupervisorNode {
  public:
   /// Throws std::invalid_argument for an invalid configuration (e.g. non-Hurwitz gains).

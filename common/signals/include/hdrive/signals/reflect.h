@@ -3,7 +3,9 @@
 // generically (log rows, vendor adapters, text echo) is built on this one mechanism.
 #pragma once
 
+#include <cmath>
 #include <string_view>
+#include <type_traits>
 
 #include "hdrive/signals/messages.h"
 
@@ -33,6 +35,17 @@ void for_each_message(F&& f) {
 #define HDRIVE_CALL(Name, LIST, idl_name, topic) f.template operator()<Name>();
   HDRIVE_MESSAGES(HDRIVE_CALL)
 #undef HDRIVE_CALL
+}
+
+/// True when every floating-point field of `msg` is finite: a NaN or an infinity anywhere in a
+/// sample makes it invalid (the servo and supervisor refuse such samples). Real-time safe.
+template <typename T>
+[[nodiscard]] bool all_finite(const T& msg) noexcept {
+  bool ok = true;
+  Reflect<T>::visit(msg, [&](const char*, const char*, const char*, const auto& v) {
+    if constexpr (std::is_floating_point_v<std::remove_cvref_t<decltype(v)>>) ok = ok && std::isfinite(v);
+  });
+  return ok;
 }
 
 /// Table name of a topic in the log: the topic without its "hdrive/" prefix.
