@@ -54,9 +54,23 @@ int run_plots(const std::string& db, const std::string& dir) {
     execl(self.c_str(), self.c_str(), "log", "plot", db.c_str(), "--out", dir.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
+  if (pid < 0) {
+    std::perror("hdrive demo: cannot start hdrive log plot");
+    return 1;
+  }
   int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+  if (waitpid(pid, &status, 0) != pid) {
+    std::perror("hdrive demo: waiting for hdrive log plot");
+    return 1;
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return 0;
+  if (WIFEXITED(status)) {
+    std::fprintf(stderr, "hdrive demo: hdrive log plot exited with code %d%s\n", WEXITSTATUS(status),
+                 WEXITSTATUS(status) == 127 ? " (could not run it)" : "");
+  } else if (WIFSIGNALED(status)) {
+    std::fprintf(stderr, "hdrive demo: hdrive log plot was killed by signal %d\n", WTERMSIG(status));
+  }
+  return 1;
 }
 
 /// Realtime: enable and start the experiment, wait for it to end. False on a refusal or timeout.
@@ -164,6 +178,7 @@ int demo(int argc, const char* const* argv) {
   std::printf("hdrive demo: graph ran %.1f s wall\n%s", wall, sim::format_summary(sim::summarize(reader)).c_str());
   const auto gaps = reader.meta("sequence_gaps");
   std::printf("log                %s (%s sequence gaps)\n", db.c_str(), gaps ? gaps->c_str() : "?");
+  std::fflush(stdout);  // the summary before anything the plotting child prints
   if (run_plots(db, out) != 0) {
     std::fprintf(stderr, "hdrive demo: plotting failed (see above); the log is complete\n");
     return 1;
