@@ -53,15 +53,13 @@ class TopicRecorder {
           seen_ = true;
         }
       }
-      if (writer_.push(table_, signals::to_row(msg, row_, now)) == log::PushStatus::ok) ++queued_;
+      (void)writer_.push(table_, signals::to_row(msg, row_, now));
       ++rows_;
       if constexpr (std::is_same_v<T, signals::MeasuredState>) newest_ = msg.seq;
     });
   }
   /// The newest seq taken (MeasuredState only); none before the first sample.
   [[nodiscard]] std::optional<std::uint64_t> newest() const { return newest_; }
-  /// Rows handed to the file writer's ring so far.
-  [[nodiscard]] std::uint64_t queued() const { return queued_; }
   [[nodiscard]] std::uint64_t gaps() const { return gaps_; }
   [[nodiscard]] std::uint64_t rows() const { return rows_; }
   [[nodiscard]] std::string_view name() const { return signals::Reflect<T>::topic; }
@@ -71,7 +69,7 @@ class TopicRecorder {
   log::AsyncLogWriter& writer_;
   log::TableHandle table_;
   signals::Row row_{};
-  std::uint64_t expected_ = 0, gaps_ = 0, rows_ = 0, queued_ = 0;
+  std::uint64_t expected_ = 0, gaps_ = 0, rows_ = 0;
   std::optional<std::uint64_t> newest_;
   bool seen_ = false;
 };
@@ -116,8 +114,8 @@ int run_logger(service::ServiceContext& ctx) {
                  std::type_identity<signals::ServiceStatus>, std::type_identity<signals::OperatorCommand>,
                  std::type_identity<signals::CommandAck>, std::type_identity<signals::ParameterUpdate>,
                  std::type_identity<signals::Event>, std::type_identity<signals::Telemetry>>{});
-  // Progress for the lockstep plant source. The file writer keeps up while fewer rows wait in
-  // its rings than half of one table's ring: no ring can then overflow.
+  // Progress for the lockstep plant source; the file writer keeps up while no table ring is more
+  // than half full.
   service::Publisher<signals::LoggerProgress> progress(p);
   writer.start();
   (void)service::await_wiring(ctx);  // on a stop request the loop below ends at once
@@ -133,9 +131,7 @@ int run_logger(service::ServiceContext& ctx) {
   nodes::ProgressReporter reporter;
   const auto& measured = *std::get<0>(recorders);
   auto report = [&](bool idle) {
-    std::uint64_t queued = 0;
-    std::apply([&](auto&... r) { ((queued += r->queued()), ...); }, recorders);
-    const bool queue_ok = queued - std::min(queued, writer.rows_written()) < options.ring_rows / 2;
+    const bool queue_ok = writer.fullest_ring() < 0.5;
     if (auto m = reporter.update(measured.newest(), queue_ok, idle, runtime::monotonic_now())) progress.publish(*m);
   };
   while (!ctx.stop_requested()) {

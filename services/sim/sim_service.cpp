@@ -101,11 +101,6 @@ int run_sim(service::ServiceContext& ctx) {
   // Lockstep runs as fast as the graph can; the logger paces it (nodes/log_backpressure.h).
   bool pace_by_logger = lockstep && service::lists(d, "logger");
   nodes::LogBackpressure backpressure(service::lockstep_log_window(d));
-  if (pace_by_logger &&
-      !service::wait_for_peers(ctx, 1, "the logger's hdrive/logger_progress",
-                               [&] { return io.progress.reader().status().matched_writers; })) {
-    return 0;
-  }
   if (service::lists(d, "servo") &&
       !service::wait_for_peers(ctx, 1, "the servo's hdrive/current_command",
                                [&] { return io.commands.reader().status().matched_writers; })) {
@@ -114,17 +109,14 @@ int run_sim(service::ServiceContext& ctx) {
   if (lockstep) {
     // Both sides of every loop topic matched before sample 0 (cross-vendor matching is
     // asymmetric by seconds): this process's endpoints, then every peer's (their status).
+    // The logger's progress reader is one of them: pacing starts with it matched.
     const std::vector<std::string> peers = service::lockstep_peers(d);
     std::vector<bool> active(peers.size(), false);
-    auto next_note = steady_clock::now() + seconds(3);
-    std::string missing;
-    while (!(missing = service::unwired_endpoint(d)).empty() || !(missing = inactive_peer(io, peers, active)).empty()) {
-      if (ctx.stop_requested()) return 0;
-      if (steady_clock::now() > next_note) {
-        std::fprintf(stderr, "hdrive-sim: waiting for the graph: %s\n", missing.c_str());
-        next_note = steady_clock::now() + seconds(5);
-      }
-      std::this_thread::sleep_for(milliseconds(10));
+    if (!service::wait_until_ready(ctx, [&] {
+          std::string missing = service::unwired_endpoint(d);
+          return missing.empty() ? inactive_peer(io, peers, active) : missing;
+        })) {
+      return 0;
     }
   }
   // A match seen by this writer may not be complete on the reader's side yet (discovery is

@@ -95,6 +95,22 @@ TEST(AsyncLogWriter, FullRingDropsNeverBlocksAndStopDrains) {
   for (int i = 0; i < 16; ++i) EXPECT_EQ(data.column("seq").values[i], i);
 }
 
+TEST(AsyncLogWriter, FullestRingIsTheFillOfTheFullestTable) {
+  TempDir dir;
+  AsyncLogWriter writer(dir.file("run.db"), {.ring_rows = 16});
+  const TableHandle a = writer.add_table(telemetry("servo_telemetry"));
+  const TableHandle b = writer.add_table(telemetry("supervisor_telemetry"));
+  EXPECT_EQ(writer.fullest_ring(), 0.0);
+  const double row[] = {0.0, 0.0, 0.0, 0.0};
+  for (int i = 0; i < 4; ++i) (void)writer.push(a, row);
+  for (int i = 0; i < 12; ++i) (void)writer.push(b, row);
+  EXPECT_DOUBLE_EQ(writer.fullest_ring(), 12.0 / 16.0);  // not started: nothing drained
+  writer.start();
+  for (int i = 0; i < 200 && writer.fullest_ring() > 0.0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(writer.fullest_ring(), 0.0);
+  writer.stop();
+}
+
 TEST(AsyncLogWriter, TextRowsGapsAndMeta) {
   TempDir dir;
   const std::string path = dir.file("run.db");

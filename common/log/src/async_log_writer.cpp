@@ -1,5 +1,6 @@
 #include "hdrive/log/async_log_writer.h"
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <exception>
@@ -162,6 +163,14 @@ std::uint64_t AsyncLogWriter::dropped() const noexcept {
   std::uint64_t total = 0;
   for (std::size_t i = 0; i < impl_->channels.size(); ++i) total += dropped(TableHandle{i});
   return total;
+}
+
+double AsyncLogWriter::fullest_ring() const noexcept {
+  double fill = 0.0;
+  for (const std::unique_ptr<Impl::Channel>& c : impl_->channels) {
+    fill = std::max(fill, static_cast<double>(c->rows_ring.size()) / static_cast<double>(c->rows_ring.capacity()));
+  }
+  return fill;
 }
 
 std::uint64_t AsyncLogWriter::rows_written() const noexcept {

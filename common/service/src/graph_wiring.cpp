@@ -44,9 +44,7 @@ bool lists(const DeploymentConfig& d, const std::string& service) {
 }
 
 std::int32_t measured_state_readers(const DeploymentConfig& d) {
-  std::int32_t n = 0;
-  for (const char* s : {"servo", "supervisor", "logger", "telemetry"}) n += lists(d, s) ? 1 : 0;
-  return n;
+  return expected_matches(d, "hdrive/measured_state", true);
 }
 
 std::int32_t expected_matches(const DeploymentConfig& d, std::string_view topic, bool is_writer) {
@@ -71,21 +69,9 @@ std::string unwired_endpoint(const DeploymentConfig& d) {
 }
 
 bool await_wiring(ServiceContext& ctx) {
-  using namespace std::chrono;
-  if (ctx.deployment.timing != Timing::lockstep) {
-    ctx.status->set_lifecycle(signals::Lifecycle::active);
-    return true;
-  }
-  ctx.status->set_lifecycle(signals::Lifecycle::inactive);
-  auto next_note = steady_clock::now() + seconds(3);
-  for (std::string missing = unwired_endpoint(ctx.deployment); !missing.empty();
-       missing = unwired_endpoint(ctx.deployment)) {
-    if (ctx.stop_requested()) return false;
-    if (steady_clock::now() > next_note) {
-      std::fprintf(stderr, "hdrive-%s: waiting for the graph: %s\n", ctx.name.c_str(), missing.c_str());
-      next_note = steady_clock::now() + seconds(5);
-    }
-    std::this_thread::sleep_for(milliseconds(10));
+  if (ctx.deployment.timing == Timing::lockstep) {
+    ctx.status->set_lifecycle(signals::Lifecycle::inactive);
+    if (!wait_until_ready(ctx, [&] { return unwired_endpoint(ctx.deployment); })) return false;
   }
   ctx.status->set_lifecycle(signals::Lifecycle::active);
   return true;
@@ -93,8 +79,8 @@ bool await_wiring(ServiceContext& ctx) {
 
 std::vector<std::string> lockstep_peers(const DeploymentConfig& d) {
   std::vector<std::string> peers;
-  for (const char* s : {"servo", "supervisor", "logger", "telemetry"})
-    if (lists(d, s)) peers.emplace_back(s);
+  for (const char* s : kWiring[0].readers)  // the readers of hdrive/measured_state
+    if (s != nullptr && lists(d, s)) peers.emplace_back(s);
   return peers;
 }
 

@@ -83,7 +83,7 @@ dds::DataWriterQos writer_qos(QosProfile profile, const QosSettings& s, bool dat
   q.reliable_writer_qos().times.heartbeatPeriod = seconds(0.1);
   // Over data-sharing a reader takes from the writer's own pool, sized by the writer's history:
   // a reader that lags by more than that loses samples whatever its own depth. Fast-path writers
-  // keep enough for the logger's lag in a paced lockstep run (64 samples, nodes/log_backpressure.h).
+  // keep far more than a paced lockstep logger may lag (fast_path_depth - 2, graph_wiring.h).
   if (q.data_sharing().kind() != dds::OFF && profile == QosProfile::fast_path)
     q.history().depth = std::max(q.history().depth, kDataSharingFastPathDepth);
   return q;

@@ -64,6 +64,9 @@ class AsyncLogWriter {
   std::uint64_t dropped(TableHandle table) const noexcept;
   /// Sum of dropped() over every table.
   std::uint64_t dropped() const noexcept;
+  /// How full the fullest table ring is, 0..1 (a snapshot, any thread): near 1 the next rows of
+  /// that table would be dropped.
+  double fullest_ring() const noexcept;
   /// Rows written to the file so far (updated by the background thread).
   std::uint64_t rows_written() const noexcept;
 

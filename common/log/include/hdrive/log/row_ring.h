@@ -44,6 +44,10 @@ class RowRing {
   void pop() noexcept;
 
   std::size_t capacity() const noexcept { return mask_ + 1; }
+  /// Rows waiting to be popped (a snapshot, readable from any thread).
+  std::size_t size() const noexcept {
+    return tail_.load(std::memory_order_acquire) - head_.load(std::memory_order_acquire);
+  }
   std::size_t columns() const noexcept { return types_.size(); }
   /// Rows refused because the ring was full (producer-side count, readable from any thread).
   std::uint64_t dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }

@@ -48,22 +48,31 @@ void deepen_histories(DeploymentConfig& d);
 /// The listed services a lockstep sim waits for (servo, supervisor, logger, telemetry).
 [[nodiscard]] std::vector<std::string> lockstep_peers(const DeploymentConfig& d);
 
-/// Polls `matched()` until it returns at least `count`, printing what it waits for every few
-/// seconds. Returns false when a stop was requested first.
-template <typename Matched>
-bool wait_for_peers(ServiceContext& ctx, std::int32_t count, const char* what, Matched matched) {
+/// Polls `missing()` (what is still awaited, "" once nothing is) every 10 ms, printing it every
+/// few seconds. Returns false when a stop was requested first.
+template <typename Missing>
+bool wait_until_ready(ServiceContext& ctx, Missing missing) {
   using namespace std::chrono;
   auto next_note = steady_clock::now() + seconds(3);
-  while (matched() < count) {
+  for (std::string what = missing(); !what.empty(); what = missing()) {
     if (ctx.stop_requested()) return false;
     if (steady_clock::now() > next_note) {
-      std::fprintf(stderr, "hdrive-%s: waiting for %s (%d of %d matched)\n", ctx.name.c_str(), what,
-                   static_cast<int>(matched()), static_cast<int>(count));
+      std::fprintf(stderr, "hdrive-%s: waiting for %s\n", ctx.name.c_str(), what.c_str());
       next_note = steady_clock::now() + seconds(5);
     }
     std::this_thread::sleep_for(milliseconds(10));
   }
   return true;
+}
+
+/// Waits until `matched()` returns at least `count` (see wait_until_ready).
+template <typename Matched>
+bool wait_for_peers(ServiceContext& ctx, std::int32_t count, const char* what, Matched matched) {
+  return wait_until_ready(ctx, [&]() -> std::string {
+    const auto n = matched();
+    if (n >= count) return "";
+    return std::string(what) + " (" + std::to_string(n) + " of " + std::to_string(count) + " matched)";
+  });
 }
 
 }  // namespace hdrive::service
