@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cfloat>
 #include <cmath>
 #include <random>
 
@@ -34,8 +35,12 @@ TEST(ThirdOrderProfile, HandDerivedDurationsOfTheConstantExperiment) {
   EXPECT_NEAR(p.t3(), 0.25, 1e-12);
   EXPECT_NEAR(p.duration(), 0.55, 1e-12);
   EXPECT_NEAR(p.jerk(), -100.0, 1e-9);
-  EXPECT_NEAR(p.sample(0.1).velocity, -0.5 * 0.5 + 0.0, 0.26);  // accelerating phase, sign only
-  EXPECT_NEAR(p.sample(0.3).velocity, -0.5, 1e-12);             // cruising at -v
+  // End of the constant-acceleration phase (t1 + t2 = 0.1): v = j t1^2/2 + a t2 = -(0.125 + 0.25).
+  // t1, t2 and the exact-distance jerk each carry a few roundings (< 8 eps relative), the phase sums
+  // a few more: 32 eps relative of |v| bounds them all.
+  const double v_end_of_accel = -0.375;
+  EXPECT_NEAR(p.sample(0.1).velocity, v_end_of_accel, 32 * DBL_EPSILON * std::abs(v_end_of_accel));
+  EXPECT_NEAR(p.sample(0.3).velocity, -0.5, 1e-12);  // cruising at -v
 }
 
 TEST(ThirdOrderProfile, ReachesTargetExactlyAndRespectsBounds) {
