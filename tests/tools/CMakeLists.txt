@@ -7,3 +7,8 @@ foreach(group Controllability TrackingDynamics SimulateAndLog BadInput Help)
             $<TARGET_FILE:hdrive> ${CMAKE_CURRENT_BINARY_DIR}/work-${group} ${group})
   set_tests_properties(tools.${group} PROPERTIES LABELS tools TIMEOUT 120)
 endforeach()
+# Every module the project's Python imports (and the shell scripts' commands) comes from a Debian
+# package scripts/setup installs: offline, from the dpkg database.
+add_test(NAME tools.SetupPackages
+  COMMAND ${HDRIVE_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_setup_packages.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.SetupPackages PROPERTIES LABELS tools TIMEOUT 60)
