@@ -57,9 +57,9 @@ class Graph:
 
     def start(self):
         for name in ["logger", "supervisor", "servo", "bridge", "sim"]:
-            log = open(os.path.join(self.work, name + ".log"), "w")
-            self.procs[name] = subprocess.Popen([os.path.join(BIN, "hdrive-" + name), "--config", self.config],
-                                                stdout=log, stderr=subprocess.STDOUT)
+            with open(os.path.join(self.work, name + ".log"), "w") as log:  # the child keeps its own copy
+                self.procs[name] = subprocess.Popen([os.path.join(BIN, "hdrive-" + name), "--config", self.config],
+                                                    stdout=log, stderr=subprocess.STDOUT)
             time.sleep(0.3)
         self.pids = {n: p.pid for n, p in self.procs.items()}
 
@@ -72,18 +72,33 @@ class Graph:
         return p.returncode, p.stdout + p.stderr
 
     def inject(self, *args):
-        return subprocess.run([os.path.join(BIN, "swap_inject"), DOMAIN, *args], timeout=30).returncode
+        p = subprocess.run([os.path.join(BIN, "swap_inject"), DOMAIN, *args],
+                           capture_output=True, text=True, timeout=30)
+        return p.returncode, p.stdout + p.stderr
 
     def stop(self):
+        """SIGINT to every service; returns {name: exit code}, -9 for one killed after 15 s."""
+        codes = {}
         for name in ["sim", "bridge", "servo", "supervisor", "logger"]:
             p = self.procs.get(name)
-            if p and p.poll() is None:
+            if not p:
+                continue
+            if p.poll() is None:
                 p.send_signal(signal.SIGINT)
                 try:
                     p.wait(timeout=15)
                 except subprocess.TimeoutExpired:
                     p.kill()
                     p.wait()
+            codes[name] = p.returncode
+        return codes
+
+    def assert_clean_stop(self, test, codes):
+        """Checked after the finally, so a stop failure never hides the failure that led to it."""
+        for name, code in codes.items():
+            with open(os.path.join(self.work, name + ".log")) as f:
+                tail = f.read()[-2000:]
+            test.assertEqual(code, 0, f"hdrive-{name} did not stop cleanly on SIGINT (exit {code}):\n{tail}")
 
     def db(self):
         return sqlite3.connect(os.path.join(self.work, "run.db"))
@@ -93,6 +108,13 @@ def ok(test, result):
     code, text = result
     test.assertEqual(code, 0, text)
     return text
+
+
+def with_fault_input(g, test, name, seconds):
+    """An emulated fault input of the bridge set for `seconds`, then cleared."""
+    ok(test, g.inject("param", name, "1"))
+    time.sleep(seconds)
+    ok(test, g.inject("param", name, "0"))
 
 
 class Swap(unittest.TestCase):
@@ -126,7 +148,8 @@ class Swap(unittest.TestCase):
             time.sleep(0.3)
             self.assertTrue(g.alive(), "servo, supervisor and logger kept running with the same pids")
         finally:
-            g.stop()
+            codes = g.stop()
+        g.assert_clean_stop(self, codes)
         db = g.db()
         rows = db.execute("SELECT source, flags, seq FROM measured_state ORDER BY rowid").fetchall()
         self.assertGreater(len(rows), 1000)
@@ -168,7 +191,6 @@ class Swap(unittest.TestCase):
 class Interlocks(unittest.TestCase):
     def test_each_interlock_trips_and_resets(self):
         g = Graph(os.path.join(WORK, "interlocks"))
-        tripped = {}
         try:
             g.start()
             time.sleep(2.0)
@@ -177,33 +199,39 @@ class Interlocks(unittest.TestCase):
             triggers = [
                 ("command_timeout", lambda: (os.kill(g.procs["servo"].pid, signal.SIGSTOP), time.sleep(0.6),
                                              os.kill(g.procs["servo"].pid, signal.SIGCONT))),
-                ("late_command", lambda: self.assertEqual(g.inject("late"), 0)),
-                ("non_finite_command", lambda: self.assertEqual(g.inject("nan"), 0)),
-                ("over_limit_command", lambda: self.assertEqual(g.inject("over"), 0)),
-                ("limit_switch", lambda: (g.inject("param", "emulated.limit_switch.3", "1"), time.sleep(0.3),
-                                          g.inject("param", "emulated.limit_switch.3", "0"))),
-                ("amp_fault", lambda: (g.inject("param", "emulated.amp_fault.1", "1"), time.sleep(0.3),
-                                       g.inject("param", "emulated.amp_fault.1", "0"))),
+                ("late_command", lambda: ok(self, g.inject("late"))),
+                ("non_finite_command", lambda: ok(self, g.inject("nan"))),
+                ("over_limit_command", lambda: ok(self, g.inject("over"))),
+                ("limit_switch", lambda: with_fault_input(g, self, "emulated.limit_switch.3", 0.3)),
+                ("amp_fault", lambda: with_fault_input(g, self, "emulated.amp_fault.1", 0.3)),
             ]
             for name, trigger in triggers:
                 ok(self, g.cmd("enable"))
                 time.sleep(0.5)
                 trigger()
                 time.sleep(0.5)
-                g.cmd("reset")  # bridge: latch cleared; supervisor: fault -> idle
+                # Every interlock sets a latched flag (watchdog, limit or amp fault) while enabled,
+                # so the supervisor is in fault and must accept the reset (a refusal, "no fault
+                # to reset", means the trip went unnoticed); the bridge clears its latch.
+                ok(self, g.cmd("reset"))
                 time.sleep(0.3)
-                g.cmd("disable")
+                ok(self, g.cmd("disable"))  # refused only with a fault latched again
             ok(self, g.cmd("enable"))  # after the resets the system runs again
             time.sleep(0.5)
             ok(self, g.cmd("disable"))
             self.assertTrue(g.alive(("logger", "supervisor", "servo", "bridge")))
         finally:
-            g.stop()
+            codes = g.stop()
+        g.assert_clean_stop(self, codes)
         db = g.db()
         events = [m for (m,) in db.execute("SELECT message FROM event ORDER BY rowid")]
         for name, _ in [("command_timeout", 0), ("late_command", 0), ("non_finite_command", 0),
                         ("over_limit_command", 0), ("limit_switch", 0), ("amp_fault", 0)]:
             self.assertTrue(any(f"interlock {name} tripped" in m for m in events), (name, events))
+        # The bridge took each reset (its own answer to the operator command, not the supervisor's).
+        bridge_resets = [m for m in events if "interlock reset" in m]
+        self.assertEqual(bridge_resets,
+                         ["bridge: interlock reset: bridge active again, amplifiers off until enabled"] * 6, events)
         rows = db.execute("SELECT flags FROM measured_state WHERE source = 2 ORDER BY rowid").fetchall()
         faulted = [f for (f,) in rows if f & (FLAG_WATCHDOG | FLAG_LIMIT | FLAG_AMP_FAULT)]
         # Every sample with a latched interlock shows the amplifiers disabled.
