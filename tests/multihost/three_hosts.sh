@@ -112,7 +112,10 @@ sleep 3
 ip -n $SW link set $TAG-cb up || fail "link up"
 echo "control link up"
 sleep 4
-desk cmd reset --timeout 20 || echo "(reset refused: no fault latched)"
+# The supervisor was enabled (running, or in hold if the experiment had ended) when its samples
+# stopped for 3 s, so it must have latched "measured state missing": the reset has to be
+# accepted. No refusal is tolerated: "no fault to reset" would mean the outage went unnoticed.
+desk cmd reset --timeout 20 || { tail -n 20 "$WORK"/control.out; fail "reset after the outage refused or unanswered (see its answer above): the supervisor should have latched a fault while cut off"; }
 desk cmd enable --timeout 20 || fail "re-enable after the outage"
 desk cmd start periodic --timeout 20 || fail "restart the experiment after the outage"
 sleep "${HDRIVE_MH_DURATION:-16}"
