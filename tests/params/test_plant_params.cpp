@@ -1,6 +1,8 @@
 // hdrive_params: shipped files equal the built-in defaults; every error names file, key, problem.
 #include "hdrive/params/plant_params.h"
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -92,7 +94,8 @@ class PlantParamsErrors : public ::testing::Test {
       const auto pos = at + 1;
       text.replace(pos, text.find('\n', pos) - pos, to);
     }
-    path_ = ::testing::TempDir() + "/hdrive_params_case.yaml";
+    // One file per process: CTest runs each test case as its own process, in parallel.
+    path_ = ::testing::TempDir() + "/hdrive_params_case_" + std::to_string(::getpid()) + ".yaml";
     std::ofstream(path_) << text;
     try {
       (void)load_plant_params(path_);

@@ -19,14 +19,13 @@ set_tests_properties(transport.roudi_start PROPERTIES FIXTURES_SETUP roudi)
 set_tests_properties(transport.roudi_stop PROPERTIES FIXTURES_CLEANUP roudi)
 set_tests_properties(transport.roudi_start transport.roudi_stop PROPERTIES LABELS transport TIMEOUT 30 ENVIRONMENT "${_env}")
 
-foreach(t shm_loans udp_loopback supervision_liveliness supervision_deadline domain_isolation)
+foreach(t shm_loans iox_network_reader udp_loopback supervision_liveliness supervision_deadline domain_isolation)
   add_test(NAME transport.${t} COMMAND bash ${_dir}/${t}.sh)
   set_tests_properties(transport.${t} PROPERTIES FIXTURES_REQUIRED roudi LABELS transport TIMEOUT 90 ENVIRONMENT "${_env}")
 endforeach()
-# Fast DDS backend and cross-vendor tests (domains 212..217). They need no RouDi: Fast DDS SHM
-# needs no daemon and the Cyclone side of the cross-vendor tests runs with shm off (cross-vendor
-# traffic is UDP anyway).
-foreach(t fastdds_shm_loans fastdds_udp cross_vendor cross_vendor_incompatible)
+# Fast DDS backend and cross-vendor tests over DDS (domains 212..217), with shm off: they need
+# no RouDi (shm_loans covers both vendors on the iceoryx fast path).
+foreach(t fastdds_udp cross_vendor cross_vendor_incompatible)
   add_test(NAME transport.${t} COMMAND bash ${_dir}/${t}.sh)
   set_tests_properties(transport.${t} PROPERTIES LABELS "transport;fastdds" TIMEOUT 120 ENVIRONMENT "${_env}")
 endforeach()

@@ -3,8 +3,8 @@
 # exactly its own publisher's samples (tagged) and none of the other's.
 source "$(dirname "$0")/lib.sh"
 A=$(tflags 205 on); B=$(tflags 206 on); N=200
-start sub_a --role sub --topic measured_state --count $N --tag 21 --timeout 40 --require-shm $A
-start sub_b --role sub --topic measured_state --count $N --tag 22 --timeout 40 --require-shm $B
+start sub_a --role sub --topic measured_state --count $N --tag 21 --timeout 40 --require-shm --require-iox $A
+start sub_b --role sub --topic measured_state --count $N --tag 22 --timeout 40 --require-shm --require-iox $B
 wait_line sub_a "ready=1" 20; wait_line sub_b "ready=1" 20
 start pub_a --role pub --topic measured_state --count $N --rate 100 --tag 21 --require-loans $A
 start pub_b --role pub --topic measured_state --count $N --rate 100 --tag 22 --require-loans $B

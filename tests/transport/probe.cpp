@@ -9,6 +9,7 @@
 //   probe --role check-roudi                         (exit 0 RouDi answers, 1 absent, 3 stuck)
 //   probe --role sub --topic current_command --require-zero-copy   (Fast DDS data-sharing proof)
 //   probe --role sub --topic status --wait-event incompatible      (QoS mismatch reported)
+//   probe --role sub --topic measured_state --require-iox    (every sample came over iceoryx)
 //   probe --role pub --topic status --expect-incompatible          (writer side of the same)
 // Topics: measured_state, current_command (fast_path), supervisor_telemetry (telemetry), status
 // (supervision, with string fields: the subscriber checks name == "probe-<tag>").
@@ -17,6 +18,7 @@
 // Exit codes: 0 success, 1 check failed, 2 configuration/transport error, 3 SHM/loans required
 // but not in use.
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -53,6 +55,7 @@ struct Options {
   bool require_shm = false;
   bool require_loans = false;
   bool require_zero_copy = false;
+  bool require_iox = false;
   bool expect_incompatible = false;
 };
 
@@ -86,6 +89,7 @@ Options parse(const std::vector<std::string>& a) {
     else if (k == "--require-shm") o.require_shm = true;
     else if (k == "--require-loans") o.require_loans = true;
     else if (k == "--require-zero-copy") o.require_zero_copy = true;
+    else if (k == "--require-iox") o.require_iox = true;
     else if (k == "--expect-incompatible") o.expect_incompatible = true;
     else throw ConfigError("command line", k, "unknown flag");
   }
@@ -131,6 +135,7 @@ int publish(Participant& p, const Options& o, Fill fill) {
   auto next = Clock::now();
   long published = 0;
   long failed = 0;
+  std::int32_t network_max = 0;  // readers leave as soon as they have all samples
   for (long i = 0; o.count == 0 || i < o.count; ++i) {
     if (o.silent_after >= 0 && i >= o.silent_after) break;
     Loan<T> loan = w.loan();
@@ -140,11 +145,16 @@ int publish(Participant& p, const Options& o, Fill fill) {
       fill(*loan, i);
       if (w.publish(std::move(loan)) == WriteResult::ok) ++published; else ++failed;
     }
+    network_max = std::max(network_max, w.status().network_readers);
     next += period;
     std::this_thread::sleep_until(next);
   }
   print_flush("published=%ld failed=%ld\n", published, failed);
+  const WriterStatus st = w.status();
+  print_flush("iox_samples=%llu dds_samples=%llu network_readers=%d\n", static_cast<unsigned long long>(st.iox_samples),
+              static_cast<unsigned long long>(st.dds_samples), network_max);
   std::this_thread::sleep_for(seconds(o.linger));
+  if (o.require_iox && (st.iox_samples != static_cast<unsigned long long>(published) || st.dds_samples != 0)) return 3;
   return failed == 0 ? 0 : 1;
 }
 
@@ -183,7 +193,10 @@ int subscribe_seq(Participant& p, const Options& o, Tag tag) {
   const ReaderStatus st = r.status();
   print_flush("received=%ld first=%lld last=%lld gaps=%ld foreign=%ld in_order=%d matched=%d zero_copy_takes=%ld\n", received,
               first, last, gaps, foreign, gaps == 0 ? 1 : 0, st.matched_writers, zero_copy_takes);
+  print_flush("iox_samples=%llu dds_samples=%llu dds_local_dropped=%llu\n", static_cast<unsigned long long>(st.iox_samples),
+              static_cast<unsigned long long>(st.dds_samples), static_cast<unsigned long long>(st.dds_local_dropped));
   if (o.require_zero_copy && zero_copy_takes == 0) return 3;
+  if (o.require_iox && (st.iox_samples < static_cast<unsigned long long>(received) || st.dds_samples != 0)) return 3;
   return (received == o.count && gaps == 0 && foreign == 0 && first == 0) ? 0 : 1;
 }
 

@@ -1,12 +1,20 @@
 #!/bin/bash
-# Two processes exchange fast-path samples over iceoryx SHM with zero-copy loans: both sides
-# report SHM in use, the writer reports loans, and all samples arrive in order (seq 0..N-1).
+# The iceoryx fast path between two local processes, on both vendors and across them: each pair
+# exchanges 1500 fast-path samples (past iceoryx's 256 held-chunk limit, so a leaked chunk would
+# stall it) with zero-copy loans on the writer, all of them over iceoryx and none over DDS (no
+# reader off this host's iceoryx exists, so nothing is written to the network), in order.
 source "$(dirname "$0")/lib.sh"
-F=$(tflags 201 on); N=300
-start sub --role sub --topic measured_state --count $N --tag 11 --timeout 40 --require-shm $F
-wait_line sub "ready=1" 20
-start pub --role pub --topic measured_state --count $N --rate 100 --tag 11 --require-shm --require-loans $F
-finish pub; finish sub
-expect pub "shm=1 loans=1"; expect pub "published=$N failed=0"
-expect sub "shm=1"; expect sub "received=$N first=0 last=$((N - 1)) gaps=0 foreign=0 in_order=1"
+N=1500
+for pair in "cyclonedds cyclonedds" "fastdds fastdds" "cyclonedds fastdds" "fastdds cyclonedds"; do
+  set -- $pair
+  start sub --role sub --topic measured_state --count $N --tag 11 --timeout 60 --require-shm --require-iox $(vflags 201 on "$2")
+  wait_line sub "ready=1" 20
+  start pub --role pub --topic measured_state --count $N --rate 500 --tag 11 --require-shm --require-loans --require-iox $(vflags 201 on "$1")
+  finish pub; finish sub
+  expect pub "shm=1 loans=1"; expect pub "published=$N failed=0"
+  expect pub "iox_samples=$N dds_samples=0 network_readers=0"
+  expect sub "shm=1"; expect sub "received=$N first=0 last=$((N - 1)) gaps=0 foreign=0 in_order=1"
+  expect sub "iox_samples=$N dds_samples=0"
+  echo "$1 -> $2: $(grep iox_samples "$WORK_DIR/sub.out")"
+done
 echo PASS

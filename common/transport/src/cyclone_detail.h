@@ -31,6 +31,9 @@ void seed(std::atomic<V>& counter, V value) noexcept {
   counter.compare_exchange_strong(expected, value, std::memory_order_relaxed);
 }
 
+/// True when `qos` carries USER_DATA equal to `token` (a non-empty iceoryx token).
+bool has_user_data(const dds_qos_t* qos, const std::string& token);
+
 inline dds_duration_t to_duration(std::chrono::nanoseconds d) { return static_cast<dds_duration_t>(d.count()); }
 
 }  // namespace hdrive::transport::detail

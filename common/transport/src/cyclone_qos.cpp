@@ -4,6 +4,8 @@
 
 #include "cyclone_detail.h"
 
+#include <cstring>
+
 namespace hdrive::transport::detail {
 
 dds_qos_t* make_qos(QosProfile profile, const QosSettings& s) {
@@ -36,5 +38,14 @@ dds_qos_t* make_qos(QosProfile profile, const QosSettings& s) {
 }
 
 std::string dds_error(const char* what, dds_return_t rc) { return std::string(what) + ": " + dds_strretcode(rc); }
+
+bool has_user_data(const dds_qos_t* qos, const std::string& token) {
+  void* value = nullptr;
+  std::size_t size = 0;
+  if (qos == nullptr || token.empty() || !dds_qget_userdata(qos, &value, &size)) return false;
+  const bool same = size == token.size() && value != nullptr && std::memcmp(value, token.data(), size) == 0;
+  dds_free(value);
+  return same;
+}
 
 }  // namespace hdrive::transport::detail

@@ -6,6 +6,7 @@
 #include <fastdds/dds/core/LoanableCollection.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -20,13 +21,20 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <array>
+#include <atomic>
 #include <chrono>
+#include <string>
+#include <vector>
 #include <cstddef>
 #include <memory>
 
 #include "hdrive/transport/participant.h"
 #include "hdrive/transport/status.h"
 #include "hdrive/transport/topics.h"
+
+namespace hdrive::transport::detail {
+class ReaderCore;
+}
 
 namespace hdrive::transport::detail::fast {
 
@@ -65,8 +73,36 @@ class LoanedSamples : public dds::LoanableCollection {
   void resize(size_type) override {}
 };
 
+/// GUID prefixes of the participants on our iceoryx domain (their USER_DATA carries our token):
+/// their fast-path samples reach this process over iceoryx, so DDS copies from them are dropped
+/// and their readers need no DDS write. Append-only: the discovery thread adds, loops read.
+class LocalPeers {
+ public:
+  static constexpr std::size_t kCapacity = 512;
+  void add(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) noexcept;
+  bool contains(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) const noexcept;
+  /// True when the endpoint behind `handle` (a matched writer's or reader's) is on our iceoryx.
+  bool contains_handle(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) const noexcept;
+
+ private:
+  std::array<eprosima::fastrtps::rtps::GuidPrefix_t, kCapacity> prefixes_{};
+  std::atomic<std::size_t> count_{0};
+};
+
 /// The Fast DDS entities of one Participant.
 struct State {
+  /// Records the participants that announce our iceoryx token (discovery thread).
+  class Discovery : public dds::DomainParticipantListener {
+   public:
+    explicit Discovery(State& s) : s_(s) {}
+    void on_participant_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+
+   private:
+    State& s_;
+  };
+  std::string iox_token;  ///< "" when this participant has no iceoryx fast path
+  LocalPeers local_peers;
+  Discovery discovery{*this};
   dds::DomainParticipant* participant = nullptr;
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;
@@ -78,7 +114,9 @@ struct State {
 
 class Writer {
  public:
-  Writer(Participant& participant, std::size_t topic_index, WriterCounters& counters);
+  /// `iox_token` non-empty: the fast path goes over iceoryx; announce the token and count the
+  /// matched readers that are not on our iceoryx (WriterCounters::network_readers).
+  Writer(Participant& participant, std::size_t topic_index, WriterCounters& counters, const std::string& iox_token);
   ~Writer();
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
@@ -103,7 +141,9 @@ class Writer {
 
 class Reader {
  public:
-  Reader(Participant& participant, std::size_t topic_index, ReaderCounters& counters);
+  /// `iox_owner` non-null: the fast path goes over iceoryx; DATA_AVAILABLE calls
+  /// iox_owner->on_dds_data() and take() drops samples of writers on our iceoryx.
+  Reader(Participant& participant, std::size_t topic_index, ReaderCounters& counters, ReaderCore* iox_owner);
   ~Reader();
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
@@ -122,12 +162,17 @@ class Reader {
   dds::DataReader* reader_ = nullptr;
   dds::WaitSet waitset_;
   dds::ConditionSeq active_;
+  bool iox_ = false;
   const void* last_loan_ = nullptr;
   bool shm_ = false;
 };
 
-/// Creates the participant, publisher and subscriber for `config` (fast_participant.cpp).
-std::unique_ptr<State> create_state(const TransportConfig& config);
+/// Creates the participant, publisher and subscriber for `config` (fast_participant.cpp);
+/// `iox_token` is announced in the participant's USER_DATA ("" = no iceoryx fast path).
+std::unique_ptr<State> create_state(const TransportConfig& config, const std::string& iox_token);
+
+/// The bytes of an iceoryx token for a USER_DATA policy.
+std::vector<eprosima::fastrtps::rtps::octet> token_octets(const std::string& token);
 void destroy_state(State& state) noexcept;
 
 }  // namespace hdrive::transport::detail::fast

@@ -8,6 +8,7 @@
 #include <sys/socket.h>
 
 #include <cstdio>
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -117,12 +118,49 @@ dds::DomainParticipantQos participant_qos(const TransportConfig& c, bool shm) {
 
 }  // namespace
 
-std::unique_ptr<State> create_state(const TransportConfig& c) {
+void LocalPeers::add(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) noexcept {
+  if (contains(prefix)) return;
+  const std::size_t n = count_.load(std::memory_order_relaxed);
+  if (n >= kCapacity) return;  // more local participants than ever expected: their DDS copies are then kept
+  prefixes_[n] = prefix;
+  count_.store(n + 1, std::memory_order_release);
+}
+
+bool LocalPeers::contains(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) const noexcept {
+  const std::size_t n = count_.load(std::memory_order_acquire);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (prefixes_[i] == prefix) return true;
+  }
+  return false;
+}
+
+bool LocalPeers::contains_handle(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) const noexcept {
+  return contains(eprosima::fastrtps::rtps::iHandle2GUID(handle).guidPrefix);
+}
+
+void State::Discovery::on_participant_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+  if (s_.iox_token.empty() || info.status != Status::DISCOVERED_PARTICIPANT) return;
+  const auto& data = info.info.m_userData.getValue();
+  if (data.size() == s_.iox_token.size() && std::equal(data.begin(), data.end(), s_.iox_token.begin()))
+    s_.local_peers.add(info.info.m_guid.guidPrefix);
+}
+
+std::vector<eprosima::fastrtps::rtps::octet> token_octets(const std::string& token) {
+  return {token.begin(), token.end()};
+}
+
+std::unique_ptr<State> create_state(const TransportConfig& c, const std::string& iox_token) {
   auto s = std::make_unique<State>();
   s->shm = c.shm != ShmMode::off;  // Fast DDS SHM and data-sharing need no daemon
+  s->iox_token = iox_token;
   auto* factory = dds::DomainParticipantFactory::get_instance();
-  s->participant = factory->create_participant(static_cast<dds::DomainId_t>(c.domain), participant_qos(c, s->shm));
+  dds::DomainParticipantQos pq0 = participant_qos(c, s->shm);
+  if (!iox_token.empty()) pq0.user_data().data_vec(token_octets(iox_token));
+  s->participant = factory->create_participant(static_cast<dds::DomainId_t>(c.domain), pq0, &s->discovery,
+                                               dds::StatusMask::none());
   if (s->participant == nullptr) throw TransportError("Fast DDS: creating the participant on domain " + std::to_string(c.domain) + " failed");
+  if (!iox_token.empty()) s->local_peers.add(s->participant->guid().guidPrefix);  // our own endpoints
   dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
   dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
   if (!c.partition.empty()) {

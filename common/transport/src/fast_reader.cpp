@@ -2,12 +2,16 @@
 // the writer's segment with data-sharing and plain types) converted into the caller's C structs.
 
 #include "fast_detail.h"
+#include "hdrive/transport/reader.h"
 
 namespace hdrive::transport::detail::fast {
 
 class Reader::Listener : public dds::DataReaderListener {
  public:
-  explicit Listener(ReaderCounters& c) : c_(c) {}
+  Listener(ReaderCounters& c, ReaderCore* iox_owner) : c_(c), iox_owner_(iox_owner) {}
+  void on_data_available(dds::DataReader*) override {
+    if (iox_owner_ != nullptr) iox_owner_->on_dds_data();
+  }
   void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override {
     c_.matched.store(s.current_count, std::memory_order_relaxed);
   }
@@ -29,18 +33,23 @@ class Reader::Listener : public dds::DataReaderListener {
 
  private:
   ReaderCounters& c_;
+  ReaderCore* iox_owner_;
 };
 
-Reader::Reader(Participant& participant, std::size_t topic_index, ReaderCounters& counters)
-    : state_(participant.fast_state()), ops_(&type_ops(topic_index)), listener_(std::make_unique<Listener>(counters)) {
+Reader::Reader(Participant& participant, std::size_t topic_index, ReaderCounters& counters, ReaderCore* iox_owner)
+    : state_(participant.fast_state()), ops_(&type_ops(topic_index)), listener_(std::make_unique<Listener>(counters, iox_owner)),
+      iox_(iox_owner != nullptr) {
   dds::Topic* topic = state_->topic(topic_index);
   const QosProfile profile = kTopics[topic_index].profile;
-  const dds::DataReaderQos q = reader_qos(profile, participant.config().qos, state_->shm);
-  // DATA_AVAILABLE stays out of the listener mask so that it drives the status condition.
-  reader_ = state_->subscriber->create_datareader(topic, q, listener_.get(),
-                                                  dds::StatusMask::subscription_matched() << dds::StatusMask::liveliness_changed()
-                                                      << dds::StatusMask::requested_deadline_missed()
-                                                      << dds::StatusMask::requested_incompatible_qos() << dds::StatusMask::sample_lost());
+  dds::DataReaderQos q = reader_qos(profile, participant.config().qos, state_->shm && !iox_);
+  if (iox_) q.user_data().data_vec(token_octets(state_->iox_token));
+  // Without iceoryx, DATA_AVAILABLE stays out of the listener mask so that it drives the status
+  // condition; with it, the listener wakes the iceoryx WaitSet the loop sleeps on.
+  dds::StatusMask mask = dds::StatusMask::subscription_matched() << dds::StatusMask::liveliness_changed()
+                         << dds::StatusMask::requested_deadline_missed() << dds::StatusMask::requested_incompatible_qos()
+                         << dds::StatusMask::sample_lost();
+  if (iox_) mask << dds::StatusMask::data_available();
+  reader_ = state_->subscriber->create_datareader(topic, q, listener_.get(), mask);
   if (reader_ == nullptr) throw TransportError("Fast DDS: creating reader for " + std::string(kTopics[topic_index].name) + " failed");
   shm_ = state_->shm && profile_uses_shm(profile) && q.data_sharing().kind() != dds::OFF;
   dds::StatusCondition& cond = reader_->get_statuscondition();
@@ -64,6 +73,10 @@ long Reader::take(void* out, std::size_t capacity, std::size_t sample_size, Read
   std::size_t kept = 0;
   for (dds::LoanableCollection::size_type i = 0; i < data.length(); ++i) {
     if (!infos[i].valid_data) continue;
+    if (iox_ && state_->local_peers.contains_handle(infos[i].publication_handle)) {
+      counters.dds_local_dropped.fetch_add(1, std::memory_order_relaxed);  // came over iceoryx
+      continue;
+    }
     const void* sample = data.buffer()[i];
     ops_->from_fast(sample, base + kept * sample_size);
     // With data-sharing the writer may have reused the slot while we copied: drop such a sample.
@@ -75,6 +88,7 @@ long Reader::take(void* out, std::size_t capacity, std::size_t sample_size, Read
     ++kept;
   }
   reader_->return_loan(data, infos);
+  counters.dds_samples.fetch_add(kept, std::memory_order_relaxed);
   return static_cast<long>(kept);
 }
 

@@ -2,14 +2,26 @@
 
 #include "fast_detail.h"
 
+#include <algorithm>
+#include <vector>
+
 namespace hdrive::transport::detail::fast {
 
 // Listener callbacks run on Fast DDS threads; they only store into atomics.
 class Writer::Listener : public dds::DataWriterListener {
  public:
-  explicit Listener(WriterCounters& c) : c_(c) {}
+  Listener(WriterCounters& c, const State& state, bool iox) : c_(c), state_(state), iox_(iox) {}
   void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override {
     c_.matched.store(s.current_count, std::memory_order_relaxed);
+    // Fast DDS 2.9 cannot list matched readers (get_matched_subscriptions is unsupported), so
+    // the readers on our iceoryx are tracked one match event at a time.
+    if (iox_) {
+      const auto it = std::find(local_.begin(), local_.end(), s.last_subscription_handle);
+      if (s.current_count_change > 0 && it == local_.end() && state_.local_peers.contains_handle(s.last_subscription_handle))
+        local_.push_back(s.last_subscription_handle);
+      if (s.current_count_change < 0 && it != local_.end()) local_.erase(it);
+    }
+    c_.network_readers.store(s.current_count - static_cast<std::int32_t>(local_.size()), std::memory_order_relaxed);
   }
   void on_offered_deadline_missed(dds::DataWriter*, const dds::OfferedDeadlineMissedStatus& s) override {
     c_.deadline_missed.store(static_cast<std::uint64_t>(s.total_count), std::memory_order_relaxed);
@@ -23,14 +35,22 @@ class Writer::Listener : public dds::DataWriterListener {
 
  private:
   WriterCounters& c_;
+  const State& state_;
+  bool iox_;
+  std::vector<dds::InstanceHandle_t> local_;  // matched readers on our iceoryx (listener thread only)
 };
 
-Writer::Writer(Participant& participant, std::size_t topic_index, WriterCounters& counters)
-    : state_(participant.fast_state()), ops_(&type_ops(topic_index)), listener_(std::make_unique<Listener>(counters)) {
+Writer::Writer(Participant& participant, std::size_t topic_index, WriterCounters& counters, const std::string& iox_token)
+    : state_(participant.fast_state()),
+      ops_(&type_ops(topic_index)),
+      listener_(std::make_unique<Listener>(counters, *participant.fast_state(), !iox_token.empty())) {
   dds::Topic* topic = state_->topic(topic_index);
   type_ = participant.fast_state()->participant->find_type(topic->get_type_name());
   const QosProfile profile = kTopics[topic_index].profile;
-  writer_ = state_->publisher->create_datawriter(topic, writer_qos(profile, participant.config().qos, state_->shm), listener_.get(),
+  // With the iceoryx fast path, local readers get the sample there: no data-sharing on DDS.
+  dds::DataWriterQos q = writer_qos(profile, participant.config().qos, state_->shm && iox_token.empty());
+  if (!iox_token.empty()) q.user_data().data_vec(token_octets(iox_token));
+  writer_ = state_->publisher->create_datawriter(topic, q, listener_.get(),
                                                  dds::StatusMask::publication_matched() << dds::StatusMask::offered_deadline_missed()
                                                      << dds::StatusMask::offered_incompatible_qos() << dds::StatusMask::liveliness_lost());
   if (writer_ == nullptr) throw TransportError("Fast DDS: creating writer for " + std::string(kTopics[topic_index].name) + " failed");

@@ -10,6 +10,8 @@
 #include "fast_detail.h"
 #include "hdrive/transport/cyclone_config.h"
 #include "hdrive/transport/roudi.h"
+#include "iox_path.h"
+#include "match_monitor.h"
 
 namespace hdrive::transport {
 
@@ -20,23 +22,23 @@ namespace {
 struct DomainRef {
   dds_entity_t domain = 0;
   int users = 0;
-  bool shm = false;
 };
 std::mutex g_domains_mutex;
 std::map<std::uint32_t, DomainRef> g_domains;
 
-bool acquire_domain(const TransportConfig& c, bool want_shm) {
+// Cyclone's own iceoryx integration stays off: the fast path uses iceoryx directly (iox_path.h),
+// which saves Cyclone's listener-thread hop per delivery.
+void acquire_domain(const TransportConfig& c) {
   std::lock_guard<std::mutex> lock(g_domains_mutex);
   auto it = g_domains.find(c.domain);
   if (it != g_domains.end()) {
     ++it->second.users;
-    return it->second.shm;
+    return;
   }
-  const std::string xml = cyclone_config_xml(c, want_shm);
+  const std::string xml = cyclone_config_xml(c, false);
   const dds_entity_t d = dds_create_domain(c.domain, xml.c_str());
   if (d < 0) throw TransportError(detail::dds_error(("creating DDS domain " + std::to_string(c.domain) + " from configuration " + xml).c_str(), d));
-  g_domains[c.domain] = DomainRef{d, 1, want_shm};
-  return want_shm;
+  g_domains[c.domain] = DomainRef{d, 1};
 }
 
 void release_domain(std::uint32_t domain) {
@@ -68,16 +70,27 @@ bool decide_shm(const TransportConfig& c) {
 
 Participant::Participant(const TransportConfig& config) : config_(config) {
   validate(config_, "transport configuration");
-  if (config_.vendor == Vendor::fastdds) {
-    fast_ = detail::fast::create_state(config_);
-    shm_enabled_ = fast_->shm;
-    return;
-  }
-  if (!config_.discovery_server.empty())
+  if (config_.vendor == Vendor::cyclonedds && !config_.discovery_server.empty())
     throw TransportError("transport.discovery_server is set but dds is cyclonedds: Cyclone DDS cannot be a Fast DDS Discovery "
                          "Server client; use peers, or dds: fastdds");
-  shm_enabled_ = acquire_domain(config_, decide_shm(config_));
-  participant_ = dds_create_participant(config_.domain, nullptr, nullptr);
+  shm_enabled_ = decide_shm(config_);
+  if (shm_enabled_) {
+    detail::iox_path::ensure_runtime(config_.shm_log_level);
+    iox_token_ = detail::iox_path::local_token(config_.roudi_socket);
+    for (std::size_t i = 0; i < kTopics.size(); ++i) {
+      if (kTopics[i].profile == QosProfile::fast_path) (void)detail::iox_path::service_of(config_, i);  // partition length
+    }
+  }
+  if (config_.vendor == Vendor::fastdds) {
+    fast_ = detail::fast::create_state(config_, iox_token_);
+    return;
+  }
+  acquire_domain(config_);
+  if (shm_enabled_) monitor_ = std::make_unique<detail::MatchMonitor>();
+  dds_qos_t* pq = dds_create_qos();
+  if (!iox_token_.empty()) dds_qset_userdata(pq, iox_token_.data(), iox_token_.size());
+  participant_ = dds_create_participant(config_.domain, pq, nullptr);
+  dds_delete_qos(pq);
   if (participant_ < 0) {
     release_domain(config_.domain);
     throw TransportError(detail::dds_error("creating DDS participant", participant_));
@@ -98,6 +111,7 @@ Participant::Participant(const TransportConfig& config) : config_(config) {
 }
 
 Participant::~Participant() {
+  monitor_.reset();
   if (fast_) {
     detail::fast::destroy_state(*fast_);
     return;

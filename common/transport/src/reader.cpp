@@ -1,4 +1,6 @@
-// ReaderCore: Cyclone reader, waitset with a read condition, listener-fed counters (reader.h).
+// ReaderCore: the iceoryx fast path plus a DDS reader for writers off our iceoryx, or a DDS reader
+// alone (Cyclone: waitset with a read condition; Fast DDS: fast_reader.cpp); listener-fed
+// counters (reader.h).
 
 #include "hdrive/transport/reader.h"
 
@@ -7,12 +9,26 @@
 
 #include "cyclone_detail.h"
 #include "fast_detail.h"
+#include "iox_path.h"
 
 namespace hdrive::transport::detail {
 
 struct ReaderCore::Buffers {
   std::array<void*, kMaxBatch> ptrs{};
   std::array<dds_sample_info_t, kMaxBatch> infos{};
+};
+
+/// Cyclone publication handles seen by this reader and whether each writer is on our iceoryx.
+/// Only the loop thread uses it; a writer is looked up once, at its first DDS sample.
+struct ReaderCore::KnownWriters {
+  static constexpr std::size_t kCapacity = 64;
+  struct Entry {
+    std::uint64_t handle = 0;
+    bool local = false;
+  };
+  std::array<Entry, kCapacity> entries{};
+  std::size_t size = 0;
+  std::size_t next = 0;  // replaced round robin once full
 };
 
 namespace {
@@ -36,19 +52,28 @@ void on_requested_incompatible_qos(dds_entity_t, const dds_requested_incompatibl
 void on_sample_lost(dds_entity_t, const dds_sample_lost_status_t s, void* arg) {
   static_cast<ReaderCounters*>(arg)->samples_lost.store(s.total_count, std::memory_order_relaxed);
 }
+void on_data_available(dds_entity_t, void* arg) { static_cast<ReaderCore*>(arg)->on_dds_data(); }
 
 }  // namespace
 
 ReaderCore::ReaderCore(Participant& participant, std::size_t topic_index, std::size_t sample_size)
     : sample_size_(sample_size), buffers_(std::make_unique<Buffers>()) {
+  if (participant.shm_enabled() && kTopics[topic_index].profile == QosProfile::fast_path) {
+    iox_token_ = participant.iox_token();
+    const auto depth = static_cast<std::size_t>(participant.config().qos.fast_path_depth);
+    iox_ = std::make_unique<iox_path::Subscriber>(participant.config(), topic_index, sample_size, depth);
+    shm_ = true;
+  }
   if (participant.fast_state() != nullptr) {
-    fast_ = std::make_unique<fast::Reader>(participant, topic_index, counters_);
-    shm_ = fast_->shm_in_use();
+    fast_ = std::make_unique<fast::Reader>(participant, topic_index, counters_, iox_ ? this : nullptr);
+    if (!iox_) shm_ = fast_->shm_in_use();
     return;
   }
   const EntityHandle topic = participant.topic(topic_index);
   dds_qos_t* q = make_qos(kTopics[topic_index].profile, participant.config().qos);
+  if (!iox_token_.empty()) dds_qset_userdata(q, iox_token_.data(), iox_token_.size());
   dds_listener_t* l = dds_create_listener(&counters_);
+  if (iox_) dds_lset_data_available_arg(l, on_data_available, this, false);
   dds_lset_liveliness_changed(l, on_liveliness_changed);
   dds_lset_requested_deadline_missed(l, on_requested_deadline_missed);
   dds_lset_subscription_matched(l, on_subscription_matched);
@@ -64,7 +89,10 @@ ReaderCore::ReaderCore(Participant& participant, std::size_t topic_index, std::s
   dds_requested_incompatible_qos_status_t iq{};
   if (dds_get_subscription_matched_status(reader_, &sm) == DDS_RETCODE_OK) seed(counters_.matched, static_cast<std::int32_t>(sm.current_count));
   if (dds_get_requested_incompatible_qos_status(reader_, &iq) == DDS_RETCODE_OK) seed(counters_.incompatible_qos, std::uint64_t{iq.total_count});
-  shm_ = dds_is_shared_memory_available(reader_);
+  if (iox_) {
+    known_ = std::make_unique<KnownWriters>();
+    return;  // the loop sleeps on the iceoryx WaitSet; DDS wakes it through on_data_available
+  }
   const dds_entity_t cond = dds_create_readcondition(reader_, DDS_ANY_STATE);
   waitset_ = dds_create_waitset(participant.participant());
   if (cond < 0 || waitset_ < 0 || dds_waitset_attach(waitset_, cond, reader_) != DDS_RETCODE_OK) {
@@ -74,19 +102,54 @@ ReaderCore::ReaderCore(Participant& participant, std::size_t topic_index, std::s
 }
 
 ReaderCore::~ReaderCore() {
-  if (fast_) return;
-  dds_delete(waitset_);
-  dds_delete(reader_);  // also deletes its read condition
+  if (fast_) {
+    fast_.reset();  // its listener may wake iox_
+    return;
+  }
+  if (waitset_ > 0) dds_delete(waitset_);
+  dds_delete(reader_);  // also deletes its read condition; no listener runs after this
+}
+
+void ReaderCore::on_dds_data() noexcept {
+  dds_pending_.store(true, std::memory_order_release);
+  iox_->wake();
+}
+
+bool ReaderCore::from_local_writer(std::uint64_t handle) noexcept {
+  KnownWriters& k = *known_;
+  for (std::size_t i = 0; i < k.size; ++i) {
+    if (k.entries[i].handle == handle) return k.entries[i].local;
+  }
+  // First DDS sample of this writer: ask Cyclone once (allocates; not repeated per sample).
+  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader_, handle);
+  const bool local = ep != nullptr && has_user_data(ep->qos, iox_token_);
+  if (ep != nullptr) dds_builtintopic_free_endpoint(ep);
+  const std::size_t slot = k.size < KnownWriters::kCapacity ? k.size++ : (k.next++ % KnownWriters::kCapacity);
+  k.entries[slot] = {handle, local};
+  return local;
 }
 
 long ReaderCore::take(void* out, std::size_t capacity) noexcept {
   const std::size_t n = capacity < kMaxBatch ? capacity : kMaxBatch;
   if (n == 0) return 0;
-  if (fast_) return fast_->take(out, n, sample_size_, counters_);
-  // Take with loans and copy out: Cyclone 0.10.2 keeps the iceoryx chunk of a sample taken
-  // into a caller's buffer, so after 256 samples an SHM reader stalls with
-  // TOO_MANY_CHUNKS_HELD_IN_PARALLEL (cyclonedds#1409). Lent samples are returned right here.
+  if (!iox_) {
+    if (fast_) return fast_->take(out, n, sample_size_, counters_);
+    return take_dds(static_cast<unsigned char*>(out), n);
+  }
+  // iceoryx first: a writer delivers there before it writes the DDS copy, so a copy found below
+  // belongs to a sample already taken (and is dropped by its writer's token).
   auto* base = static_cast<unsigned char*>(out);
+  const std::size_t got = iox_->take(base, n);
+  bump(counters_.iox_samples, std::uint64_t{got});
+  if (got == n || !dds_pending_.exchange(false, std::memory_order_acq_rel)) return static_cast<long>(got);
+  const long more = fast_ ? fast_->take(base + got * sample_size_, n - got, sample_size_, counters_) : take_dds(base + got * sample_size_, n - got);
+  if (more < 0) return got > 0 ? static_cast<long>(got) : -1;
+  if (got + static_cast<std::size_t>(more) == n) dds_pending_.store(true, std::memory_order_release);  // may hold more
+  return static_cast<long>(got) + more;
+}
+
+long ReaderCore::take_dds(unsigned char* base, std::size_t n) noexcept {
+  // Take with loans and copy out; lent samples are returned right here.
   for (std::size_t i = 0; i < n; ++i) buffers_->ptrs[i] = nullptr;
   const dds_return_t got = dds_take(reader_, buffers_->ptrs.data(), buffers_->infos.data(), n, static_cast<std::uint32_t>(n));
   if (got < 0) return -1;
@@ -94,14 +157,23 @@ long ReaderCore::take(void* out, std::size_t capacity) noexcept {
   std::size_t kept = 0;
   for (std::size_t i = 0; i < static_cast<std::size_t>(got); ++i) {
     if (!buffers_->infos[i].valid_data) continue;
+    if (iox_ && from_local_writer(buffers_->infos[i].publication_handle)) {
+      bump(counters_.dds_local_dropped, std::uint64_t{1});
+      continue;
+    }
     std::memcpy(base + kept * sample_size_, buffers_->ptrs[i], sample_size_);
     ++kept;
   }
   if (got > 0) dds_return_loan(reader_, buffers_->ptrs.data(), got);
+  bump(counters_.dds_samples, std::uint64_t{kept});
   return static_cast<long>(kept);
 }
 
 WaitResult ReaderCore::wait_for_data(std::chrono::nanoseconds timeout) noexcept {
+  if (iox_) {
+    if (dds_pending_.load(std::memory_order_acquire)) return WaitResult::data;
+    return iox_->wait(timeout);
+  }
   if (fast_) return fast_->wait_for_data(timeout);
   const dds_return_t rc = dds_waitset_wait(waitset_, nullptr, 0, to_duration(timeout));
   if (rc < 0) return WaitResult::error;

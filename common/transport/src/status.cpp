@@ -15,6 +15,9 @@ ReaderStatus ReaderCounters::snapshot() const noexcept {
   s.deadline_missed = deadline_missed.load(std::memory_order_relaxed);
   s.incompatible_qos = incompatible_qos.load(std::memory_order_relaxed);
   s.samples_lost = samples_lost.load(std::memory_order_relaxed);
+  s.iox_samples = iox_samples.load(std::memory_order_relaxed);
+  s.dds_samples = dds_samples.load(std::memory_order_relaxed);
+  s.dds_local_dropped = dds_local_dropped.load(std::memory_order_relaxed);
   return s;
 }
 
@@ -24,6 +27,9 @@ WriterStatus WriterCounters::snapshot() const noexcept {
   s.deadline_missed = deadline_missed.load(std::memory_order_relaxed);
   s.incompatible_qos = incompatible_qos.load(std::memory_order_relaxed);
   s.liveliness_lost = liveliness_lost.load(std::memory_order_relaxed);
+  s.network_readers = network_readers.load(std::memory_order_relaxed);
+  s.iox_samples = iox_samples.load(std::memory_order_relaxed);
+  s.dds_samples = dds_samples.load(std::memory_order_relaxed);
   return s;
 }
 

@@ -30,6 +30,11 @@ struct EndpointHealth {
   std::uint64_t incompatible_qos = 0;    ///< cumulative remote endpoints refused for their QoS
 };
 
+/// One line on stderr saying how a fast-path endpoint's samples travelled (iceoryx or DDS), when
+/// the endpoint is destroyed: what graph tests and users read to see the fast path was iceoryx.
+void report_fast_path(std::string_view topic, const transport::WriterStatus& s);
+void report_fast_path(std::string_view topic, const transport::ReaderStatus& s);
+
 /// The live endpoints of this process. add/remove lock (construction and destruction only);
 /// the endpoints' counters are atomics, so reading them from the status thread is safe.
 class EndpointRegistry {
@@ -67,7 +72,10 @@ template <typename T>
 class Publisher {
  public:
   explicit Publisher(transport::Participant& p) : writer_(p) { EndpointRegistry::instance().add(this, &probe); }
-  ~Publisher() { EndpointRegistry::instance().remove(this); }
+  ~Publisher() {
+    EndpointRegistry::instance().remove(this);
+    if (writer_.topic().profile == transport::QosProfile::fast_path) report_fast_path(writer_.topic().name, writer_.status());
+  }
   Publisher(const Publisher&) = delete;
   Publisher& operator=(const Publisher&) = delete;
 
@@ -103,7 +111,10 @@ class Subscriber {
  public:
   static constexpr std::size_t kBatch = 64;
   explicit Subscriber(transport::Participant& p) : reader_(p) { EndpointRegistry::instance().add(this, &probe); }
-  ~Subscriber() { EndpointRegistry::instance().remove(this); }
+  ~Subscriber() {
+    EndpointRegistry::instance().remove(this);
+    if (reader_.topic().profile == transport::QosProfile::fast_path) report_fast_path(reader_.topic().name, reader_.status());
+  }
   Subscriber(const Subscriber&) = delete;
   Subscriber& operator=(const Subscriber&) = delete;
 

@@ -2,6 +2,9 @@
 // Participant: one DDS domain participant with its publisher and subscriber (both in the
 // configured partition) and the topics created on demand. Construction decides whether shared
 // memory is used (ShmMode, RouDi detection) and throws TransportError when it cannot start.
+// Shared memory means the iceoryx fast path: fast-path topics between processes on this host go
+// through raw iceoryx (src/iox_path.h), whatever the DDS vendor; DDS carries everything else and
+// the fast-path samples that readers off this host's iceoryx need (docs/transport.md).
 // Not thread-safe: create readers and writers from one thread at start-up.
 // The DDS implementation is TransportConfig::vendor (Cyclone DDS by default, or Fast DDS); every
 // class of this API behaves the same on both (docs/transport.md, "Backends").
@@ -30,6 +33,9 @@ using EntityHandle = std::int32_t;
 namespace detail::fast {
 struct State;
 }
+namespace detail {
+class MatchMonitor;
+}
 
 class Participant {
  public:
@@ -39,8 +45,11 @@ class Participant {
   Participant& operator=(const Participant&) = delete;
 
   const TransportConfig& config() const noexcept { return config_; }
-  /// True when SHM was configured (on, or auto with RouDi running) and enabled in the domain.
+  /// True when SHM was configured (on, or auto with RouDi running): fast-path topics use iceoryx.
   bool shm_enabled() const noexcept { return shm_enabled_; }
+  /// The iceoryx domain this participant's fast path is on ("" without SHM); announced in the
+  /// USER_DATA of the participant and its fast-path endpoints.
+  const std::string& iox_token() const noexcept { return iox_token_; }
   /// The DDS implementation of this participant.
   Vendor vendor() const noexcept { return config_.vendor; }
 
@@ -52,15 +61,19 @@ class Participant {
   EntityHandle topic(std::size_t index);
   /// Fast DDS entities; nullptr on Cyclone.
   detail::fast::State* fast_state() const noexcept { return fast_.get(); }
+  /// Cyclone with the iceoryx fast path: who recounts the writers' network readers; else nullptr.
+  detail::MatchMonitor* match_monitor() const noexcept { return monitor_.get(); }
 
  private:
   TransportConfig config_;
   bool shm_enabled_ = false;
+  std::string iox_token_;
   EntityHandle participant_ = 0;
   EntityHandle publisher_ = 0;
   EntityHandle subscriber_ = 0;
   std::array<EntityHandle, kTopics.size()> topics_{};
   std::unique_ptr<detail::fast::State> fast_;
+  std::unique_ptr<detail::MatchMonitor> monitor_;  // destroyed first: its thread uses the writers' entities
 };
 
 }  // namespace hdrive::transport

@@ -8,10 +8,17 @@
 // take() copies into caller-provided storage (no allocation, no loans to return) and returns only
 // valid samples, oldest first. wait_for_data() blocks on a waitset with a timeout, so a loop
 // notices missing samples itself. Single-threaded: one thread uses a given reader.
+// Fast-path topics with SHM on: samples from writers on this host's iceoryx come through an
+// iceoryx subscriber whose WaitSet the loop sleeps on; samples from other writers (remote hosts,
+// non-hdrive tools) through DDS, whose listener wakes the same WaitSet. DDS copies of samples
+// that already came over iceoryx are dropped (their writer announces our iceoryx token).
 
+#include <atomic>
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
+#include <string>
 #include <span>
 
 #include "hdrive/transport/participant.h"
@@ -24,6 +31,9 @@ namespace detail {
 
 namespace fast {
 class Reader;
+}
+namespace iox_path {
+class Subscriber;
 }
 
 class ReaderCore {
@@ -45,9 +55,14 @@ class ReaderCore {
   bool wait_for_match(std::int32_t writers, std::chrono::nanoseconds timeout) const noexcept;
   ReaderCounters& counters() noexcept { return counters_; }
   bool last_take_was_zero_copy() const;
+  /// Called by the DDS side when a sample arrived while the loop sleeps on iceoryx (any thread).
+  void on_dds_data() noexcept;
 
  private:
   struct Buffers;
+  struct KnownWriters;
+  long take_dds(unsigned char* out, std::size_t n) noexcept;
+  bool from_local_writer(std::uint64_t publication_handle) noexcept;
   EntityHandle reader_ = 0;
   EntityHandle waitset_ = 0;
   std::size_t sample_size_;
@@ -55,6 +70,10 @@ class ReaderCore {
   std::unique_ptr<Buffers> buffers_;  // pointer and sample-info arrays, sized at construction
   ReaderCounters counters_;
   std::unique_ptr<fast::Reader> fast_;  // Fast DDS backend; null on Cyclone
+  std::unique_ptr<iox_path::Subscriber> iox_;  // iceoryx fast path; null when not used
+  std::unique_ptr<KnownWriters> known_;        // Cyclone: which writers are on our iceoryx
+  std::atomic<bool> dds_pending_{true};        // with iox_: DDS may hold samples
+  std::string iox_token_;
 };
 
 }  // namespace detail
@@ -79,7 +98,8 @@ class Reader {
   bool shm_in_use() const noexcept { return core_->shm_in_use(); }
   /// Diagnostic, not for the hot path (reads /proc/self/maps): true when the last take() read its
   /// first sample in place from a shared-memory segment, i.e. Fast DDS data-sharing delivered a
-  /// plain type zero-copy. Always false on Cyclone (dds_take copies out of the iceoryx chunk).
+  /// plain type zero-copy. False on Cyclone and on the iceoryx fast path (take copies the chunk
+  /// out and returns it at once).
   bool last_take_was_zero_copy() const { return core_->last_take_was_zero_copy(); }
   ReaderStatus status() const noexcept { return core_->status(); }
   /// Start-up helper: waits (polling) until `writers` writers are matched; false on timeout.

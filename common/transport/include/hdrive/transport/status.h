@@ -19,6 +19,9 @@ struct ReaderStatus {
   std::uint64_t deadline_missed = 0;     ///< cumulative requested-deadline misses
   std::uint64_t incompatible_qos = 0;    ///< cumulative writers refused for incompatible QoS
   std::uint64_t samples_lost = 0;        ///< cumulative samples known lost
+  std::uint64_t iox_samples = 0;         ///< samples taken from the iceoryx fast path
+  std::uint64_t dds_samples = 0;         ///< samples taken from DDS (remote or non-iceoryx writers)
+  std::uint64_t dds_local_dropped = 0;   ///< DDS copies of samples that came over iceoryx, dropped
   /// A writer was matched once and none is alive now.
   bool peer_lost() const noexcept { return liveliness_lost > 0 && alive_writers == 0; }
 };
@@ -28,6 +31,9 @@ struct WriterStatus {
   std::uint64_t deadline_missed = 0;     ///< cumulative offered-deadline misses
   std::uint64_t incompatible_qos = 0;
   std::uint64_t liveliness_lost = 0;
+  std::int32_t network_readers = 0;      ///< matched readers not on this host's iceoryx (get DDS)
+  std::uint64_t iox_samples = 0;         ///< samples published over the iceoryx fast path
+  std::uint64_t dds_samples = 0;         ///< samples written to DDS
 };
 
 namespace detail {
@@ -41,6 +47,9 @@ struct ReaderCounters {
   std::atomic<std::uint64_t> deadline_missed{0};
   std::atomic<std::uint64_t> incompatible_qos{0};
   std::atomic<std::uint64_t> samples_lost{0};
+  std::atomic<std::uint64_t> iox_samples{0};
+  std::atomic<std::uint64_t> dds_samples{0};
+  std::atomic<std::uint64_t> dds_local_dropped{0};
   ReaderStatus snapshot() const noexcept;
 };
 
@@ -49,8 +58,17 @@ struct WriterCounters {
   std::atomic<std::uint64_t> deadline_missed{0};
   std::atomic<std::uint64_t> incompatible_qos{0};
   std::atomic<std::uint64_t> liveliness_lost{0};
+  std::atomic<std::int32_t> network_readers{0};
+  std::atomic<std::uint64_t> iox_samples{0};
+  std::atomic<std::uint64_t> dds_samples{0};
   WriterStatus snapshot() const noexcept;
 };
+
+/// Adds n to a counter that only its owner thread writes (no read-modify-write needed).
+template <class V>
+inline void bump(std::atomic<V>& counter, V n = 1) noexcept {
+  counter.store(counter.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);
+}
 
 /// Start-up helper: polls `count` until it reaches `target`; false after `timeout`.
 bool wait_for_count(const std::atomic<std::int32_t>& count, std::int32_t target, std::chrono::nanoseconds timeout) noexcept;

@@ -4,12 +4,13 @@
 //   Writer<hdrive_msg_MeasuredState> w(participant);
 //   if (auto loan = w.loan()) { loan->seq = n; ...; w.publish(std::move(loan)); }
 //
-// loan() hands out an iceoryx chunk when SHM loans are available (fixed-size type, SHM active),
-// otherwise a slot of writer-owned storage that publish() writes normally. On Fast DDS loan()
-// always lends a writer-owned slot (the API type is the C struct) and publish() converts it
-// field by field into a DataWriter::loan_sample buffer (data-sharing segment, no serialization)
-// when loans_in_use(), else into a writer-owned fastddsgen sample that Fast DDS serializes. At most kMaxLoans
-// loans are outstanding per writer; a Loan not published returns itself when destroyed.
+// Fast-path topics with SHM on: loan() hands out an iceoryx chunk and publish() delivers it to
+// every reader on this host's iceoryx (zero-copy, the reader's WaitSet is woken directly); the
+// sample is also written to DDS, by copy, only while a matched reader is not on our iceoryx
+// (another host, a third-party tool): status().network_readers. Every other case: loan() lends a
+// slot of writer-owned storage that publish() writes through DDS (Fast DDS converts it field by
+// field into its own sample). At most kMaxLoans loans are outstanding per writer; a Loan not
+// published returns itself when destroyed.
 // Hot path (loan, publish, write, status) allocates nothing in this layer and never throws.
 // Single-threaded: one thread uses a given writer.
 
@@ -17,6 +18,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <utility>
 
 #include "hdrive/transport/participant.h"
@@ -30,6 +32,10 @@ namespace detail {
 namespace fast {
 class Writer;
 }
+namespace iox_path {
+class Publisher;
+}
+class MatchMonitor;
 
 class WriterCore {
  public:
@@ -53,9 +59,16 @@ class WriterCore {
   WriterStatus status() const noexcept { return counters_.snapshot(); }
   bool wait_for_match(std::int32_t readers, std::chrono::nanoseconds timeout) const noexcept;
   WriterCounters& counters() noexcept { return counters_; }
+  /// Our iceoryx domain's token ("" without the iceoryx fast path), see Participant::iox_token.
+  const std::string& iox_token() const noexcept { return iox_token_; }
+  /// Cyclone: asks which matched readers are off our iceoryx (MatchMonitor's thread, never the loop).
+  void recount_network_readers() noexcept;
+  /// Cyclone: the participant's monitor, poked by this writer's match listener (null without iceoryx).
+  MatchMonitor* match_monitor() const noexcept { return monitor_; }
 
  private:
   bool is_fallback(const void* sample, std::size_t* slot) const noexcept;
+  WriteResult write_dds(const void* sample) noexcept;
 
   EntityHandle writer_ = 0;
   std::size_t sample_size_;
@@ -68,6 +81,10 @@ class WriterCore {
   std::uint32_t fallback_used_ = 0;                // bit i: slot i is lent out
   WriterCounters counters_;
   std::unique_ptr<fast::Writer> fast_;  // Fast DDS backend; null on Cyclone
+  std::unique_ptr<iox_path::Publisher> iox_;   // iceoryx fast path; null when not used
+  std::unique_ptr<std::max_align_t[]> copy_;   // the sample kept for DDS after iox took the chunk
+  std::string iox_token_;
+  MatchMonitor* monitor_ = nullptr;
 };
 
 }  // namespace detail
