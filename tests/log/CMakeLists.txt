@@ -3,6 +3,7 @@ hdrive_gtest(log_tests
           test_export.cpp
   LIBS hdrive_log SQLite::SQLite3 PkgConfig::MATIO
   LABELS log)
+hdrive_gtest(log_quality_tests SOURCES test_run_quality.cpp LIBS hdrive_log hdrive_signals LABELS log)
 # Separate binary: it replaces the global operator new to count allocations.
 hdrive_gtest(log_push_allocation_tests
   SOURCES test_push_allocation.cpp
