@@ -10,9 +10,9 @@
 # - control has no `interface:`: with an interface whitelist (lab0 only) a client on the server's
 #   own host never reaches the server (Fast DDS sends to a local address through loopback, which
 #   the whitelist excludes): the supervisor stayed unmatched.
-# - realtime: fifo for the supervisor only, set on its loop thread after the participant (on Fast
-#   DDS): Fast DDS's threads under SCHED_FIFO stalled the sim on a loaded machine (2 s of plant
-#   time in 15 s of wall time), and FIFO loop threads on the rig made the servo overrun.
+# - realtime as in lab-hosts.yaml, on the loop threads only (after the participant and the
+#   endpoints, so every Fast DDS thread keeps SCHED_OTHER: under SCHED_FIFO they stalled the sim on
+#   a loaded machine, 2 s of plant time in 15 s of wall time). docs/deployment.md "Real-time settings".
 transport:
   domain: 0
   multicast: false
@@ -45,10 +45,12 @@ services:
     host: rig
     plant: rigid3
     params: ../sim/params/rigid3-table-4-1.yaml
+    realtime: {policy: fifo, priority: 81, cpus: [1], lock_memory: true}
   servo:
     host: rig            # with its plant source: the fast path stays on shared memory
     controller: vimfc
     current_limit: 5
+    realtime: {policy: fifo, priority: 80, cpus: [1], lock_memory: true}
   supervisor:
     host: control
-    realtime: {policy: fifo, priority: 70}
+    realtime: {policy: fifo, priority: 70, cpus: [1], lock_memory: true}

@@ -5,6 +5,8 @@
 #   desk:    hdrive launch deploy/lab-hosts.yaml --host desk
 #            hdrive status --multicast off --peer 10.80.0.1 --peer 10.80.0.2 --peer 10.80.0.3
 # On one machine `hdrive launch deploy/lab-hosts.yaml` starts everything.
+# realtime: loop thread only, when permitted (docs/deployment.md "Real-time settings"); the rig's
+# loop services share CPU 1 (2-core PCs), the logger and tools stay SCHED_OTHER.
 transport:
   domain: 0
   multicast: false       # lab networks: unicast discovery through the hosts' addresses
@@ -36,12 +38,12 @@ services:
     host: rig
     plant: rigid3
     params: ../sim/params/rigid3-table-4-1.yaml
-    realtime: {policy: fifo, priority: 81}   # the loop's pace: above everything else on the rig
+    realtime: {policy: fifo, priority: 81, cpus: [1], lock_memory: true}   # the loop's pace: above everything else on the rig
   servo:
     host: rig            # with its plant source: the fast path stays on shared memory
     controller: vimfc
     current_limit: 5
-    realtime: {policy: fifo, priority: 80}
+    realtime: {policy: fifo, priority: 80, cpus: [1], lock_memory: true}
   supervisor:
     host: control
-    realtime: {policy: fifo, priority: 70}   # a 10 ms stall of its answers faults the graph
+    realtime: {policy: fifo, priority: 70, cpus: [1], lock_memory: true}   # a 10 ms stall of its answers faults the graph

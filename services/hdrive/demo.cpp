@@ -14,6 +14,7 @@
 
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/log/log_reader.h"
+#include "hdrive/log/run_quality.h"
 #include "hdrive/log/stop_signal.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/deployment.h"
@@ -29,7 +30,8 @@ using namespace std::chrono;
 namespace fs = std::filesystem;
 
 /// deploy/sim-graph.yaml with the demo's choices, written to DIR/graph.yaml.
-std::string write_graph_file(const std::string& dir, double duration, bool lockstep, const std::string& experiment) {
+std::string write_graph_file(const std::string& dir, double duration, bool lockstep, const std::string& experiment,
+                             bool realtime) {
   const std::string base = std::string(HDRIVE_SOURCE_DIR) + "/deploy/sim-graph.yaml";
   YAML::Node root = YAML::LoadFile(base);
   root["graph"]["timing"] = lockstep ? "lockstep" : "realtime";
@@ -37,6 +39,9 @@ std::string write_graph_file(const std::string& dir, double duration, bool locks
   root["graph"]["experiment"] = experiment;
   root["services"]["logger"]["out"] = fs::absolute(fs::path(dir) / "run.db").string();
   root["services"]["logger"]["overwrite"] = true;
+  if (!realtime) {
+    for (auto service : root["services"]) service.second.remove("realtime");
+  }
   if (root["services"]["sim"]["params"]) {
     root["services"]["sim"]["params"] =
         fs::absolute(fs::path(base).parent_path() / root["services"]["sim"]["params"].as<std::string>()).lexically_normal().string();
@@ -129,7 +134,7 @@ int demo(int argc, const char* const* argv) {
   transport::TransportConfig tc = transport::transport_config_from_args(argc, argv, &rest);
   std::string out = "demo-out", experiment = "periodic";
   double duration = 20.0;
-  bool lockstep = false;
+  bool lockstep = false, no_realtime = false;
   cli::ArgParser p("hdrive demo",
                    "The main job: launches the service graph on the simulator (RouDi, sim, servo, supervisor,\n"
                    "logger), runs the periodic experiment of section 4.2 through it, stops the graph, writes\n"
@@ -138,6 +143,7 @@ int demo(int argc, const char* const* argv) {
   p.option("out", &out, "DIR", "output directory (default demo-out)");
   p.choice("experiment", &experiment, {"periodic", "constant"}, "experiment (default periodic)");
   p.flag("lockstep", &lockstep, "deterministic, as fast as the processes allow, instead of real time at 2 kHz");
+  p.flag("no-realtime", &no_realtime, "every service SCHED_OTHER (drops the realtime: sections of deploy/sim-graph.yaml)");
   p.epilog("Transport flags (--domain N, --shm on|off|auto, ...) are passed to every service.");
   std::vector<const char*> v{"hdrive demo"};
   for (const auto& a : rest) v.push_back(a.c_str());
@@ -148,7 +154,7 @@ int demo(int argc, const char* const* argv) {
   }
 
   fs::create_directories(out);
-  const std::string graph = write_graph_file(out, duration, lockstep, experiment);
+  const std::string graph = write_graph_file(out, duration, lockstep, experiment, !no_realtime);
   service::DeploymentConfig d = service::load_deployment(graph);
   d.transport = tc;
   log::install_stop_handlers();
@@ -177,6 +183,9 @@ int demo(int argc, const char* const* argv) {
   const log::LogReader reader(db);
   std::printf("hdrive demo: graph ran %.1f s wall\n%s", wall, sim::format_summary(sim::summarize(reader)).c_str());
   const auto gaps = reader.meta("sequence_gaps");
+  log::QualityOptions quality;
+  quality.current_limit = logged_current_limit(reader);
+  std::printf("%s", log::format_quality(log::run_quality(log::read_quality_tables(reader), quality)).c_str());
   std::printf("log                %s (%s sequence gaps)\n", db.c_str(), gaps ? gaps->c_str() : "?");
   std::fflush(stdout);  // the summary before anything the plotting child prints
   if (run_plots(db, out) != 0) {

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -55,6 +56,10 @@ void Launcher::spawn(Child& c, const std::vector<std::string>& argv) {
     close(fds[0]);
     close(fds[1]);
     setpgid(0, 0);  // Ctrl-C reaches the launcher only; it stops the children in order
+    // Children start with SCHED_OTHER whatever the launcher runs with (chrt): RouDi keeps it (off
+    // the data path), services set their loop thread only (docs/deployment.md "Real-time settings").
+    const sched_param normal{};
+    (void)sched_setscheduler(0, SCHED_OTHER, &normal);
     std::vector<char*> args;
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);

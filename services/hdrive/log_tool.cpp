@@ -1,4 +1,4 @@
-// hdrive log: list, export and plot a run log.
+// hdrive log: list, export, plot a run log and compute its loop-quality figures.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -11,7 +11,11 @@
 #include "hdrive/log/csv_export.h"
 #include "hdrive/log/log_reader.h"
 #include "hdrive/log/mat_export.h"
+#include "hdrive/log/run_quality.h"
+#include "hdrive/sim/closed_loop.h"
 #include "subcommands.h"
+
+#include <yaml-cpp/yaml.h>
 
 namespace hdrive::tool {
 namespace {
@@ -80,19 +84,54 @@ int plot(int argc, const char* const* argv) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
 }
 
+int quality(int argc, const char* const* argv) {
+  std::string file;
+  double transient = 2.0, limit = 0.0;
+  cli::ArgParser p("hdrive log quality",
+                   "Loop-quality figures of a graph run as one JSON object: measured samples, missing and late\n"
+                   "commands, cycles at the current limit and the tracking error p99 after the transient\n"
+                   "(docs/log-format.md \"Loop quality\").");
+  p.positional("FILE", &file, "run log (SQLite) with measured_state, current_command, supervisor_telemetry");
+  p.option("transient", &transient, "S", "seconds after the experiment's start left out (default 2)", 0.0, 1e6);
+  p.option("current-limit", &limit, "A", "amplifier limit (default: the one the run's servo applied, from the log)", 0.0, 1e9);
+  if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
+  const log::LogReader reader(file);
+  log::QualityOptions options;
+  options.transient = transient;
+  options.current_limit = limit > 0.0 ? limit : logged_current_limit(reader);
+  std::printf("%s\n", log::quality_json(log::run_quality(log::read_quality_tables(reader), options)).c_str());
+  return 0;
+}
+
 }  // namespace
+
+double logged_current_limit(const log::LogReader& reader) {
+  // The servo's limit as the services derive it (sim_node_config): services.servo of the
+  // deployment file the logger stored, else the controller a `hdrive simulate` log names.
+  sim::SimulationConfig c;
+  if (const auto config = reader.meta("config")) {
+    const YAML::Node servo = YAML::Load(*config)["services"]["servo"];
+    if (servo && servo["current_limit"]) c.current_limit = servo["current_limit"].as<double>();
+    if (servo && servo["controller"] && servo["controller"].as<std::string>() == "ideal") c.controller = sim::ControllerKind::ideal;
+  } else if (reader.meta("controller") == std::optional<std::string>("ideal")) {
+    c.controller = sim::ControllerKind::ideal;
+  }
+  return sim::sim_node_config(c).current_limit;
+}
 
 int log(int argc, const char* const* argv) {
   const std::string what = argc > 1 ? argv[1] : "";
   if (what == "topics") return topics(argc - 1, argv + 1);
   if (what == "export") return export_topic(argc - 1, argv + 1);
   if (what == "plot") return plot(argc - 1, argv + 1);
+  if (what == "quality") return quality(argc - 1, argv + 1);
   const bool help = what == "-h" || what == "--help";
   std::fprintf(help ? stdout : stderr,
-               "usage: hdrive log topics|export|plot FILE [options]\n"
+               "usage: hdrive log topics|export|plot|quality FILE [options]\n"
                "  topics   list the topic tables\n"
                "  export   one topic as CSV or MATLAB .mat\n"
-               "  plot     the report's figures as PNG files\n");
+               "  plot     the report's figures as PNG files\n"
+               "  quality  missing and late commands, limit cycles, tracking p99 (JSON)\n");
   if (!help && !what.empty()) std::fprintf(stderr, "hdrive log: unknown action '%s'\n", what.c_str());
   return help ? 0 : 2;
 }

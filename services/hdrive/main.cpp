@@ -18,7 +18,7 @@ struct Subcommand {
 constexpr Subcommand kSubcommands[] = {
     {"simulate", hdrive::tool::simulate, "the whole closed loop in one process, writing a run log"},
     {"analyze", hdrive::tool::analyze, "controllability and tracking-dynamics analyses (JSON)"},
-    {"log", hdrive::tool::log, "list, export (CSV, MAT) and plot a run log"},
+    {"log", hdrive::tool::log, "list, export (CSV, MAT), plot a run log, its loop quality (JSON)"},
     {"launch", hdrive::tool::launch, "start the services of a deployment file and supervise them"},
     {"status", hdrive::tool::status, "list the running services and their loop statistics"},
     {"echo", hdrive::tool::echo, "print a topic's samples as text"},

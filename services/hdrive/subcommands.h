@@ -2,6 +2,10 @@
 // code (0 ok, 1 failure, 2 usage error).
 #pragma once
 
+namespace hdrive::log {
+class LogReader;
+}
+
 namespace hdrive::tool {
 
 int simulate(int argc, const char* const* argv);
@@ -12,5 +16,8 @@ int status(int argc, const char* const* argv);
 int echo(int argc, const char* const* argv);
 int cmd(int argc, const char* const* argv);
 int demo(int argc, const char* const* argv);
+
+/// The amplifier limit [A] the run's servo applied, from the log's meta (log_tool.cpp).
+[[nodiscard]] double logged_current_limit(const log::LogReader& reader);
 
 }  // namespace hdrive::tool

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """CTest driver for the `hdrive` binary: analyze (JSON against hand-derived values), simulate and
-log (tables, CSV, MAT, plot), bad input and --help.
+log (tables, CSV, MAT, plot, quality), bad input and --help.
 
 Usage: test_hdrive_tool.py HDRIVE WORKDIR [unittest arguments, e.g. a test class name]
 Needs the Debian interpreter (numpy, scipy, matplotlib).
@@ -196,6 +196,31 @@ class SimulateAndLog(unittest.TestCase):
             self.assertIn(table, listed)
             self.assertTrue(listed[table].startswith("1000"), listed[table])
 
+    def test_quality_matches_an_independent_count(self):
+        q = json.loads(run("log", "quality", self.db, "--transient", "0.1", check_exit=0).stdout)
+        # In one process every sample is answered by the command applied over its own period.
+        self.assertEqual((q["samples"], q["tail"], q["missing"], q["late"], q["late_checked"]), (1000, 0, 0, 0, 1000))
+        self.assertEqual(q["current_limit_a"], 5)  # vimfc: the servo's default amplifier limit
+        self.assertEqual(q["tracking_source"], "plant_truth")
+        with sqlite3.connect(self.db) as c:
+            start = c.execute("SELECT t FROM supervisor_telemetry WHERE state = 2 ORDER BY rowid LIMIT 1").fetchone()[0]
+            window = "FROM supervisor_telemetry s %s WHERE s.state = 2 AND s.t - ? >= 0.1"
+            errors = sorted(math.hypot(dx, dy) for dx, dy in c.execute(
+                "SELECT p.r_x - s.r_x_ref, p.r_y - s.r_y_ref " + window % "JOIN plant_truth p ON p.seq = s.measured_seq",
+                (start,)))
+            cycles = c.execute("SELECT COUNT(*) " + window % "", (start,)).fetchone()[0]
+            at_limit = c.execute(
+                "SELECT COUNT(*) " + window % "JOIN current_command k ON k.measured_seq = s.measured_seq"
+                + " AND max(abs(k.i_x), abs(k.i_y1), abs(k.i_y2)) >= 5 - 1e-6", (start,)).fetchone()[0]
+        self.assertEqual(q["experiment_start_s"], start)
+        self.assertEqual(q["steady_cycles"], cycles)
+        self.assertGreater(cycles, 700)
+        self.assertEqual(q["at_limit"], at_limit)
+        self.assertEqual(q["tracking_samples"], len(errors))
+        p99 = errors[math.ceil(0.99 * len(errors)) - 1]  # nearest rank
+        self.assertAlmostEqual(q["tracking_p99_m"], p99, delta=1e-15 * p99)
+        self.assertAlmostEqual(q["tracking_max_m"], errors[-1], delta=1e-15 * errors[-1])
+
     def test_csv_export_has_a_header_and_every_row(self):
         out = run("log", "export", self.db, "--topic", "plant_truth", "--format", "csv", check_exit=0).stdout
         rows = list(csv.reader(io.StringIO(out)))
@@ -348,7 +373,7 @@ class Help(unittest.TestCase):
         for args in (["--help"], ["help"], ["simulate", "--help"], ["analyze", "--help"],
                      ["analyze", "controllability", "--help"], ["analyze", "tracking-dynamics", "--help"],
                      ["log", "--help"], ["log", "topics", "--help"], ["log", "export", "--help"],
-                     ["log", "plot", "--help"], ["simulate", "-h"]):
+                     ["log", "plot", "--help"], ["log", "quality", "--help"], ["simulate", "-h"]):
             p = run(*args)
             self.assertEqual(p.returncode, 0, args)
             self.assertIn("usage", p.stdout.lower(), args)

@@ -71,4 +71,30 @@ std::vector<std::string> apply_realtime(const RealtimeConfig& config) {
   return warnings;
 }
 
+std::string describe(const RealtimeConfig& config) {
+  std::string out = to_string(config.policy);
+  if (config.policy != SchedPolicy::other) out += " " + std::to_string(config.priority);
+  if (!config.cpus.empty()) {
+    out += ", cpus";
+    for (std::size_t k = 0; k < config.cpus.size(); ++k) out += (k == 0 ? " " : ",") + std::to_string(config.cpus[k]);
+  }
+  if (config.lock_memory) out += ", mlockall";
+  return out;
+}
+
+std::string refusal_line(const RealtimeConfig& config, const std::vector<std::string>& problems) {
+  if (problems.empty()) return "";
+  std::string line = "warning: real-time settings (" + describe(config) + ") not all applied, carrying on without them: ";
+  for (std::size_t k = 0; k < problems.size(); ++k) line += (k == 0 ? "" : "; ") + problems[k];
+  return line;
+}
+
+void reset_to_normal_scheduling() {
+  int policy = SCHED_OTHER;
+  sched_param param{};
+  if (pthread_getschedparam(pthread_self(), &policy, &param) == 0 && policy == SCHED_OTHER) return;
+  param.sched_priority = 0;
+  (void)pthread_setschedparam(pthread_self(), SCHED_OTHER, &param);
+}
+
 }  // namespace hdrive::runtime

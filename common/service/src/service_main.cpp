@@ -11,6 +11,11 @@
 namespace hdrive::service {
 
 bool ServiceContext::stop_requested() const {
+  if (!realtime_applied_) {
+    realtime_applied_ = true;  // once, before the loop's first cycle: it prints, and mlockall faults pages in
+    const std::string refused = runtime::refusal_line(realtime, runtime::apply_realtime(realtime));
+    if (!refused.empty()) std::cerr << "hdrive-" << name << ": " << refused << "\n";
+  }
   if (heartbeat) heartbeat->beat();
   return log::stop_requested();
 }
@@ -60,16 +65,14 @@ int run_service(const std::string& name, const std::string& summary, int argc, c
   }
 
   log::install_stop_handlers();
-  const auto it = ctx.deployment.settings.find(name);
-  auto apply_realtime = [&] {
-    if (it == ctx.deployment.settings.end()) return;
-    for (const auto& w : runtime::apply_realtime(it->second.realtime)) std::cerr << program << ": warning: " << w << "\n";
-  };
-  const bool fastdds = ctx.deployment.transport.vendor == transport::Vendor::fastdds;
-  if (!fastdds) apply_realtime();
+  if (const auto it = ctx.deployment.settings.find(name); it != ctx.deployment.settings.end()) {
+    ctx.realtime = it->second.realtime;
+  }
+  // Started under chrt or by a SCHED_FIFO parent, the middleware's threads would inherit FIFO:
+  // they start with SCHED_OTHER; only the loop thread gets ctx.realtime (stop_requested()).
+  runtime::reset_to_normal_scheduling();
   try {
     ctx.participant = std::make_unique<transport::Participant>(ctx.deployment.transport);
-    if (fastdds) apply_realtime();
     ctx.status = std::make_unique<StatusReporter>(*ctx.participant, name);
     ctx.heartbeat = std::make_unique<LoopHeartbeat>();
     const int code = body(ctx);

@@ -1,7 +1,8 @@
 // Real-time settings of a process: scheduling policy and priority, CPU affinity, locked memory.
-// Set from configuration; a refusal (no CAP_SYS_NICE, a CPU that does not exist) is reported as a
-// warning and the process carries on, as ros2_control's node does: a lab PC without RT rights
-// still runs, slower, and says so.
+// Set from configuration; a refusal (no CAP_SYS_NICE, a CPU that does not exist) is reported as
+// one warning line and the process carries on, as ros2_control's node does: a lab PC without RT
+// rights still runs, slower, and says so. Which thread gets what: docs/deployment.md
+// "Real-time settings" (the services' loop thread only, see common/service service_main.h).
 #pragma once
 
 #include <string>
@@ -26,7 +27,18 @@ void validate(const RealtimeConfig& config);
 [[nodiscard]] const char* to_string(SchedPolicy policy);
 
 /// Applies the settings to the calling thread (policy, affinity) and the process (mlockall).
-/// Returns one warning per setting the OS refused; empty when everything took effect.
+/// Returns one problem per setting the OS refused; empty when everything took effect.
 [[nodiscard]] std::vector<std::string> apply_realtime(const RealtimeConfig& config);
+
+/// "fifo 80, cpus 1, mlockall" (what the configuration asks for); "other" for the defaults.
+[[nodiscard]] std::string describe(const RealtimeConfig& config);
+
+/// The one line a process prints when apply_realtime refused something ("" when nothing was):
+/// what was asked, every problem, and that the process carries on.
+[[nodiscard]] std::string refusal_line(const RealtimeConfig& config, const std::vector<std::string>& problems);
+
+/// Puts the calling thread back to SCHED_OTHER (nice unchanged) if it is not; lowering needs no
+/// privilege. Threads created afterwards by this thread inherit it.
+void reset_to_normal_scheduling();
 
 }  // namespace hdrive::runtime

@@ -1,7 +1,7 @@
 // What every service's main does before and after its loop: parse the command line (--config,
-// transport flags, --help), load the deployment file, apply the real-time settings, install the
-// SIGINT/SIGTERM handlers, create the participant, and (under systemd) report readiness and
-// watchdog pings for the loop (sd_notify.h). A service main is then a few lines:
+// transport flags, --help), load the deployment file, install the SIGINT/SIGTERM handlers, create
+// the participant, apply the real-time settings to the loop thread, and (under systemd) report
+// readiness and watchdog pings for the loop (sd_notify.h). A service main is then a few lines:
 //
 //   return hdrive::service::run_service("servo", "summary", argc, argv, [](ServiceContext& ctx) {
 //     ServoService s(ctx); return s.run(); });
@@ -24,10 +24,18 @@ struct ServiceContext {
   std::unique_ptr<transport::Participant> participant;
   std::unique_ptr<StatusReporter> status;
   std::unique_ptr<LoopHeartbeat> heartbeat;  ///< systemd READY=1 / WATCHDOG=1 (sd_notify.h)
+  /// services.<name>.realtime. The process starts with SCHED_OTHER (whatever it was started
+  /// with), so the middleware's threads, created with the participant and the endpoints, keep
+  /// it; the first stop_requested() call applies this to the calling thread: the loop thread,
+  /// once its endpoints exist (docs/deployment.md "Real-time settings").
+  runtime::RealtimeConfig realtime{};
   /// True once SIGINT/SIGTERM arrived: the loop should finish its cycle and return. Every loop
   /// calls this once per iteration, so it is also the loop's heartbeat: the first call means
-  /// "the loop runs" (READY=1), later calls keep the systemd watchdog pings going.
+  /// "the loop runs" (real-time settings, READY=1), later calls keep the watchdog pings going.
   [[nodiscard]] bool stop_requested() const;
+
+ private:
+  mutable bool realtime_applied_ = false;
 };
 
 /// Runs a service: returns the process exit code (0 clean stop, 1 runtime failure, 2 usage or
