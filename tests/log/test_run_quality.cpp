@@ -128,7 +128,9 @@ TEST(RunQuality, CountsMissingLateAndLimitCyclesOfAKnownRun) {
   EXPECT_EQ(q.missing, 3u);
   ASSERT_TRUE(q.late.has_value());
   EXPECT_EQ(*q.late, 3u);
-  EXPECT_EQ(q.late_checked, 4997u);
+  // Answered: 5000 - 3. Not checkable: the 998 answered disabled samples 0..999 (they ask for
+  // the zero the plant holds), so a rule ignoring `enable` would find 998 more late ones.
+  EXPECT_EQ(q.late_checked, 3999u);
   EXPECT_DOUBLE_EQ(q.experiment_start, 1.0);
   EXPECT_EQ(q.steady_cycles, 1950u);
   EXPECT_EQ(q.at_limit, 5u);  // 3100..3400 at -5 A on Y2, 3800 at 7 A on X

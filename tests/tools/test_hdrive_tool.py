@@ -199,7 +199,7 @@ class SimulateAndLog(unittest.TestCase):
     def test_quality_matches_an_independent_count(self):
         q = json.loads(run("log", "quality", self.db, "--transient", "0.1", check_exit=0).stdout)
         # In one process every sample is answered by the command applied over its own period.
-        self.assertEqual((q["samples"], q["tail"], q["missing"], q["late"], q["late_checked"]), (1000, 0, 0, 0, 1000))
+        self.assertEqual((q["samples"], q["tail"], q["missing"], q["late"]), (1000, 0, 0, 0))
         self.assertEqual(q["current_limit_a"], 5)  # vimfc: the servo's default amplifier limit
         self.assertEqual(q["tracking_source"], "plant_truth")
         with sqlite3.connect(self.db) as c:
@@ -212,6 +212,14 @@ class SimulateAndLog(unittest.TestCase):
             at_limit = c.execute(
                 "SELECT COUNT(*) " + window % "JOIN current_command k ON k.measured_seq = s.measured_seq"
                 + " AND max(abs(k.i_x), abs(k.i_y1), abs(k.i_y2)) >= 5 - 1e-6", (start,)).fetchone()[0]
+            # Lateness shows where a command asks for other currents than the plant held before.
+            asked = {}
+            for seq, enable, *i in c.execute("SELECT measured_seq, enable, i_x, i_y1, i_y2 FROM current_command ORDER BY rowid"):
+                asked.setdefault(seq, tuple(i) if enable and max(map(abs, i)) <= 5 else (0.0, 0.0, 0.0))
+            held = {seq: i for seq, *i in c.execute("SELECT seq, i_x, i_y1, i_y2 FROM plant_truth")}
+            checkable = sum(1 for s in asked if s in held and s - 1 in held and asked[s] != tuple(held[s - 1]))
+        self.assertEqual(q["late_checked"], checkable)
+        self.assertGreater(checkable, 900)
         self.assertEqual(q["experiment_start_s"], start)
         self.assertEqual(q["steady_cycles"], cycles)
         self.assertGreater(cycles, 700)

@@ -97,10 +97,20 @@ RunQuality run_quality(const QualityTables& tables, const QualityOptions& option
     for (const std::uint64_t s : measured) {
       const auto a = answer.find(s);
       const auto t = truth_row.find(s);
-      if (a == answer.end() || t == truth_row.end() || (any_answered && s > last_answered)) continue;
+      const auto before = s > 0 ? truth_row.find(s - 1) : truth_row.end();
+      if (a == answer.end() || t == truth_row.end() || before == truth_row.end() || (any_answered && s > last_answered)) {
+        continue;
+      }
+      // A command asking for the currents the plant already held leaves the same log whether it
+      // came in time or not: only the others can be checked.
+      bool same_as_before = true, held = true;
+      for (int axis = 0; axis < 3; ++axis) {
+        const double want = requested(a->second, axis);
+        same_as_before = same_as_before && (*applied[axis])[before->second] == want;
+        held = held && (*applied[axis])[t->second] == want;
+      }
+      if (same_as_before) continue;
       ++q.late_checked;
-      bool held = true;
-      for (int axis = 0; axis < 3; ++axis) held = held && (*applied[axis])[t->second] == requested(a->second, axis);
       if (!held) ++late;
     }
     q.late = late;

@@ -30,7 +30,7 @@ struct RunQuality {
   std::size_t tail = 0;             ///< measured samples after the last answered one (graph stopping)
   std::size_t missing = 0;          ///< counted samples no current_command answers (measured_seq)
   std::optional<std::size_t> late;  ///< answered, but not the currents held over its period (needs plant_truth)
-  std::size_t late_checked = 0;     ///< answered samples with a plant_truth row to compare with
+  std::size_t late_checked = 0;     ///< answered samples where lateness shows in the log (see run_quality)
   double experiment_start = 0.0;    ///< [s] t of the first running supervisor row (NaN: never ran)
   double transient = 0.0;           ///< [s] the options' transient
   double current_limit = 0.0;       ///< [A] the options' limit
@@ -46,7 +46,10 @@ struct RunQuality {
 /// - a sample is answered by the first current_command row whose measured_seq is its seq;
 /// - late: an answered sample whose plant_truth row (same seq) does not hold the currents its
 ///   command asked for (enable ? (i_x, i_y1, i_y2) : 0; a refused command, non-finite or over the
-///   limit, asks for 0), i.e. the plant applied an older command or none over that period;
+///   limit, asks for 0), i.e. the plant applied an older command or none over that period.
+///   Checked only where the command asks for other currents than the plant held over the
+///   previous period (plant_truth seq - 1): otherwise on time and late leave the same log
+///   (while disabled, every command asks for the zero the plant holds);
 /// - tracking: r of plant_truth against r_ref of the supervisor row of the same sample; without
 ///   plant_truth (a hardware run) the supervisor's own e_r.
 /// Throws std::out_of_range naming a missing column.
