@@ -192,7 +192,7 @@ std::string format_quality(const RunQuality& q) {
   const double pct = q.samples > 0 ? 100.0 * static_cast<double>(q.missing) / static_cast<double>(q.samples) : kNaN;
   char late[96];
   if (q.late) {
-    std::snprintf(late, sizeof late, "%zu of %zu answered", *q.late, q.late_checked);
+    std::snprintf(late, sizeof late, "%zu of %zu checkable", *q.late, q.late_checked);
   } else {
     std::snprintf(late, sizeof late, "unknown (no plant_truth)");
   }
