@@ -38,6 +38,7 @@
 #include "hdrive/log/stop_signal.h"
 #include "hdrive/nodes/sim_node.h"
 #include "hdrive/runtime/periodic_timer.h"
+#include "hdrive/runtime/realtime.h"
 #include "hdrive/service/deployment.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/graph_wiring.h"
@@ -164,6 +165,9 @@ int run(int argc, char** argv) {
   std::string config;
   int cycles = 20000, warmup = 1000;
   double start_timeout = 60.0;
+  int rt_priority = 0, rt_cpu = -1;
+  bool lock_memory = false;
+  const double started = runtime::monotonic_now();
   cli::ArgParser p("hdrive-bench-plant",
                    "The plant source of the service graph with a stopwatch: times every sample -> command round\n"
                    "through the running servo and supervisor and prints one JSON line (bench/graph_plant.cpp).");
@@ -171,6 +175,9 @@ int run(int argc, char** argv) {
   p.option("cycles", &cycles, "N", "recorded cycles (default 20000)", 10, 100000000);
   p.option("warmup", &warmup, "N", "unrecorded cycles before recording (default 1000)", 0, 100000000);
   p.option("start-timeout", &start_timeout, "S", "give up when the graph or SIGUSR1 does not come (default 60)", 1.0, 3600.0);
+  p.option("rt-priority", &rt_priority, "N", "SCHED_FIFO priority of the loop thread (0: SCHED_OTHER, default)", 0, 99);
+  p.option("rt-cpu", &rt_cpu, "C", "pin the loop thread to CPU C (default: no pinning)", -1, 1023);
+  p.flag("lock-memory", &lock_memory, "mlockall before the loop");
   p.epilog("Transport flags (--domain N, --shm on|off, ...) override the file's transport section.\n"
            "Realtime: recording starts --warmup cycles after SIGUSR1; lockstep: after --warmup cycles.");
   std::vector<const char*> args{argv[0]};
@@ -203,6 +210,15 @@ int run(int argc, char** argv) {
     return 1;
   }
   std::fprintf(stderr, "hdrive-bench-plant: %s at %.0f Hz, graph matched\n", service::timing_name(d.timing), d.simulation.rate);
+  // As the services do: real-time settings on the loop thread only, after the participant exists.
+  runtime::RealtimeConfig rt;
+  if (rt_priority > 0) {
+    rt.policy = runtime::SchedPolicy::fifo;
+    rt.priority = rt_priority;
+  }
+  if (rt_cpu >= 0) rt.cpus = {rt_cpu};
+  rt.lock_memory = lock_memory;
+  for (const auto& w : runtime::apply_realtime(rt)) std::fprintf(stderr, "hdrive-bench-plant: warning: %s\n", w.c_str());
 
   std::vector<Cycle> rec(static_cast<std::size_t>(cycles));  // allocated before the loop
   std::size_t n = 0;
@@ -212,6 +228,7 @@ int run(int argc, char** argv) {
   book.rec = &rec;
   double cpu0 = 0;
   const double give_up = runtime::monotonic_now() + start_timeout;
+  double first_sample = 0;  // [s] monotonic time of the first sample published
   runtime::PeriodicTimer timer(period);
   double deadline = runtime::monotonic_now();
   while (!log::stop_requested() && n < rec.size()) {
@@ -230,6 +247,7 @@ int run(int argc, char** argv) {
     }
     const signals::MeasuredState m = node.measure();
     c.published = runtime::monotonic_now();
+    if (first_sample == 0) first_sample = c.published;
     io.measured.publish(m);
     signals::CurrentCommand cmd;
     const double limit = lockstep ? c.published + d.lockstep_timeout : c.deadline + period;
@@ -260,7 +278,9 @@ int run(int argc, char** argv) {
   }
   if (n < 2) return 1;
   rec.resize(n);
-  std::printf("%s\n", results_json(rec, period, lockstep, timer_missed, book.late, process_cpu_s() - cpu0).c_str());
+  std::string json = results_json(rec, period, lockstep, timer_missed, book.late, process_cpu_s() - cpu0);
+  json.insert(json.size() - 1, ", \"startup_s\": " + std::to_string(first_sample - started));
+  std::printf("%s\n", json.c_str());
   std::fflush(stdout);
   return 0;
 }

@@ -81,6 +81,9 @@ int run_setpoints(transport::Participant& p, std::ofstream& out, double timeout)
     }
     last_data = steady_clock::now();
     measured.take_each([&](const signals::MeasuredState& m) {
+      // One take can hold several samples: never answer past the last case (cases[c] would be
+      // out of range).
+      if (answered >= total) return;
       if (answered == 0) {
         first = m;
         first_seq = m.seq;
