@@ -79,19 +79,34 @@ int run_plots(const std::string& db, const std::string& dir) {
 }
 
 /// Realtime: enable and start the experiment, wait for it to end. False on a refusal or timeout.
+/// The supervisor's newest status (hdrive/status, 10 Hz): its detail is the state name
+/// (idle, hold, running) or the latched fault. The demo watches this instead of the per-cycle
+/// supervisor telemetry: as a reader off the graph's iceoryx it would make the supervisor write
+/// every telemetry sample to DDS on its loop thread.
+bool latest_supervisor_status(service::Subscriber<signals::ServiceStatus>& status, signals::ServiceStatus& out) {
+  bool got = false;
+  status.take_each([&](const signals::ServiceStatus& s) {
+    if (std::string_view(s.name.view()) == "supervisor") {
+      out = s;
+      got = true;
+    }
+  });
+  return got;
+}
+
 bool operate(transport::Participant& participant, const std::string& experiment, double length) {
   OperatorClient client(participant);
   if (!client.wait_for_supervisor(seconds(30))) {
     std::fprintf(stderr, "hdrive demo: the supervisor did not come up within 30 s\n");
     return false;
   }
-  service::Subscriber<signals::SupervisorTelemetry> telemetry(participant);
-  // The plant source starts once its readers are matched; wait until samples flow.
-  signals::SupervisorTelemetry tm;
+  service::Subscriber<signals::ServiceStatus> status(participant);
+  // The plant source starts once its readers are matched; wait until the supervisor's loop runs.
+  signals::ServiceStatus st;
   const auto up_deadline = steady_clock::now() + seconds(30);
-  while (!telemetry.take_latest(tm)) {
+  while (!latest_supervisor_status(status, st) || st.cycles == 0) {
     if (steady_clock::now() > up_deadline || log::stop_requested()) {
-      std::fprintf(stderr, "hdrive demo: no supervisor telemetry within 30 s (is the simulator running?)\n");
+      std::fprintf(stderr, "hdrive demo: the supervisor handled no sample within 30 s (is the simulator running?)\n");
       return false;
     }
     std::this_thread::sleep_for(milliseconds(20));
@@ -105,22 +120,24 @@ bool operate(transport::Participant& participant, const std::string& experiment,
     }
     std::printf("hdrive demo: %s\n", std::string(ack->reason.view()).c_str());
   }
-  bool running_seen = false;
-  const auto deadline = steady_clock::now() + duration<double>(length + 30.0);
-  auto next_progress = steady_clock::now();
+  // start was accepted, so the supervisor runs now; the experiment is over when it is back in hold.
+  const auto started = steady_clock::now();
+  const auto deadline = started + duration<double>(length + 30.0);
+  auto next_progress = started + seconds(5);
   while (!log::stop_requested() && steady_clock::now() < deadline) {
     std::this_thread::sleep_for(milliseconds(50));
-    if (!telemetry.take_latest(tm)) continue;
-    if (tm.state == signals::SupervisorState::running) running_seen = true;
-    if (tm.state == signals::SupervisorState::fault) {
-      std::fprintf(stderr, "hdrive demo: the supervisor reports a fault\n");
+    if (!latest_supervisor_status(status, st)) continue;
+    const std::string_view detail = st.detail.view();
+    if (st.fault_code != 0 || st.lifecycle == signals::Lifecycle::fault) {
+      std::fprintf(stderr, "hdrive demo: the supervisor reports a fault: %.*s\n", static_cast<int>(detail.size()), detail.data());
       return false;
     }
-    if (running_seen && tm.state == signals::SupervisorState::hold) return true;
+    if (detail == "hold") return true;
     if (steady_clock::now() > next_progress) {
-      std::printf("hdrive demo: t = %.1f s, tracking error (%.2e, %.2e) m\n", tm.t, tm.e_r_x, tm.e_r_y);
+      std::printf("hdrive demo: %.0f s, supervisor %.*s, %llu samples\n", duration<double>(steady_clock::now() - started).count(),
+                  static_cast<int>(detail.size()), detail.data(), static_cast<unsigned long long>(st.cycles));
       std::fflush(stdout);
-      next_progress = steady_clock::now() + seconds(5);
+      next_progress += seconds(5);
     }
   }
   std::fprintf(stderr, "hdrive demo: the experiment did not end in time\n");
@@ -167,6 +184,8 @@ int demo(int argc, const char* const* argv) {
   std::thread supervisor([&] { graph_code = launcher.supervise(); });
   bool ok = true;
   if (!lockstep) {
+    // DDS only: this process hosts the graph's RouDi (the launcher), and stopping RouDi signals
+    // every iceoryx client and waits for it to go.
     transport::TransportConfig client_tc = tc;
     client_tc.shm = transport::ShmMode::off;
     transport::Participant participant(client_tc);

@@ -12,40 +12,35 @@ import sys
 import time
 import unittest
 
+import yaml
+
 BIN, REPO, WORK, DOMAIN = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4]
-# [Hz] the graph rate: the servo design needs fs > 20 x its 30 Hz crossover (servo_design.h), so > 600 Hz.
-RATE = 1000.0
 FLAG_AMP_ENABLED, FLAG_AMP_FAULT, FLAG_LIMIT, FLAG_WATCHDOG, FLAG_INACTIVE = 1, 2, 4, 8, 16
 SIM, HARDWARE = 1, 2
 
 
 def write_files(work):
+    """The shipped deploy/sim-and-bridge.yaml and deploy/bridge-emulated.yaml with their timings,
+    rates, interlocks and real-time settings as they are; only the domain, the log file, the
+    parameter paths and the experiment's length change."""
     os.makedirs(work, exist_ok=True)
     params = os.path.join(REPO, "sim/params/rigid3-table-4-1.yaml")
     with open(os.path.join(REPO, "deploy/bridge-emulated.yaml")) as f:
         bridge = f.read()
-    # Same rig at the test's rate; command interlocks with room for a loaded test machine.
-    bridge = (bridge.replace("period: 0.0005", f"period: {1.0 / RATE}")
-              .replace("velocity_cutoff: 200.0", "velocity_cutoff: 50.0")
-              .replace("command_timeout_periods: 10", f"command_timeout_periods: {round(0.1 * RATE)}")    # 100 ms
-              .replace("max_command_age_periods: 4", f"max_command_age_periods: {round(0.05 * RATE)}")   # 50 ms
-              .replace("params: sim/params/rigid3-table-4-1.yaml", "params: " + params))
+    assert "params: sim/params/rigid3-table-4-1.yaml" in bridge
     with open(os.path.join(work, "bridge.yaml"), "w") as f:
-        f.write(bridge)
-    # sample_timeout: 200 ms without a sample faults servo and supervisor (20 ms by default): a
-    # shared, loaded test machine stalls a 1 kHz process longer than 20 ms now and then.
-    deploy = f"""transport: {{domain: {DOMAIN}, shm: off}}
-graph: {{rate: {RATE:.0f}, timing: realtime, experiment: periodic, duration: 3}}
-services:
-  logger: {{out: {work}/run.db, overwrite: true}}
-  sim: {{plant: rigid3, params: {params}}}
-  supervisor: {{}}
-  servo: {{controller: vimfc, current_limit: 5, sample_timeout: 200}}
-  bridge: {{config: {work}/bridge.yaml}}
-"""
+        f.write(bridge.replace("params: sim/params/rigid3-table-4-1.yaml", "params: " + params))
+    with open(os.path.join(REPO, "deploy/sim-and-bridge.yaml")) as f:
+        d = yaml.safe_load(f)
+    d["transport"]["domain"] = int(DOMAIN)
+    d["graph"]["duration"] = 3
+    s = d["services"]
+    s["logger"]["out"] = os.path.join(work, "run.db")
+    s["sim"]["params"] = params
+    s["bridge"]["config"] = os.path.join(work, "bridge.yaml")
     path = os.path.join(work, "graph.yaml")
     with open(path, "w") as f:
-        f.write(deploy)
+        yaml.safe_dump(d, f)
     return path
 
 
