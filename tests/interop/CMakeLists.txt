@@ -2,7 +2,7 @@
 # transport layer), and tests that run each against the probe publisher on both vendors.
 add_executable(hdrive-interop-cyclone-sub cyclone_sub.c)
 hdrive_warnings(hdrive-interop-cyclone-sub)
-target_link_libraries(hdrive-interop-cyclone-sub PRIVATE hdrive_msg_cyclone CycloneDDS::ddsc)
+target_link_libraries(hdrive-interop-cyclone-sub PRIVATE hdrive_msg_cyclone CycloneDDS::ddsc m)
 
 add_executable(hdrive-interop-fastdds-sub fastdds_sub.cpp)
 hdrive_warnings(hdrive-interop-fastdds-sub)

@@ -5,6 +5,10 @@
  *
  *   hdrive-interop-cyclone-sub DOMAIN COUNT TIMEOUT_S
  * HDRIVE_INTEROP_TOPIC=telemetry subscribes to hdrive/telemetry (Telemetry) instead;
+ * HDRIVE_INTEROP_TOPIC=measured_state or servo_telemetry to a per-cycle fast-path topic, and
+ * checks the values of every sample: seq strictly increasing, every float finite, measured
+ * t = seq * HDRIVE_INTEROP_PERIOD (the simulator's clock, to 1e-9 s) and source = sim, servo
+ * currents within HDRIVE_INTEROP_CURRENT_LIMIT; a sample failing a check counts in "bad=";
  * HDRIVE_INTEROP_RELIABLE=1 requests RELIABLE, which a telemetry writer cannot offer (the
  * incompatible-QoS case: no sample arrives, the hdrive writer must report it).
  * Discovery comes from CYCLONEDDS_URI (e.g. loopback peers). Prints "samples=N last_seq=S" and
@@ -12,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <math.h>
 
 #include "dds/dds.h"
 #include "hdrive.h"
@@ -28,10 +33,18 @@ int main(int argc, char** argv) {
   if (participant < 0) return 2;
   const char* which = getenv("HDRIVE_INTEROP_TOPIC");
   const int viewer = which != NULL && strcmp(which, "telemetry") == 0;
+  const int measured = which != NULL && strcmp(which, "measured_state") == 0;
+  const int servo = which != NULL && strcmp(which, "servo_telemetry") == 0;
+  const char* period_text = getenv("HDRIVE_INTEROP_PERIOD");
+  const char* limit_text = getenv("HDRIVE_INTEROP_CURRENT_LIMIT");
+  const double period = period_text != NULL ? strtod(period_text, NULL) : 5e-4;
+  const double current_limit = limit_text != NULL ? strtod(limit_text, NULL) : 5.0;
   const char* reliable = getenv("HDRIVE_INTEROP_RELIABLE");
   const dds_entity_t topic =
-      viewer ? dds_create_topic(participant, &hdrive_msg_Telemetry_desc, "hdrive/telemetry", NULL, NULL)
-             : dds_create_topic(participant, &hdrive_msg_SupervisorTelemetry_desc, "hdrive/supervisor_telemetry", NULL, NULL);
+      viewer     ? dds_create_topic(participant, &hdrive_msg_Telemetry_desc, "hdrive/telemetry", NULL, NULL)
+      : measured ? dds_create_topic(participant, &hdrive_msg_MeasuredState_desc, "hdrive/measured_state", NULL, NULL)
+      : servo    ? dds_create_topic(participant, &hdrive_msg_ServoTelemetry_desc, "hdrive/servo_telemetry", NULL, NULL)
+                 : dds_create_topic(participant, &hdrive_msg_SupervisorTelemetry_desc, "hdrive/supervisor_telemetry", NULL, NULL);
   dds_qos_t* qos = dds_create_qos();
   if (reliable != NULL && strcmp(reliable, "1") == 0) {
     dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
@@ -49,7 +62,7 @@ int main(int argc, char** argv) {
   const dds_entity_t cond = dds_create_readcondition(reader, DDS_ANY_STATE);
   dds_waitset_attach(waitset, cond, 0);
   const dds_time_t end = dds_time() + (dds_duration_t)(timeout * 1e9);
-  long samples = 0;
+  long samples = 0, bad = 0;
   unsigned long long last_seq = 0;
   while (samples < want && dds_time() < end) {
     dds_waitset_wait(waitset, NULL, 0, DDS_MSECS(100));
@@ -61,6 +74,21 @@ int main(int argc, char** argv) {
       if (viewer) {
         const hdrive_msg_Telemetry* s = ptrs[i];
         last_seq = (unsigned long long)s->seq;
+      } else if (measured) {
+        const hdrive_msg_MeasuredState* s = ptrs[i];
+        const int ok = (samples == 0 || s->seq > last_seq) && fabs(s->t - (double)s->seq * period) < 1e-9 &&
+                       s->source == hdrive_msg_PLANT_SOURCE_SIM && isfinite(s->x) && isfinite(s->y1) && isfinite(s->y2) &&
+                       isfinite(s->theta) && isfinite(s->x_dot) && isfinite(s->y1_dot) && isfinite(s->y2_dot) &&
+                       isfinite(s->theta_dot);
+        bad += !ok;
+        last_seq = (unsigned long long)s->seq;
+      } else if (servo) {
+        const hdrive_msg_ServoTelemetry* s = ptrs[i];
+        const int ok = (samples == 0 || s->seq > last_seq) && isfinite(s->t) && isfinite(s->e_x) && isfinite(s->e_y1) &&
+                       isfinite(s->e_y2) && fabs(s->i_x) <= current_limit && fabs(s->i_y1) <= current_limit &&
+                       fabs(s->i_y2) <= current_limit;
+        bad += !ok;
+        last_seq = (unsigned long long)s->seq;
       } else {
         const hdrive_msg_SupervisorTelemetry* s = ptrs[i];
         last_seq = (unsigned long long)s->seq;
@@ -69,7 +97,7 @@ int main(int argc, char** argv) {
     }
     if (n > 0) dds_return_loan(reader, ptrs, n);
   }
-  printf("samples=%ld last_seq=%llu\n", samples, last_seq);
+  printf("samples=%ld last_seq=%llu bad=%ld\n", samples, last_seq, bad);
   dds_delete(participant);
-  return samples >= want ? 0 : 1;
+  return samples >= want && bad == 0 ? 0 : 1;
 }
