@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "hdrive/nodes/servo_node.h"
+#include "hdrive/nodes/setpoint_ring.h"
 #include "hdrive/runtime/loop_stats.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
@@ -24,16 +25,12 @@ struct ServoIo {
   service::Publisher<signals::ServoTelemetry> telemetry;
 };
 
-/// Takes pending set-points into `latest`; waits up to `wait` for the one answering `seq`.
-void collect_setpoint(ServoIo& io, std::uint64_t seq, nanoseconds wait, signals::ServoSetpoint& latest,
-                      bool& have) {
+/// Takes pending set-points into `ring`; waits up to `wait` until it covers sample `seq`.
+void collect_setpoints(ServoIo& io, std::uint64_t seq, nanoseconds wait, nodes::SetpointRing& ring) {
   const auto deadline = steady_clock::now() + wait;
   for (;;) {
-    io.setpoints.take_each([&](const signals::ServoSetpoint& s) {
-      latest = s;
-      have = true;
-    });
-    if (have && latest.measured_seq >= seq) return;
+    io.setpoints.take_each([&](const signals::ServoSetpoint& s) { ring.push(s); });
+    if (ring.covers(seq)) return;
     const auto left = deadline - steady_clock::now();
     if (left <= nanoseconds(0)) return;
     (void)io.setpoints.wait(duration_cast<nanoseconds>(left));
@@ -61,17 +58,21 @@ int run_servo(service::ServiceContext& ctx) {
   const nodes::SupervisorNodeConfig limits = sim::supervisor_node_config(d.simulation);
   ServoIo io(*ctx.participant);
   const bool with_supervisor = service::lists(d, "supervisor");
-  // In lockstep the servo waits for the set-point of the same sample (as `hdrive simulate`
-  // computes it); in real time for at most half a period, else it uses the newest it has.
-  const auto setpoint_wait = duration_cast<nanoseconds>(duration<double>(lockstep ? d.lockstep_timeout : 0.5 * period));
+  // Lockstep: the servo waits for the set-point of its sample, as `hdrive simulate` uses it. Real
+  // time: under virtual_model feedback that set-point was sent with the sample before (two hops
+  // per cycle), so the servo never waits; under measured feedback it waits up to half a period
+  // for it. Either way it then uses the newest it has for its sample (SetpointRing).
+  const bool same_sample = setpoint_lead(limits.controller.feedback) == 0;
+  const auto setpoint_wait = duration_cast<nanoseconds>(
+      duration<double>(lockstep ? d.lockstep_timeout : same_sample ? 0.5 * period : 0.0));
   const auto sample_timeout = duration_cast<nanoseconds>(
       duration<double>(lockstep ? d.lockstep_timeout : d.sample_timeout_periods * period));
 
   if (!service::await_wiring(ctx)) return 0;
   runtime::LoopStats stats(period);
   signals::MeasuredState m;
-  signals::ServoSetpoint sp;
-  bool have_sp = false, seen_sample = false, faulted = false, refusing = false;
+  nodes::SetpointRing setpoints;
+  bool seen_sample = false, faulted = false, refusing = false;
   std::uint64_t last_command_seq = 0;
   while (!ctx.stop_requested()) {
     if (!io.measured.wait(seen_sample ? sample_timeout : nanoseconds(milliseconds(100)))) {
@@ -92,15 +93,16 @@ int run_servo(service::ServiceContext& ctx) {
     // Newest sample only: in real time a late servo skips stale samples instead of queueing.
     if (!io.measured.take_latest(m)) continue;
     seen_sample = true;
-    if (with_supervisor) collect_setpoint(io, m.seq, setpoint_wait, sp, have_sp);
-    signals::ServoSetpoint used = sp;
-    const bool refuse = have_sp && sp.valid && !within_travel(sp, limits);
+    if (with_supervisor) collect_setpoints(io, m.seq, setpoint_wait, setpoints);
+    const signals::ServoSetpoint* sp = setpoints.select(m.seq);
+    signals::ServoSetpoint used = sp != nullptr ? *sp : signals::ServoSetpoint{};
+    const bool refuse = sp != nullptr && sp->valid && !within_travel(*sp, limits);
     if (refuse) used.valid = false;  // hold where the rig is
     if (refuse && !refusing) {
       ctx.status->post_event(signals::Severity::error, 3, "set-point outside the travel limit refused: holding", m.t);
     }
     refusing = refuse;
-    const auto out = node.on_sample(m, have_sp ? &used : nullptr);
+    const auto out = node.on_sample(m, sp != nullptr ? &used : nullptr);
     last_command_seq = out.command.seq;
     io.commands.publish(out.command);
     io.telemetry.publish(out.telemetry);

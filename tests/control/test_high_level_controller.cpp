@@ -102,6 +102,54 @@ TEST(HighLevelController, RejectsNonPositiveSamplePeriod) {
   EXPECT_THROW(HighLevelController{cfg}, std::invalid_argument);
 }
 
+TEST(HighLevelController, SetpointLeadIsOneSampleOnlyForVirtualModelFeedback) {
+  EXPECT_EQ(setpoint_lead(FeedbackSource::virtual_model), 1u);
+  EXPECT_EQ(setpoint_lead(FeedbackSource::measured), 0u);
+}
+
+TEST(HighLevelController, NextSampleLinkStateAdvancesPositionsAtConstantRates) {
+  Rigid3State x;
+  x << 0.1, -0.2, 1.0, 0.3, -0.4, 2.0;
+  const Rigid3State n = next_sample_link_state(x, 5e-4);
+  EXPECT_DOUBLE_EQ(n(0), 0.1 + 5e-4 * 0.3);
+  EXPECT_DOUBLE_EQ(n(1), -0.2 - 5e-4 * 0.4);
+  EXPECT_DOUBLE_EQ(n(2), 1.0 + 5e-4 * 2.0);
+  EXPECT_EQ(n.tail<3>(), x.tail<3>());
+}
+
+TEST(HighLevelController, TwoHopTimingGivesTheSameVirtualModelOneSampleEarlier) {
+  // Same-sample timing: step k with the reference at t_k. Two-hop: start_ahead at sample 0, then
+  // step k with the reference at t_{k+1}, giving sample k+1's set-point. The virtual model does
+  // not depend on the measurement, so both produce the same set-points and nu, bit for bit.
+  HighLevelConfig cfg;
+  const CircleTrajectory circle;
+  const Rigid3State x0 = periodic_x0();
+  HighLevelController same(cfg), ahead(cfg);
+  same.reset(x0);
+  const Vec2 nu0 = ahead.start_ahead(x0, circle.sample(0.0));
+  EXPECT_EQ(nu0, same.step(x0, circle.sample(0.0)).nu);
+  EXPECT_EQ(ahead.virtual_model().position(), same.virtual_model().position());
+  for (int k = 0; k < 200; ++k) {
+    const double T = cfg.sample_period;
+    const HighLevelOutput a = ahead.step(x0, circle.sample((k + 1) * T));
+    const HighLevelOutput b = same.step(x0, circle.sample((k + 1) * T));
+    ASSERT_EQ(a.nu, b.nu) << "k = " << k;
+    ASSERT_EQ(a.setpoints.position.x, b.setpoints.position.x);
+    ASSERT_EQ(a.setpoints.position.y1, b.setpoints.position.y1);
+    ASSERT_EQ(a.setpoints.velocity.x, b.setpoints.velocity.x);
+  }
+}
+
+TEST(HighLevelController, StartAheadIgnoresNonFiniteInput) {
+  HighLevelController c(HighLevelConfig{});
+  const Rigid3State x0 = periodic_x0();
+  c.reset(x0);
+  Rigid3State bad = x0;
+  bad(0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(c.start_ahead(bad, CircleTrajectory().sample(0.0)), Vec2::Zero());
+  EXPECT_EQ(c.virtual_model().position(), Vec2(x0.head<2>()));
+}
+
 /// e(t) = (e0 + (50 e0 + e0') t) exp(-50 t): the continuous error of (3.11) with k0 = 100, k1 = 2500.
 double double_pole_error(double e0, double e0_dot, double t) {
   return (e0 + (50.0 * e0 + e0_dot) * t) * std::exp(-50.0 * t);

@@ -7,6 +7,8 @@
 #include <string>
 
 #include "hdrive/control/experiments.h"
+#include "hdrive/control/io_linearizing_law.h"
+#include "hdrive/control/outer_loop.h"
 #include "hdrive/model/machine_coordinates.h"
 #include "hdrive/nodes/supervisor_node.h"
 
@@ -165,13 +167,15 @@ TEST_F(Supervisor, UnknownExperimentRefusedAndNothingChanges) {
 }
 
 TEST_F(Supervisor, StartIsBumpless) {
-  // Start from the periodic experiment's initial state with the link spinning: the first
-  // running set-point is the measured position and velocity, not the circle's start (0, 0.2).
+  // Start from the periodic experiment's initial state with the link spinning. Two-hop timing
+  // (virtual_model feedback): the start sample k0 keeps the hold set-point sent with k0-1; the
+  // set-point sent with k0 is for k0+1: the virtual model seeded at the measured position and
+  // velocity of k0 (not the circle's start (0, 0.2)), one period on under nu_0 of (3.11).
   const Experiment e = periodic_experiment();
   q = e.x0.head<3>();
   const Vec3 q_dot{0.03, -0.02, 1.5};
   ASSERT_TRUE(send(CommandKind::enable).accepted);
-  (void)node.on_sample(sample(k++, q, q_dot));
+  const auto hold = node.on_sample(sample(k++, q, q_dot));
   ASSERT_TRUE(send(CommandKind::start, "periodic").accepted);
   EXPECT_EQ(node.state(), SupervisorState::running);
   const auto m = sample(k++, q, q_dot);
@@ -179,25 +183,134 @@ TEST_F(Supervisor, StartIsBumpless) {
   EXPECT_EQ(out.telemetry.state, SupervisorState::running);
   EXPECT_TRUE(out.setpoint.enable);
   EXPECT_TRUE(out.setpoint.valid);
-  EXPECT_NEAR(out.setpoint.x_pos, m.x, 1e-15);
-  EXPECT_NEAR(out.setpoint.y1_pos, m.y1, 1e-15);
-  EXPECT_NEAR(out.setpoint.y2_pos, m.y2, 1e-15);
-  EXPECT_NEAR(out.setpoint.x_vel, m.x_dot, 1e-15);
-  EXPECT_NEAR(out.setpoint.y1_vel, m.y1_dot, 1e-15);
-  EXPECT_NEAR(out.setpoint.y2_vel, m.y2_dot, 1e-15);
-  // The reference is the experiment's at experiment time 0, whatever the clock says.
-  const TrajectorySample ref = e.reference->sample(0.0);
-  EXPECT_EQ(out.telemetry.r_x_ref, ref.position(0));
-  EXPECT_EQ(out.telemetry.r_y_ref, ref.position(1));
-  EXPECT_NEAR(out.telemetry.e_r_x, q(0) - ref.position(0), 1e-15);
-  EXPECT_EQ(out.setpoint.measured_seq, m.seq);
+  EXPECT_EQ(out.setpoint.measured_seq, m.seq + 1);
   EXPECT_EQ(out.setpoint.t, m.t);
-  // Ten samples later the reference has advanced by ten periods of experiment time.
+  const TrajectorySample ref0 = e.reference->sample(0.0);
+  const Vec2 nu0 = outer_loop_acceleration(OuterLoopGains{}, q.head<2>(), q_dot.head<2>(), ref0);
+  const Vec2 r1 = q.head<2>() + kPeriod * q_dot.head<2>() + 0.5 * kPeriod * kPeriod * nu0;
+  const Vec2 v1 = q_dot.head<2>() + kPeriod * nu0;
+  const MachinePosition p1 = machine_from_link(MachineGeometry{}, Vec3{r1(0), r1(1), q(2)});
+  EXPECT_NEAR(out.setpoint.x_pos, p1.x, 1e-15);
+  EXPECT_NEAR(out.setpoint.y1_pos, p1.y1, 1e-15);
+  EXPECT_NEAR(out.setpoint.y2_pos, p1.y2, 1e-15);
+  EXPECT_NEAR(out.setpoint.x_vel, -v1(1), 1e-14);
+  EXPECT_NEAR(out.setpoint.y1_vel, v1(0), 1e-14);
+  // Its reference is the experiment's at t_{k0+1}: experiment time T, whatever the clock says.
+  const TrajectorySample ref1 = e.reference->sample(kPeriod);
+  const Vec2 nu1 = outer_loop_acceleration(OuterLoopGains{}, r1, v1, ref1);
+  EXPECT_NEAR(out.setpoint.y1_acc, nu1(0), 1e-9);
+  EXPECT_NEAR(out.setpoint.x_acc, -nu1(1), 1e-9);
+  // The start sample is answered with the hold set-point (the measured position, no currents);
+  // its row reports the experiment's start as the model has it: reference and nu at time 0.
+  EXPECT_EQ(hold.setpoint.x_pos, m.x);
+  EXPECT_EQ(hold.setpoint.y1_i_ff, 0.0);
+  EXPECT_EQ(out.telemetry.r_x_ref, ref0.position(0));
+  EXPECT_EQ(out.telemetry.r_y_ref, ref0.position(1));
+  EXPECT_NEAR(out.telemetry.e_r_x, q(0) - ref0.position(0), 1e-15);
+  EXPECT_NEAR(out.telemetry.nu_x, nu0(0), 1e-9);
+  EXPECT_NEAR(out.telemetry.r_x_virtual, q(0), 1e-15);
+  EXPECT_EQ(out.telemetry.i_y_ff, 0.0);
+  EXPECT_EQ(out.telemetry.measured_seq, m.seq);
+  // The next row: the reference at experiment time T and the model where the set-point put it.
+  const auto next = node.on_sample(sample(k++, q, q_dot));
+  EXPECT_EQ(next.telemetry.r_x_ref, ref1.position(0));
+  EXPECT_EQ(next.telemetry.r_y_ref, ref1.position(1));
+  EXPECT_NEAR(next.telemetry.r_x_virtual, r1(0), 1e-15);
+  EXPECT_NEAR(next.telemetry.e_r_x, q(0) - ref1.position(0), 1e-15);
+  EXPECT_NEAR(next.telemetry.nu_x, nu1(0), 1e-9);
+  // Ten samples after the start the row's reference has advanced by ten periods.
   SupervisorNodeOutput later;
-  for (int i = 0; i < 10; ++i) later = node.on_sample(sample(k++, q, q_dot));
+  for (int i = 0; i < 9; ++i) later = node.on_sample(sample(k++, q, q_dot));
   const TrajectorySample ref10 = e.reference->sample(10 * kPeriod);
   EXPECT_NEAR(later.telemetry.r_x_ref, ref10.position(0), 1e-12);
   EXPECT_NEAR(later.telemetry.r_y_ref, ref10.position(1), 1e-12);
+}
+
+TEST_F(Supervisor, MeasuredFeedbackKeepsTheSameSampleTiming) {
+  // measured feedback needs r, r' of the sample itself: set-point k from sample k (three hops),
+  // the first running set-point is the measured position and velocity, reference at time 0.
+  SupervisorNodeConfig c = config();
+  c.controller.feedback = FeedbackSource::measured;
+  SupervisorNode n(c);
+  const Experiment e = periodic_experiment();
+  q = e.x0.head<3>();
+  const Vec3 q_dot{0.03, -0.02, 1.5};
+  ASSERT_TRUE(n.handle(cmd(CommandKind::enable)).accepted);
+  const auto hold = n.on_sample(sample(k++, q, q_dot));
+  EXPECT_EQ(hold.setpoint.measured_seq, k - 1);
+  ASSERT_TRUE(n.handle(cmd(CommandKind::start, "periodic")).accepted);
+  const auto m = sample(k++, q, q_dot);
+  const auto out = n.on_sample(m);
+  EXPECT_EQ(out.setpoint.measured_seq, m.seq);
+  EXPECT_NEAR(out.setpoint.x_pos, m.x, 1e-15);
+  EXPECT_NEAR(out.setpoint.y1_pos, m.y1, 1e-15);
+  EXPECT_NEAR(out.setpoint.x_vel, m.x_dot, 1e-15);
+  EXPECT_NEAR(out.setpoint.y1_vel, m.y1_dot, 1e-15);
+  const TrajectorySample ref = e.reference->sample(0.0);
+  EXPECT_EQ(out.telemetry.r_x_ref, ref.position(0));
+  EXPECT_NEAR(out.telemetry.e_r_x, q(0) - ref.position(0), 1e-15);
+  // The feed-forward is the IO law at the measured state of the same sample.
+  Rigid3State x;
+  x << q, q_dot;
+  const Vec2 u = io_linearizing_currents(c.controller.model, x, Vec2{out.telemetry.nu_x, out.telemetry.nu_y});
+  EXPECT_NEAR(out.setpoint.y1_i_ff, u(0), 1e-9 * std::abs(u(0)));
+  EXPECT_NEAR(out.setpoint.x_i_ff, u(1), 1e-9 * std::abs(u(1)));
+}
+
+TEST_F(Supervisor, TwoHopFeedForwardIsTheIoLawAtTheLinkStateOneSampleOn) {
+  to_running();
+  const Vec3 q_dot{0.1, -0.05, 2.0};
+  const auto m = sample(k++, q, q_dot);
+  const auto out = node.on_sample(m);
+  Rigid3State x;
+  x << q, q_dot;
+  const Vec2 nu{out.setpoint.y1_acc, -out.setpoint.x_acc};
+  const Vec2 u = io_linearizing_currents(config().controller.model, next_sample_link_state(x, kPeriod), nu);
+  const Vec2 u_now = io_linearizing_currents(config().controller.model, x, nu);
+  ASSERT_GT((u - u_now).norm(), 1e-6) << "the two link states give distinguishable currents";
+  EXPECT_NEAR(out.setpoint.y1_i_ff, u(0), 1e-9 * std::abs(u(0)));
+  EXPECT_EQ(out.setpoint.y2_i_ff, out.setpoint.y1_i_ff);
+  EXPECT_NEAR(out.setpoint.x_i_ff, u(1), 1e-9 * std::abs(u(1)));
+  // The next row reports the same set-point's currents, and its nu.
+  const auto next = node.on_sample(sample(k++, q, q_dot));
+  EXPECT_EQ(next.telemetry.i_y_ff, out.setpoint.y1_i_ff);
+  EXPECT_EQ(next.telemetry.i_x_ff, out.setpoint.x_i_ff);
+  EXPECT_EQ(next.telemetry.nu_x, nu(0));
+}
+
+TEST_F(Supervisor, TwoHopStateChangesReachTheSetpointForTheNextSample) {
+  // Every set-point names the sample after the one it was computed from, in every state.
+  for (int i = 0; i < 2; ++i) {
+    const auto idle = step();
+    EXPECT_EQ(idle.setpoint.measured_seq, k);
+  }
+  to_running();
+  const auto running = step();
+  EXPECT_EQ(running.setpoint.measured_seq, k);
+  EXPECT_TRUE(running.setpoint.enable);
+  // A fault at sample k disables the set-point for k+1; sample k's own (sent with k-1) enabled.
+  const auto fault = node.on_sample(sample(k++, Vec3{1.0, 0.0, 0.0}));
+  EXPECT_EQ(node.state(), SupervisorState::fault);
+  EXPECT_EQ(fault.setpoint.measured_seq, k);
+  expect_disabled(fault);
+  EXPECT_EQ(fault.telemetry.state, SupervisorState::fault);
+  EXPECT_NE(fault.telemetry.r_x_ref, 0.0) << "the row describes the set-point sample k is answered with";
+  // A non-finite sample: the disabling set-point is for the sample after it too.
+  signals::MeasuredState bad = sample(k++, q);
+  bad.x = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(node.on_sample(bad).setpoint.measured_seq, bad.seq + 1);
+}
+
+TEST_F(Supervisor, TwoHopMissingSampleDisablesTheSampleAfterTheLastOne) {
+  // The set-point sent with the last sample seen (seq L) is for L+1; the disable after the
+  // timeout is stamped L+1 too, so the servo's ring takes it instead (later arrival on a tie).
+  to_running();
+  const auto last = step();
+  const auto missing = node.on_missing_sample();
+  EXPECT_EQ(missing.setpoint.measured_seq, last.setpoint.measured_seq);
+  EXPECT_EQ(missing.telemetry.measured_seq, last.telemetry.measured_seq);
+  EXPECT_EQ(missing.setpoint.t, last.setpoint.t);
+  expect_disabled(missing);
 }
 
 TEST_F(Supervisor, StopAndHoldFromRunningLatchTheMeasuredPosition) {

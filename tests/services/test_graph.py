@@ -418,9 +418,10 @@ def bad_commands_and_config(g, c):
             c.check(ack is not None and ack[0] == 1, "%s accepted: %s" % (name, ack))
     logged = log.one("SELECT COUNT(*) FROM operator_command WHERE client_id = 4242")
     c.check(logged == 10 - rejected, "every command sent was logged (%d of %d)" % (logged, 10 - rejected))
-    # In real time the servo waits half a period for the set-point of its own sample and otherwise
-    # uses the newest it has, so it may follow a disable one sample late: a command is wrong only
-    # when the set-points of its sample and of the one before both disabled.
+    # In real time the servo uses the set-point for its sample (sent with the sample before, two
+    # hops per cycle) if it has arrived, else the newest one for an earlier sample, so it may follow
+    # a disable one sample late: a command is wrong only when the set-points for its sample and for
+    # the one before both disabled.
     enabled = log.one("SELECT COUNT(*) FROM current_command c JOIN servo_setpoint s ON s.measured_seq = c.measured_seq "
                       "JOIN servo_setpoint p ON p.measured_seq = c.measured_seq - 1 "
                       "WHERE s.enable = 0 AND p.enable = 0 AND c.enable = 1")

@@ -38,8 +38,9 @@ void expect_same_bits(const SampleRecord& a, const SampleRecord& b, std::size_t 
 }
 
 /// The loop as closed_loop.h documents it, composed here from the nodes:
-///   measured_k = plant; (setpoint_k, telemetry_k) = supervisor(measured_k);
-///   command_k = servo(measured_k, setpoint_k); the plant holds command_k over [t_k, t_k+1).
+///   measured_k = plant; (setpoint, telemetry_k) = supervisor(measured_k), the set-point for
+///   sample k + lead; command_k = servo(measured_k, the newest set-point for sample k or earlier,
+///   else the newest); the plant holds command_k over [t_k, t_k+1).
 /// x0 may differ from the experiment's initial state (ClosedLoop always uses the experiment's).
 class DocumentedLoop {
  public:
@@ -60,7 +61,12 @@ class DocumentedLoop {
     const auto sup = supervisor_.on_sample(r.measured);
     r.setpoint = sup.setpoint;
     r.supervisor = sup.telemetry;
-    const auto servo = servo_.on_sample(r.measured, &r.setpoint);
+    sent_.push_back(sup.setpoint);
+    const signals::ServoSetpoint* use = &sent_.back();  // nothing for k or earlier: the newest
+    for (const auto& s : sent_) {
+      if (s.measured_seq <= r.measured.seq && (use->measured_seq > r.measured.seq || s.measured_seq >= use->measured_seq)) use = &s;
+    }
+    const auto servo = servo_.on_sample(r.measured, use);
     r.command = servo.command;
     r.servo = servo.telemetry;
     (void)plant_.apply(r.command);
@@ -73,6 +79,7 @@ class DocumentedLoop {
   nodes::SimNode plant_;
   nodes::SupervisorNode supervisor_;
   nodes::ServoNode servo_;
+  std::vector<signals::ServoSetpoint> sent_;  // every set-point so far
   std::uint64_t steps_ = 0;
 };
 
@@ -122,12 +129,17 @@ TEST(ClosedLoop, SampleClockAndLength) {
     ASSERT_EQ(r.measured.seq, k);
     ASSERT_EQ(r.measured.t, static_cast<double>(k) * (1.0 / 4000.0)) << k;
     ASSERT_EQ(r.command.measured_seq, k);
-    ASSERT_EQ(r.setpoint.measured_seq, k);
+    ASSERT_EQ(r.setpoint.measured_seq, k + 1) << "vimfc: the set-point sent with sample k is for k+1";
     ASSERT_EQ(r.truth.seq, k);
     ++k;
   }
   EXPECT_EQ(k, 1000u);
   EXPECT_FALSE(loop.step(r));  // stays over
+  // ideal closes (3.11) on the measured outputs: the set-point of sample k comes from sample k.
+  c.controller = ControllerKind::ideal;
+  ClosedLoop same(c);
+  for (k = 0; same.step(r); ++k) ASSERT_EQ(r.setpoint.measured_seq, k);
+  EXPECT_EQ(k, 1000u);
   // The experiment's own length when no duration is given.
   const ClosedLoop full(config("constant", ControllerKind::vimfc, PlantKind::rigid3, 0.0));
   EXPECT_DOUBLE_EQ(full.duration(), constant_experiment().duration);

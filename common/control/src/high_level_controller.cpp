@@ -26,8 +26,22 @@ HighLevelController::HighLevelController(const HighLevelConfig& config) : config
   }
 }
 
+Rigid3State next_sample_link_state(const Rigid3State& x, double dt) {
+  Rigid3State next = x;
+  next.head<3>() += dt * x.tail<3>();
+  return next;
+}
+
 void HighLevelController::reset(const Rigid3State& measured) {
   model_.seed(measured.head<2>(), measured.segment<2>(3));
+}
+
+Vec2 HighLevelController::start_ahead(const Rigid3State& measured, const TrajectorySample& ref) {
+  if (!measured.allFinite() || !all_finite(ref)) return Vec2::Zero();
+  reset(measured);
+  const Vec2 nu = outer_loop_acceleration(config_.gains, model_.position(), model_.velocity(), ref);
+  model_.advance(nu, config_.sample_period);
+  return nu;
 }
 
 HighLevelOutput HighLevelController::step(const Rigid3State& measured, const TrajectorySample& ref) {

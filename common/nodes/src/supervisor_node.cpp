@@ -18,6 +18,20 @@ Rigid3State link_state(const MachineGeometry& g, const signals::MeasuredState& m
   return x;
 }
 
+/// The running row's reference, nu and virtual model position.
+void set_reference(signals::SupervisorTelemetry& tm, const TrajectorySample& ref, const Vec2& nu, const Vec2& virtual_position) {
+  tm.r_x_ref = ref.position(0);
+  tm.r_y_ref = ref.position(1);
+  tm.r_x_ref_dot = ref.velocity(0);
+  tm.r_y_ref_dot = ref.velocity(1);
+  tm.r_x_ref_ddot = ref.acceleration(0);
+  tm.r_y_ref_ddot = ref.acceleration(1);
+  tm.nu_x = nu(0);
+  tm.nu_y = nu(1);
+  tm.r_x_virtual = virtual_position(0);
+  tm.r_y_virtual = virtual_position(1);
+}
+
 }  // namespace
 
 signals::OperatorCommand operator_command(signals::CommandKind kind, const std::string& argument) {
@@ -67,7 +81,10 @@ const char* state_name(SupervisorState state) {
 }
 
 SupervisorNode::SupervisorNode(const SupervisorNodeConfig& config)
-    : config_(config), controller_(config.controller), source_(config.source) {}
+    : config_(config),
+      controller_(config.controller),
+      lead_(setpoint_lead(config.controller.feedback)),
+      source_(config.source) {}
 
 bool SupervisorNode::take_swap_completed() {
   const bool done = swap_completed_;
@@ -170,17 +187,24 @@ signals::CommandAck SupervisorNode::handle(const signals::OperatorCommand& c) {
   return ack;
 }
 
+SupervisorNodeOutput SupervisorNode::disabled_output(std::uint64_t measured_seq) {
+  pending_ = {};  // the set-point published now disables: nothing to report for its sample
+  SupervisorNodeOutput out;
+  out.setpoint.seq = out.telemetry.seq = cycle_;
+  out.setpoint.measured_seq = measured_seq + lead_;
+  out.telemetry.measured_seq = measured_seq;
+  out.telemetry.state = state_;
+  return out;  // enable = false, valid = false
+}
+
 SupervisorNodeOutput SupervisorNode::on_missing_sample() {
   ++cycle_;
   if (state_ != SupervisorState::idle) enter_fault("measured state missing (plant source silent or dead)");
-  SupervisorNodeOutput out;
-  out.setpoint.seq = out.telemetry.seq = cycle_;
-  out.telemetry.state = state_;
-  if (last_) {  // stamped with the last sample seen, so the log places the fault after it
-    out.setpoint.t = out.telemetry.t = last_->t;
-    out.setpoint.measured_seq = out.telemetry.measured_seq = last_->seq;
-  }
-  return out;  // enable = false, valid = false
+  // Stamped with the last sample seen, so the log places the fault after it; for the sample
+  // after it, so the servo takes this disable over the set-point sent with that sample.
+  SupervisorNodeOutput out = disabled_output(last_ ? last_->seq : 0);
+  if (last_) out.setpoint.t = out.telemetry.t = last_->t;
+  return out;
 }
 
 SupervisorNodeOutput SupervisorNode::on_sample(const signals::MeasuredState& m) {
@@ -202,10 +226,7 @@ SupervisorNodeOutput SupervisorNode::on_sample(const signals::MeasuredState& m) 
   }
   if (!signals::all_finite(m)) {
     if (enabled) enter_fault("measured state has a non-finite value");
-    SupervisorNodeOutput out;
-    out.setpoint.seq = out.telemetry.seq = cycle_;
-    out.telemetry.state = state_;
-    return out;
+    return disabled_output(m.seq);
   }
   const Rigid3State x = link_state(config_.controller.geometry, m);
   if (enabled && (std::abs(x(0)) > config_.travel_limit || std::abs(x(1)) > config_.travel_limit)) {
@@ -215,79 +236,96 @@ SupervisorNodeOutput SupervisorNode::on_sample(const signals::MeasuredState& m) 
   return output_for(m);
 }
 
-SupervisorNodeOutput SupervisorNode::output_for(const signals::MeasuredState& m) {
-  SupervisorNodeOutput out;
-  auto& sp = out.setpoint;
-  auto& tm = out.telemetry;
-  sp.seq = tm.seq = cycle_;
-  sp.t = tm.t = m.t;
-  sp.measured_seq = tm.measured_seq = m.seq;
-  const MachineGeometry& g = config_.controller.geometry;
-  const Rigid3State x = link_state(g, m);
-
-  if (state_ == SupervisorState::running && experiment_) {
-    if (!t_start_) {
-      t_start_ = m.t;
+void SupervisorNode::plan_running(const Rigid3State& x, double t, Plan& plan) {
+  const double T = config_.controller.sample_period;
+  if (!t_start_) {
+    t_start_ = t;
+    if (lead_ == 0) {
       controller_.reset(x);
-    }
-    const double te = m.t - *t_start_;
-    if (te > experiment_->duration) {
-      enter_hold();
     } else {
-      const TrajectorySample ref = experiment_->reference->sample(te);
-      const HighLevelOutput h = controller_.step(x, ref);
-      if (h.status == ControlStatus::invalid_input) {
-        enter_fault("controller rejected its input");
-      } else {
-        const ServoSetpoints& s = h.setpoints;
-        sp.enable = sp.valid = true;
-        sp.x_pos = s.position.x;
-        sp.y1_pos = s.position.y1;
-        sp.y2_pos = s.position.y2;
-        sp.x_vel = s.velocity.x;
-        sp.y1_vel = s.velocity.y1;
-        sp.y2_vel = s.velocity.y2;
-        // Accelerations in machine frame: Y axes follow r_x'', X follows -r_y'' (machine_coordinates.h).
-        sp.x_acc = -h.nu(1);
-        sp.y1_acc = sp.y2_acc = h.nu(0);
-        sp.x_i_ff = h.feed_forward.i_x;
-        sp.y1_i_ff = h.feed_forward.i_y1;
-        sp.y2_i_ff = h.feed_forward.i_y2;
-        tm.state = state_;
-        tm.r_x_ref = ref.position(0);
-        tm.r_y_ref = ref.position(1);
-        tm.r_x_ref_dot = ref.velocity(0);
-        tm.r_y_ref_dot = ref.velocity(1);
-        tm.r_x_ref_ddot = ref.acceleration(0);
-        tm.r_y_ref_ddot = ref.acceleration(1);
-        tm.e_r_x = x(0) - ref.position(0);
-        tm.e_r_y = x(1) - ref.position(1);
-        tm.nu_x = h.nu(0);
-        tm.nu_y = h.nu(1);
-        tm.r_x_virtual = controller_.virtual_model().position()(0);
-        tm.r_y_virtual = controller_.virtual_model().position()(1);
-        tm.i_y_ff = h.currents(0);
-        tm.i_x_ff = h.currents(1);
-        return out;
-      }
+      // Two hops: the start sample keeps the hold set-point sent with the sample before; the
+      // model moves on to the next sample. Its row reports the experiment's start as the model
+      // has it (reference and nu at experiment time 0, the seed), with the hold's zero currents.
+      const TrajectorySample ref0 = experiment_->reference->sample(0.0);
+      const Vec2 nu0 = controller_.start_ahead(x, ref0);
+      pending_ = {};
+      set_reference(pending_.telemetry, ref0, nu0, x.head<2>());
+      pending_.tracking = true;
     }
   }
-  if (state_ == SupervisorState::hold) {
-    if (hold_pending_) {
-      hold_position_ = {m.x, m.y1, m.y2, m.theta};
-      hold_pending_ = false;
-    }
-    sp.enable = sp.valid = true;
-    sp.x_pos = hold_position_.x;
-    sp.y1_pos = hold_position_.y1;
-    sp.y2_pos = hold_position_.y2;
-    const Vec3 q = link_from_machine(g, hold_position_);
-    tm.r_x_ref = tm.r_x_virtual = q(0);
-    tm.r_y_ref = tm.r_y_virtual = q(1);
-    tm.e_r_x = x(0) - q(0);
-    tm.e_r_y = x(1) - q(1);
+  const double te = t - *t_start_;
+  if (te > experiment_->duration) {
+    enter_hold();
+    return;
   }
-  tm.state = state_;
+  // The set-point is for sample k + lead: its reference, and the link state expected there.
+  const TrajectorySample ref = experiment_->reference->sample(te + static_cast<double>(lead_) * T);
+  const Vec2 virtual_position = controller_.virtual_model().position();  // at the set-point's sample
+  const HighLevelOutput h = controller_.step(lead_ == 0 ? x : next_sample_link_state(x, T), ref);
+  if (h.status == ControlStatus::invalid_input) {
+    enter_fault("controller rejected its input");
+    return;
+  }
+  auto& sp = plan.setpoint;
+  auto& tm = plan.telemetry;
+  const ServoSetpoints& s = h.setpoints;
+  sp.enable = sp.valid = true;
+  sp.x_pos = s.position.x;
+  sp.y1_pos = s.position.y1;
+  sp.y2_pos = s.position.y2;
+  sp.x_vel = s.velocity.x;
+  sp.y1_vel = s.velocity.y1;
+  sp.y2_vel = s.velocity.y2;
+  // Accelerations in machine frame: Y axes follow r_x'', X follows -r_y'' (machine_coordinates.h).
+  sp.x_acc = -h.nu(1);
+  sp.y1_acc = sp.y2_acc = h.nu(0);
+  sp.x_i_ff = h.feed_forward.i_x;
+  sp.y1_i_ff = h.feed_forward.i_y1;
+  sp.y2_i_ff = h.feed_forward.i_y2;
+  set_reference(tm, ref, h.nu, virtual_position);
+  tm.i_y_ff = h.currents(0);
+  tm.i_x_ff = h.currents(1);
+  plan.tracking = true;
+}
+
+void SupervisorNode::plan_hold(const signals::MeasuredState& m, Plan& plan) {
+  if (hold_pending_) {
+    hold_position_ = {m.x, m.y1, m.y2, m.theta};
+    hold_pending_ = false;
+  }
+  auto& sp = plan.setpoint;
+  sp.enable = sp.valid = true;
+  sp.x_pos = hold_position_.x;
+  sp.y1_pos = hold_position_.y1;
+  sp.y2_pos = hold_position_.y2;
+  const Vec3 q = link_from_machine(config_.controller.geometry, hold_position_);
+  plan.telemetry.r_x_ref = plan.telemetry.r_x_virtual = q(0);
+  plan.telemetry.r_y_ref = plan.telemetry.r_y_virtual = q(1);
+  plan.tracking = true;
+}
+
+SupervisorNodeOutput SupervisorNode::output_for(const signals::MeasuredState& m) {
+  const Rigid3State x = link_state(config_.controller.geometry, m);
+  Plan plan;  // the set-point for sample m.seq + lead_ and what it aims at
+  if (state_ == SupervisorState::running && experiment_) plan_running(x, m.t, plan);
+  if (state_ == SupervisorState::hold) plan_hold(m, plan);
+
+  // The telemetry row of sample m.seq reports the set-point the servo answers it with: the one
+  // planned now (lead 0) or with the sample before (lead 1), and the error of m against it.
+  SupervisorNodeOutput out;
+  if (lead_ == 0) pending_ = plan;
+  out.telemetry = pending_.telemetry;
+  if (pending_.tracking) {
+    out.telemetry.e_r_x = x(0) - pending_.telemetry.r_x_ref;
+    out.telemetry.e_r_y = x(1) - pending_.telemetry.r_y_ref;
+  }
+  if (lead_ != 0) pending_ = plan;
+  out.setpoint = plan.setpoint;
+  out.setpoint.seq = out.telemetry.seq = cycle_;
+  out.setpoint.t = out.telemetry.t = m.t;
+  out.setpoint.measured_seq = m.seq + lead_;
+  out.telemetry.measured_seq = m.seq;
+  out.telemetry.state = state_;
   return out;
 }
 

@@ -82,7 +82,8 @@ bool ClosedLoop::step(SampleRecord& out) {
   const auto sup = supervisor_.on_sample(out.measured);
   out.setpoint = sup.setpoint;
   out.supervisor = sup.telemetry;
-  const auto servo = servo_.on_sample(out.measured, &out.setpoint);
+  setpoints_.push(sup.setpoint);
+  const auto servo = servo_.on_sample(out.measured, setpoints_.select(out.measured.seq));
   out.servo = servo.telemetry;
   out.command = servo.command;
   plant_.apply(out.command);

@@ -17,7 +17,16 @@
 // Disturbances on the real axes (friction, cogging, model mismatch) are left to the servo's
 // integral action. `measured` closes (3.11) around the measured (r, r') instead; it reacts to
 // servo errors, at the price of a loop that interacts with the servo's dynamics.
+//
+// Timing (docs/control.md, "Two hops per cycle"): with virtual_model feedback nothing of the
+// set-point for sample k+1 but the link state needs sample k+1, so the supervisor computes it
+// from sample k (setpoint_lead() = 1) and the servo answers sample k without waiting for another
+// process. Then step() gets the reference at t_{k+1} and next_sample_link_state() of the
+// measured sample k, and start_ahead() brings the model to t_{k+1} at the start. measured
+// feedback needs r, r' of the same sample: lead 0, set-point k from sample k.
 #pragma once
+
+#include <cstdint>
 
 #include "hdrive/control/control_status.h"
 #include "hdrive/control/outer_loop.h"
@@ -39,6 +48,17 @@ struct HighLevelConfig {
   FeedbackSource feedback = FeedbackSource::virtual_model;
   double sample_period = 5e-4;      ///< control period T [s] (2 kHz)
 };
+
+/// How many samples after the measured sample it is computed from a set-point is for: 1 for
+/// virtual_model feedback (two hops per cycle), 0 for measured feedback (same sample).
+[[nodiscard]] constexpr std::uint64_t setpoint_lead(FeedbackSource f) {
+  return f == FeedbackSource::virtual_model ? 1 : 0;
+}
+
+/// The link state the IO law is evaluated at for the sample after the measured one `x` (dt
+/// later) under the two-hop timing: positions advanced at constant rates, q + dt q', rates held
+/// (docs/control.md, "Two hops per cycle", says why and what it costs).
+[[nodiscard]] Rigid3State next_sample_link_state(const Rigid3State& x, double dt);
 
 /// Servo set-points in machine coordinates (Y1 = Y2).
 struct ServoSetpoints {
@@ -62,6 +82,11 @@ class HighLevelController {
 
   /// Seed the virtual model from the measured link state (no jump at enable).
   void reset(const Rigid3State& measured);
+  /// Two-hop start at sample k: reset(measured), then advance the model to t_{k+1} holding nu_k
+  /// of (3.11) with `ref` (the reference at t_k); returns nu_k [m/s^2]. Sample k itself keeps the
+  /// set-point already sent for it (hold); the next step() is for sample k+1. Non-finite input:
+  /// nothing changes, returns zero.
+  Vec2 start_ahead(const Rigid3State& measured, const TrajectorySample& ref);
 
   /// One control period. Non-finite measured state or reference: zero outputs, status
   /// invalid_input, virtual model not advanced.

@@ -11,6 +11,18 @@
 // controller reporting invalid input, or (hardware source only) a sample flagged with a latched
 // bridge interlock (amp_fault, limit_switch, watchdog) while enabled.
 //
+// Timing (docs/control.md, "Two hops per cycle"): the set-point computed from sample k is for
+// sample k + setpoint_lead(feedback) and says so in measured_seq: k+1 with virtual_model
+// feedback (the default), k with measured feedback. So with lead 1 every state change decided at
+// sample k (a command handled before it, the end of the experiment, a fault) reaches the servo
+// at sample k+1, the first running sample keeps the hold set-point, and the reference of the
+// set-point is the experiment's at t_{k+1}. The telemetry row of sample k describes the set-point
+// the servo answers sample k with (sent with sample k-1 under lead 1) and the tracking error of
+// sample k against its reference; `state` is the state after sample k. The start sample's row
+// (its set-point is the hold one) reports the experiment's reference at time 0, the nu the model
+// starts with and the model's seed, with zero currents, so every running row has the experiment's
+// reference at its sample.
+//
 // Plant selection (issue 6, docs/bridge.md "Runtime swap"): the node holds the selected plant
 // source and accepts measured samples only from it (accepts()); the service drops the others
 // before on_sample. `select-plant sim|hardware` is carried out only in idle (amplifiers off):
@@ -74,12 +86,25 @@ class SupervisorNode {
   [[nodiscard]] const std::optional<signals::MeasuredState>& last_sample() const { return last_; }
 
  private:
+  /// A set-point and the telemetry fields describing it (references, nu, IO-law currents).
+  struct Plan {
+    signals::ServoSetpoint setpoint{};
+    signals::SupervisorTelemetry telemetry{};
+    bool tracking = false;  // hold or running: the tracking error against it is reported
+  };
+
   void enter_fault(const std::string& reason);
   void enter_hold();
+  void plan_running(const Rigid3State& x, double t, Plan& plan);
+  void plan_hold(const signals::MeasuredState& m, Plan& plan);
   [[nodiscard]] SupervisorNodeOutput output_for(const signals::MeasuredState& m);
+  /// Amplifiers off from the sample after `measured_seq` (lead 1) or from it (lead 0).
+  [[nodiscard]] SupervisorNodeOutput disabled_output(std::uint64_t measured_seq);
 
   SupervisorNodeConfig config_;
   HighLevelController controller_;
+  std::uint64_t lead_;  // setpoint_lead(): the set-point from sample k is for sample k + lead_
+  Plan pending_;        // the set-point for the sample after the last one (lead 1), for its telemetry row
   signals::SupervisorState state_ = signals::SupervisorState::idle;
   std::string fault_reason_;
   std::optional<Experiment> experiment_;

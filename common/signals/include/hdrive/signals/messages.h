@@ -47,7 +47,7 @@ using u32 = std::uint32_t;
 #define HDRIVE_SERVO_SETPOINT(F)                                       \
   F(u64, seq, "", "set-point number")                                 \
   F(double, t, "s", "t of the measured sample it was computed from")  \
-  F(u64, measured_seq, "", "seq of that measured sample")             \
+  F(u64, measured_seq, "", "seq of the measured sample it is for")    \
   F(bool, enable, "", "false: amplifiers off, zero current")          \
   F(bool, valid, "", "false: the servo holds position")               \
   HDRIVE_AXIS_SETPOINT(F, x)                                          \

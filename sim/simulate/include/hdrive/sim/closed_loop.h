@@ -1,8 +1,11 @@
 // The whole closed loop of Figure 3.2 in one process: plant source, supervisor and servo nodes
-// called in the order the distributed graph runs them in lockstep, so `hdrive simulate` and a
-// lockstep multi-process run compute the same samples:
-//   k: measured_k = plant; (setpoint_k, telemetry_k) = supervisor(measured_k);
-//      command_k = servo(measured_k, setpoint_k); plant holds command_k over [t_k, t_k+1).
+// with the timing of the distributed graph in lockstep, so `hdrive simulate` and a lockstep
+// multi-process run compute the same samples (docs/control.md, "Two hops per cycle"):
+//   k: measured_k = plant; (setpoint, telemetry_k) = supervisor(measured_k), the set-point for
+//      sample k + lead (setpoint_lead(): 1 for vimfc, whose loop closes on the virtual model;
+//      0 for ideal, closed on the measurement); command_k = servo(measured_k, the set-point a
+//      SetpointRing holding the newest set-points selects for k: the one sent with k-1 under
+//      lead 1, none at k = 0); plant holds command_k over [t_k, t_k+1).
 #pragma once
 
 #include <memory>
@@ -11,6 +14,7 @@
 #include "hdrive/model/plant.h"
 #include "hdrive/model/tilt4.h"
 #include "hdrive/nodes/servo_node.h"
+#include "hdrive/nodes/setpoint_ring.h"
 #include "hdrive/nodes/sim_node.h"
 #include "hdrive/nodes/supervisor_node.h"
 
@@ -35,7 +39,7 @@ struct SimulationConfig {
 /// Everything one sample produced, as the graph's topics carry it.
 struct SampleRecord {
   signals::MeasuredState measured;
-  signals::ServoSetpoint setpoint;
+  signals::ServoSetpoint setpoint;  ///< sent with this sample (for sample measured.seq + lead)
   signals::SupervisorTelemetry supervisor;
   signals::ServoTelemetry servo;
   signals::CurrentCommand command;
@@ -70,6 +74,7 @@ class ClosedLoop {
   nodes::SimNode plant_;
   nodes::SupervisorNode supervisor_;
   nodes::ServoNode servo_;
+  nodes::SetpointRing setpoints_;
 };
 
 }  // namespace hdrive::sim

@@ -1,0 +1,41 @@
+// The servo's choice of set-point for a measured sample (hdrive-servo and `hdrive simulate`).
+//
+// The supervisor sends the set-point for sample k+1 with sample k under virtual_model feedback
+// (setpoint_lead() = 1, docs/control.md "Two hops per cycle"), so a set-point for a later
+// sample can arrive before the servo has answered the current one. The ring keeps the newest
+// kSize arrivals (fixed storage, no allocation) and select(k) returns, for sample k, the one with
+// the largest measured_seq <= k, the later arrival on a tie (a supervisor's disable after a
+// missing sample, or a restarted supervisor, replaces what was sent for that sample). When none
+// is <= k (the first sample under lead 1, or a set-point claiming a future sample) it returns the
+// newest arrival: the servo takes its enable and, its measured_seq being ahead, holds.
+// Set-points from an earlier plant source (higher seq after a swap) leave after kSize arrivals.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "hdrive/signals/messages.h"
+
+namespace hdrive::nodes {
+
+class SetpointRing {
+ public:
+  static constexpr std::size_t kSize = 4;
+
+  void push(const signals::ServoSetpoint& s);
+  /// The set-point for sample k (see the header comment); nullptr before the first push.
+  [[nodiscard]] const signals::ServoSetpoint* select(std::uint64_t k) const;
+  /// True once a set-point for sample k or a later one has arrived: from then on select(k) is
+  /// final (the supervisor sends them in sample order), so a servo that must use exactly the
+  /// set-point of its sample (lockstep, lead 0) waits for this.
+  [[nodiscard]] bool covers(std::uint64_t k) const;
+  [[nodiscard]] bool empty() const { return count_ == 0; }
+
+ private:
+  std::array<signals::ServoSetpoint, kSize> slots_{};
+  std::size_t next_ = 0;   // slot the next arrival goes to
+  std::size_t count_ = 0;  // filled slots
+};
+
+}  // namespace hdrive::nodes
