@@ -130,24 +130,30 @@ int run_supervisor(service::ServiceContext& ctx) {
       seen_sample = false;  // one fault per outage; wait quietly for the source to return
     } else {
       const double start = runtime::monotonic_now();
-      // Newest sample of the selected source; any other source's samples never reach the node.
+      auto serve = [&] {
+        const auto out = node.on_sample(m);
+        if (node.take_swap_completed()) {
+          ctx.status->post_event(signals::Severity::info, 22, feeds_message(m.source), m.t);
+          std::fprintf(stderr, "hdrive-supervisor: plant source %s feeds the loop from seq %llu (x %.4f, y1 %.4f, y2 %.4f m)\n",
+                       nodes::plant_source_name(m.source), static_cast<unsigned long long>(m.seq), m.x, m.y1, m.y2);
+        }
+        io.setpoints.publish(out.setpoint);
+        io.telemetry.publish(out.telemetry);
+      };
+      // Only the selected source's samples reach the node. Real time: the newest (a late
+      // supervisor skips stale samples). Lockstep: every one in order, as `hdrive simulate`; with
+      // two hops per cycle the servo does not wait for the set-point of a sample, so the plant
+      // can publish the next sample before this one was served.
       bool got = false;
       io.measured.take_each([&](const signals::MeasuredState& s) {
-        if (node.accepts(s)) {
-          m = s;
-          got = true;
-        }
+        if (!node.accepts(s)) return;
+        m = s;
+        got = true;
+        if (lockstep) serve();
       });
       if (!got) continue;
       seen_sample = true;
-      const auto out = node.on_sample(m);
-      if (node.take_swap_completed()) {
-        ctx.status->post_event(signals::Severity::info, 22, feeds_message(m.source), m.t);
-        std::fprintf(stderr, "hdrive-supervisor: plant source %s feeds the loop from seq %llu (x %.4f, y1 %.4f, y2 %.4f m)\n",
-                     nodes::plant_source_name(m.source), static_cast<unsigned long long>(m.seq), m.x, m.y1, m.y2);
-      }
-      io.setpoints.publish(out.setpoint);
-      io.telemetry.publish(out.telemetry);
+      if (!lockstep) serve();
       stats.record(start, runtime::monotonic_now());
       ctx.status->publish_stats(stats.snapshot());
     }
