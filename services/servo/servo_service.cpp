@@ -58,13 +58,10 @@ int run_servo(service::ServiceContext& ctx) {
   const nodes::SupervisorNodeConfig limits = sim::supervisor_node_config(d.simulation);
   ServoIo io(*ctx.participant);
   const bool with_supervisor = service::lists(d, "supervisor");
-  // Lockstep: the servo waits for the set-point of its sample, as `hdrive simulate` uses it. Real
-  // time: under virtual_model feedback that set-point was sent with the sample before (two hops
-  // per cycle), so the servo never waits; under measured feedback it waits up to half a period
-  // for it. Either way it then uses the newest it has for its sample (SetpointRing).
-  const bool same_sample = setpoint_lead(limits.controller.feedback) == 0;
-  const auto setpoint_wait = duration_cast<nanoseconds>(
-      duration<double>(lockstep ? d.lockstep_timeout : same_sample ? 0.5 * period : 0.0));
+  // Two hops per cycle (docs/control.md): no wait in real time under the virtual model; then the
+  // newest set-point for the sample or an earlier one (SetpointRing).
+  const auto setpoint_wait = duration_cast<nanoseconds>(duration<double>(
+      nodes::setpoint_wait(lockstep, limits.controller.feedback, period, d.lockstep_timeout)));
   const auto sample_timeout = duration_cast<nanoseconds>(
       duration<double>(lockstep ? d.lockstep_timeout : d.sample_timeout_periods * period));
 

@@ -15,6 +15,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "hdrive/control/high_level_controller.h"
 #include "hdrive/signals/messages.h"
 
 namespace hdrive::nodes {
@@ -37,5 +38,15 @@ class SetpointRing {
   std::size_t next_ = 0;   // slot the next arrival goes to
   std::size_t count_ = 0;  // filled slots
 };
+
+/// How long [s] the servo waits for a set-point covering its sample once it has the sample:
+/// lockstep: up to `lockstep_timeout` (the set-point of its sample, as `hdrive simulate` uses it);
+/// real time: half a period with measured feedback (same-sample set-points), never with
+/// virtual_model feedback (the set-point was sent with the sample before).
+[[nodiscard]] constexpr double setpoint_wait(bool lockstep, FeedbackSource feedback, double period,
+                                             double lockstep_timeout) {
+  if (lockstep) return lockstep_timeout;
+  return setpoint_lead(feedback) == 0 ? 0.5 * period : 0.0;
+}
 
 }  // namespace hdrive::nodes
