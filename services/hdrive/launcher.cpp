@@ -45,6 +45,27 @@ Launcher::Launcher(service::DeploymentConfig deployment, LaunchOptions options)
 
 Launcher::~Launcher() { stop_all(); }
 
+namespace {
+
+/// RouDi's scheduling (docs/deployment.md "Real-time settings"): SCHED_FIFO kRoudiPriority on CPU 0
+/// of a machine with more than one CPU (the loop threads use the last one); unchanged where refused.
+constexpr int kRoudiPriority = 85;
+void set_roudi_policy() {
+  const sched_param fifo{kRoudiPriority};
+  if (sched_setscheduler(0, SCHED_FIFO, &fifo) != 0) {
+    const sched_param normal{};
+    (void)sched_setscheduler(0, SCHED_OTHER, &normal);
+  }
+  if (sysconf(_SC_NPROCESSORS_ONLN) > 1) {
+    cpu_set_t cpus;
+    CPU_ZERO(&cpus);
+    CPU_SET(0, &cpus);
+    (void)sched_setaffinity(0, sizeof cpus, &cpus);
+  }
+}
+
+}  // namespace
+
 void Launcher::spawn(Child& c, const std::vector<std::string>& argv) {
   int fds[2];
   if (pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
@@ -56,10 +77,16 @@ void Launcher::spawn(Child& c, const std::vector<std::string>& argv) {
     close(fds[0]);
     close(fds[1]);
     setpgid(0, 0);  // Ctrl-C reaches the launcher only; it stops the children in order
-    // Children start with SCHED_OTHER whatever the launcher runs with (chrt): RouDi keeps it (off
-    // the data path), services set their loop thread only (docs/deployment.md "Real-time settings").
-    const sched_param normal{};
-    (void)sched_setscheduler(0, SCHED_OTHER, &normal);
+    // Children start with SCHED_OTHER whatever the launcher runs with (chrt): services set their
+    // loop thread only. RouDi gets FIFO above the loops, off the loop CPU, where permitted:
+    // iceoryx 2.0's discovery locks each publisher port's (non-PI) mutex that publish() takes
+    // too, so a RouDi preempted while holding it stalls a loop (docs/deployment.md).
+    if (c.name == "roudi") {
+      set_roudi_policy();
+    } else {
+      const sched_param normal{};
+      (void)sched_setscheduler(0, SCHED_OTHER, &normal);
+    }
     std::vector<char*> args;
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);

@@ -9,8 +9,10 @@ case "$1" in
     "$PROBE" --role check-roudi; rc=$?
     if [ $rc = 0 ]; then echo "RouDi already running; using it"; exit 0; fi
     if [ $rc = 3 ]; then echo "a RouDi runs but is stuck (not reading its socket): restart it (docs/transport.md)"; exit 1; fi
-    # SCHED_OTHER whatever ctest runs with: RouDi is off the data path (docs/deployment.md).
-    setsid chrt --other 0 iox-roudi -c "$SRC/deploy/roudi.toml" > "$WORK/roudi.log" 2>&1 < /dev/null &
+    # As hdrive launch starts it: FIFO 85 on CPU 0 where permitted, else SCHED_OTHER whatever
+    # ctest runs with (docs/deployment.md "Real-time settings").
+    policy=(chrt --other 0); chrt -f 85 true 2> /dev/null && policy=(chrt -f 85 taskset -c 0)
+    setsid "${policy[@]}" iox-roudi -c "$SRC/deploy/roudi.toml" > "$WORK/roudi.log" 2>&1 < /dev/null &
     echo $! > "$PIDFILE"
     for i in $(seq 50); do "$PROBE" --role check-roudi && { echo "started RouDi pid $(cat "$PIDFILE")"; exit 0; }; sleep 0.1; done
     echo "RouDi did not come up:"; cat "$WORK/roudi.log"; exit 1 ;;
