@@ -40,7 +40,9 @@ done
 cd "$PWD" || exit 1
 
 log=/tmp/private-roudi.log
-iox-roudi -c "$toml" > "$log" 2>&1 < /dev/null &
+# As hdrive launch starts it: FIFO 85 on CPU 0 where permitted (docs/deployment.md).
+policy=(chrt --other 0); chrt -f 85 true 2> /dev/null && policy=(chrt -f 85 taskset -c 0)
+"${policy[@]}" iox-roudi -c "$toml" > "$log" 2>&1 < /dev/null &
 roudi=$!
 for _ in $(seq 100); do [ -S /tmp/roudi ] && break; kill -0 $roudi 2> /dev/null || break; sleep 0.05; done
 if [ ! -S /tmp/roudi ]; then echo "private_roudi.sh: RouDi did not start:" >&2; cat "$log" >&2; exit 1; fi
