@@ -48,9 +48,19 @@ TEST(Topics, NamesAndTypesAreUnique) {
   EXPECT_EQ(topic_info<hdrive_msg_OperatorCommand>().profile, QosProfile::command);
 }
 
+/// A writer and a reader of every topic (the Cyclone backend checks each descriptor against kTopics).
+template <class... T>
+void create_endpoints(Participant& p) {
+  (..., (Writer<T>(p), Reader<T>(p)));
+}
+
 TEST(PubSub, EveryTopicCanBeCreated) {
   Participant p(loopback(208));
-  for (std::size_t i = 0; i < kTopics.size(); ++i) EXPECT_GT(p.topic(i), 0) << kTopics[i].name;
+  create_endpoints<hdrive_msg_MeasuredState, hdrive_msg_CurrentCommand, hdrive_msg_ServoSetpoint, hdrive_msg_ServoTelemetry,
+                   hdrive_msg_SupervisorTelemetry, hdrive_msg_PlantTruth, hdrive_msg_ServiceStatus, hdrive_msg_OperatorCommand,
+                   hdrive_msg_CommandAck, hdrive_msg_ParameterUpdate, hdrive_msg_Event, hdrive_msg_Telemetry,
+                   hdrive_msg_PlantSelection, hdrive_msg_LoggerProgress>(p);
+  static_assert(kTopics.size() == 14, "list every topic above");
 }
 
 TEST(PubSub, FallbackLoansAreLimitedAndReturned) {

@@ -1,6 +1,7 @@
 #pragma once
-// Fast DDS 2.9 backend internals shared by fast_participant.cpp, fast_writer.cpp, fast_reader.cpp,
-// fast_qos.cpp and fast_types.cpp. The API's message types stay the idlc C structs; this backend
+// The Fast DDS 2.9 backend (backend.h): its participant, writer and reader classes and the
+// helpers shared by fast_participant.cpp, fast_writer.cpp, fast_reader.cpp, fast_qos.cpp and
+// fast_types.cpp. The API's message types stay the idlc C structs; this backend
 // converts them field by field to and from the fastddsgen classes (fast_types.cpp).
 
 #include <fastdds/dds/core/LoanableCollection.hpp>
@@ -28,13 +29,11 @@
 #include <cstddef>
 #include <memory>
 
+#include "backend.h"
 #include "hdrive/transport/participant.h"
 #include "hdrive/transport/status.h"
 #include "hdrive/transport/topics.h"
-
-namespace hdrive::transport::detail {
-class ReaderCore;
-}
+#include "loan_pool.h"
 
 namespace hdrive::transport::detail::fast {
 
@@ -112,25 +111,41 @@ struct State {
   dds::Topic* topic(std::size_t index);
 };
 
-class Writer {
+/// The Participant backend: owns the State.
+class Participant final : public ParticipantBackend {
  public:
-  /// `iox_token` non-empty: the fast path goes over iceoryx; announce the token and count the
-  /// matched readers that are not on our iceoryx (WriterCounters::network_readers).
-  Writer(Participant& participant, std::size_t topic_index, WriterCounters& counters, const std::string& iox_token);
-  ~Writer();
+  Participant(const TransportConfig& config, const std::string& iox_token);
+  ~Participant() override;
+  std::unique_ptr<WriterBackend> make_writer(const WriterSpec& spec) override;
+  std::unique_ptr<ReaderBackend> make_reader(const ReaderSpec& spec) override;
+  const TransportConfig& config() const noexcept { return config_; }
+  State& state() noexcept { return *state_; }
+
+ private:
+  TransportConfig config_;
+  std::unique_ptr<State> state_;
+};
+
+class Writer final : public PooledWriterBackend {
+ public:
+  /// `spec.iox_token` non-empty: the fast path goes over iceoryx; announce the token and count
+  /// the matched readers that are not on our iceoryx (WriterCounters::network_readers).
+  Writer(Participant& participant, const WriterSpec& spec);
+  ~Writer() override;
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
   /// Converts `c_sample` into a DataWriter loan (zero-copy, data-sharing) when loans work, else
   /// into a writer-owned sample, and writes it.
-  WriteResult write(const void* c_sample) noexcept;
-  bool shm_in_use() const noexcept { return shm_; }
-  bool loans_in_use() const noexcept { return loans_; }
+  WriteResult write(const void* c_sample) noexcept override;
+  bool shm_in_use() const noexcept override { return shm_; }
+  bool loans_in_use() const noexcept override { return loans_; }
 
  private:
   class Listener;
   State* state_;
   const TypeOps* ops_;
+  WriterCounters& counters_;
   std::unique_ptr<Listener> listener_;
   dds::TypeSupport type_;
   dds::DataWriter* writer_ = nullptr;
@@ -139,25 +154,27 @@ class Writer {
   bool shm_ = false;
 };
 
-class Reader {
+class Reader final : public ReaderBackend {
  public:
-  /// `iox_owner` non-null: the fast path goes over iceoryx; DATA_AVAILABLE calls
-  /// iox_owner->on_dds_data() and take() drops samples of writers on our iceoryx.
-  Reader(Participant& participant, std::size_t topic_index, ReaderCounters& counters, ReaderCore* iox_owner);
-  ~Reader();
+  /// `spec.notify` non-null: the fast path goes over iceoryx; DATA_AVAILABLE calls
+  /// notify->on_dds_data() and take() drops samples of writers on our iceoryx.
+  Reader(Participant& participant, const ReaderSpec& spec);
+  ~Reader() override;
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
-  long take(void* out, std::size_t capacity, std::size_t sample_size, ReaderCounters& counters) noexcept;
-  WaitResult wait_for_data(std::chrono::nanoseconds timeout) noexcept;
-  bool shm_in_use() const noexcept { return shm_; }
-  /// Address of the first sample lent by the last successful take (diagnostics).
-  const void* last_loan() const noexcept { return last_loan_; }
+  long take(unsigned char* out, std::size_t n) noexcept override;
+  WaitResult wait_for_data(std::chrono::nanoseconds timeout) noexcept override;
+  bool shm_in_use() const noexcept override { return shm_; }
+  /// The first sample lent by the last successful take lay in a data-sharing segment.
+  bool last_take_was_zero_copy() const override { return in_shared_memory_segment(last_loan_); }
 
  private:
   class Listener;
   State* state_;
   const TypeOps* ops_;
+  std::size_t sample_size_;
+  ReaderCounters& counters_;
   std::unique_ptr<Listener> listener_;
   dds::DataReader* reader_ = nullptr;
   dds::WaitSet waitset_;

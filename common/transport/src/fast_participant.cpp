@@ -183,6 +183,15 @@ void destroy_state(State& s) noexcept {
   s.participant = nullptr;
 }
 
+Participant::Participant(const TransportConfig& config, const std::string& iox_token)
+    : config_(config), state_(create_state(config, iox_token)) {}
+
+Participant::~Participant() { destroy_state(*state_); }
+
+std::unique_ptr<WriterBackend> Participant::make_writer(const WriterSpec& spec) { return std::make_unique<Writer>(*this, spec); }
+
+std::unique_ptr<ReaderBackend> Participant::make_reader(const ReaderSpec& spec) { return std::make_unique<Reader>(*this, spec); }
+
 dds::Topic* State::topic(std::size_t index) {
   if (index >= kTopics.size()) throw TransportError("unknown topic index " + std::to_string(index));
   if (topics[index] != nullptr) return topics[index];
@@ -219,3 +228,11 @@ bool in_shared_memory_segment(const void* address) {
 }
 
 }  // namespace hdrive::transport::detail::fast
+
+namespace hdrive::transport::detail {
+
+std::unique_ptr<ParticipantBackend> make_fast_participant(const TransportConfig& config, const std::string& iox_token) {
+  return std::make_unique<fast::Participant>(config, iox_token);
+}
+
+}  // namespace hdrive::transport::detail

@@ -2,15 +2,14 @@
 // the writer's segment with data-sharing and plain types) converted into the caller's C structs.
 
 #include "fast_detail.h"
-#include "hdrive/transport/reader.h"
 
 namespace hdrive::transport::detail::fast {
 
 class Reader::Listener : public dds::DataReaderListener {
  public:
-  Listener(ReaderCounters& c, ReaderCore* iox_owner) : c_(c), iox_owner_(iox_owner) {}
+  Listener(ReaderCounters& c, DataNotifier* notify) : c_(c), notify_(notify) {}
   void on_data_available(dds::DataReader*) override {
-    if (iox_owner_ != nullptr) iox_owner_->on_dds_data();
+    if (notify_ != nullptr) notify_->on_dds_data();
   }
   void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override {
     c_.matched.store(s.current_count, std::memory_order_relaxed);
@@ -33,14 +32,14 @@ class Reader::Listener : public dds::DataReaderListener {
 
  private:
   ReaderCounters& c_;
-  ReaderCore* iox_owner_;
+  DataNotifier* notify_;
 };
 
-Reader::Reader(Participant& participant, std::size_t topic_index, ReaderCounters& counters, ReaderCore* iox_owner)
-    : state_(participant.fast_state()), ops_(&type_ops(topic_index)), listener_(std::make_unique<Listener>(counters, iox_owner)),
-      iox_(iox_owner != nullptr) {
-  dds::Topic* topic = state_->topic(topic_index);
-  const QosProfile profile = kTopics[topic_index].profile;
+Reader::Reader(Participant& participant, const ReaderSpec& spec)
+    : state_(&participant.state()), ops_(&type_ops(spec.topic_index)), sample_size_(spec.sample_size), counters_(spec.counters),
+      listener_(std::make_unique<Listener>(spec.counters, spec.notify)), iox_(spec.notify != nullptr) {
+  dds::Topic* topic = state_->topic(spec.topic_index);
+  const QosProfile profile = kTopics[spec.topic_index].profile;
   dds::DataReaderQos q = reader_qos(profile, participant.config().qos, state_->shm && !iox_);
   if (iox_) q.user_data().data_vec(token_octets(state_->iox_token));
   // Without iceoryx, DATA_AVAILABLE stays out of the listener mask so that it drives the status
@@ -50,7 +49,7 @@ Reader::Reader(Participant& participant, std::size_t topic_index, ReaderCounters
                          << dds::StatusMask::sample_lost();
   if (iox_) mask << dds::StatusMask::data_available();
   reader_ = state_->subscriber->create_datareader(topic, q, listener_.get(), mask);
-  if (reader_ == nullptr) throw TransportError("Fast DDS: creating reader for " + std::string(kTopics[topic_index].name) + " failed");
+  if (reader_ == nullptr) throw TransportError("Fast DDS: creating reader for " + std::string(kTopics[spec.topic_index].name) + " failed");
   shm_ = state_->shm && profile_uses_shm(profile) && q.data_sharing().kind() != dds::OFF;
   dds::StatusCondition& cond = reader_->get_statuscondition();
   cond.set_enabled_statuses(dds::StatusMask::data_available());
@@ -63,13 +62,14 @@ Reader::~Reader() {
   state_->subscriber->delete_datareader(reader_);
 }
 
-long Reader::take(void* out, std::size_t capacity, std::size_t sample_size, ReaderCounters& counters) noexcept {
+long Reader::take(unsigned char* base, std::size_t capacity) noexcept {
+  const std::size_t sample_size = sample_size_;
+  ReaderCounters& counters = counters_;
   LoanedSamples data;
   dds::SampleInfoSeq infos;
   const ReturnCode_t rc = reader_->take(data, infos, static_cast<std::int32_t>(capacity));
   if (rc == ReturnCode_t::RETCODE_NO_DATA) return 0;
   if (rc != ReturnCode_t::RETCODE_OK) return -1;
-  auto* base = static_cast<unsigned char*>(out);
   std::size_t kept = 0;
   for (dds::LoanableCollection::size_type i = 0; i < data.length(); ++i) {
     if (!infos[i].valid_data) continue;

@@ -40,20 +40,23 @@ class Writer::Listener : public dds::DataWriterListener {
   std::vector<dds::InstanceHandle_t> local_;  // matched readers on our iceoryx (listener thread only)
 };
 
-Writer::Writer(Participant& participant, std::size_t topic_index, WriterCounters& counters, const std::string& iox_token)
-    : state_(participant.fast_state()),
-      ops_(&type_ops(topic_index)),
-      listener_(std::make_unique<Listener>(counters, *participant.fast_state(), !iox_token.empty())) {
-  dds::Topic* topic = state_->topic(topic_index);
-  type_ = participant.fast_state()->participant->find_type(topic->get_type_name());
-  const QosProfile profile = kTopics[topic_index].profile;
+Writer::Writer(Participant& participant, const WriterSpec& spec)
+    : PooledWriterBackend(spec.sample_size),
+      state_(&participant.state()),
+      ops_(&type_ops(spec.topic_index)),
+      counters_(spec.counters),
+      listener_(std::make_unique<Listener>(spec.counters, participant.state(), !spec.iox_token.empty())) {
+  const std::string& iox_token = spec.iox_token;
+  dds::Topic* topic = state_->topic(spec.topic_index);
+  type_ = state_->participant->find_type(topic->get_type_name());
+  const QosProfile profile = kTopics[spec.topic_index].profile;
   // With the iceoryx fast path, local readers get the sample there: no data-sharing on DDS.
   dds::DataWriterQos q = writer_qos(profile, participant.config().qos, state_->shm && iox_token.empty());
   if (!iox_token.empty()) q.user_data().data_vec(token_octets(iox_token));
   writer_ = state_->publisher->create_datawriter(topic, q, listener_.get(),
                                                  dds::StatusMask::publication_matched() << dds::StatusMask::offered_deadline_missed()
                                                      << dds::StatusMask::offered_incompatible_qos() << dds::StatusMask::liveliness_lost());
-  if (writer_ == nullptr) throw TransportError("Fast DDS: creating writer for " + std::string(kTopics[topic_index].name) + " failed");
+  if (writer_ == nullptr) throw TransportError("Fast DDS: creating writer for " + std::string(kTopics[spec.topic_index].name) + " failed");
   scratch_ = type_->createData();
   // A trial loan: loan_sample works for plain types; the loan lies in a /dev/shm segment when
   // data-sharing delivery is active for this writer.
@@ -71,6 +74,7 @@ Writer::~Writer() {
 }
 
 WriteResult Writer::write(const void* c_sample) noexcept {
+  bump(counters_.dds_samples, std::uint64_t{1});
   if (loans_) {
     void* s = nullptr;
     if (writer_->loan_sample(s, dds::DataWriter::LoanInitializationKind::CONSTRUCTED_LOAN_INITIALIZATION) == ReturnCode_t::RETCODE_OK) {

@@ -3,7 +3,7 @@
 // one host go through raw iceoryx 2.0 publishers and subscribers, each reader sleeping on its own
 // iceoryx WaitSet, so a publisher's notification wakes the loop directly (no middleware thread in
 // between). DDS keeps discovery, the other profiles and every reader that is not on this iceoryx
-// domain (remote hosts, third-party tools); see writer.cpp/reader.cpp for how the two are joined.
+// domain (remote hosts, third-party tools); iox_fast_path.h joins the two per endpoint.
 //
 // Isolation: a graph's domain id and partition are part of each service description, so graphs
 // on different domains or partitions never see each other's samples, as in DDS.

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <chrono>
 
-#include "hdrive/transport/writer.h"
+#include "cyclone_detail.h"
 
 namespace hdrive::transport::detail {
 
@@ -20,7 +20,7 @@ MatchMonitor::~MatchMonitor() {
   thread_.join();
 }
 
-void MatchMonitor::add(WriterCore* writer) {
+void MatchMonitor::add(CycloneWriter* writer) {
   {
     const std::lock_guard lock(mutex_);
     writers_.push_back(writer);
@@ -28,7 +28,7 @@ void MatchMonitor::add(WriterCore* writer) {
   poke();
 }
 
-void MatchMonitor::remove(WriterCore* writer) {
+void MatchMonitor::remove(CycloneWriter* writer) {
   const std::lock_guard lock(mutex_);  // waits for a recount in progress
   std::erase(writers_, writer);
 }
@@ -44,7 +44,7 @@ void MatchMonitor::run() {
     cv_.wait_for(lock, std::chrono::milliseconds(200), [&] { return stop_ || dirty_.load(std::memory_order_acquire); });
     if (stop_) break;
     dirty_.store(false, std::memory_order_release);
-    for (WriterCore* w : writers_) w->recount_network_readers();
+    for (CycloneWriter* w : writers_) w->recount_network_readers();
   }
 }
 

@@ -14,7 +14,7 @@
 
 namespace hdrive::transport::detail {
 
-class WriterCore;
+class CycloneWriter;
 
 class MatchMonitor {
  public:
@@ -23,8 +23,8 @@ class MatchMonitor {
   MatchMonitor(const MatchMonitor&) = delete;
   MatchMonitor& operator=(const MatchMonitor&) = delete;
 
-  void add(WriterCore* writer);
-  void remove(WriterCore* writer);
+  void add(CycloneWriter* writer);
+  void remove(CycloneWriter* writer);
   /// A match changed somewhere: recount soon. Safe from any thread, never blocks.
   void poke() noexcept;
 
@@ -32,7 +32,7 @@ class MatchMonitor {
   void run();
   std::mutex mutex_;
   std::condition_variable cv_;
-  std::vector<WriterCore*> writers_;
+  std::vector<CycloneWriter*> writers_;
   std::atomic<bool> dirty_{false};
   bool stop_ = false;
   std::thread thread_;

@@ -1,195 +1,41 @@
-// ReaderCore: the iceoryx fast path plus a DDS reader for writers off our iceoryx, or a DDS reader
-// alone (Cyclone: waitset with a read condition; Fast DDS: fast_reader.cpp); listener-fed
-// counters (reader.h).
+// ReaderCore: the batch limit in front of the reader's backend (reader.h); the fast-path gate
+// picks the iceoryx composition, otherwise the participant's backend reads.
 
 #include "hdrive/transport/reader.h"
 
-#include <array>
-#include <cstring>
-
-#include "cyclone_detail.h"
-#include "fast_detail.h"
-#include "iox_path.h"
+#include "backend.h"
+#include "iox_fast_path.h"
 
 namespace hdrive::transport::detail {
 
-struct ReaderCore::Buffers {
-  std::array<void*, kMaxBatch> ptrs{};
-  std::array<dds_sample_info_t, kMaxBatch> infos{};
-};
-
-/// Cyclone publication handles seen by this reader and whether each writer is on our iceoryx.
-/// Only the loop thread uses it; a writer is looked up once, at its first DDS sample.
-struct ReaderCore::KnownWriters {
-  static constexpr std::size_t kCapacity = 64;
-  struct Entry {
-    std::uint64_t handle = 0;
-    bool local = false;
-  };
-  std::array<Entry, kCapacity> entries{};
-  std::size_t size = 0;
-  std::size_t next = 0;  // replaced round robin once full
-};
-
 namespace {
 
-void on_liveliness_changed(dds_entity_t, const dds_liveliness_changed_status_t s, void* arg) {
-  auto* c = static_cast<ReaderCounters*>(arg);
-  c->alive.store(static_cast<std::int32_t>(s.alive_count), std::memory_order_relaxed);
-  c->not_alive.store(static_cast<std::int32_t>(s.not_alive_count), std::memory_order_relaxed);
-  if (s.not_alive_count_change > 0)
-    c->liveliness_lost.fetch_add(static_cast<std::uint64_t>(s.not_alive_count_change), std::memory_order_relaxed);
+std::unique_ptr<ReaderBackend> make_backend(Participant& p, const ReaderSpec& spec) {
+  if (uses_iox_fast_path(p, spec.topic_index)) return std::make_unique<IoxFastPathReader>(p, spec);
+  return p.backend().make_reader(spec);
 }
-void on_requested_deadline_missed(dds_entity_t, const dds_requested_deadline_missed_status_t s, void* arg) {
-  static_cast<ReaderCounters*>(arg)->deadline_missed.store(s.total_count, std::memory_order_relaxed);
-}
-void on_subscription_matched(dds_entity_t, const dds_subscription_matched_status_t s, void* arg) {
-  static_cast<ReaderCounters*>(arg)->matched.store(static_cast<std::int32_t>(s.current_count), std::memory_order_relaxed);
-}
-void on_requested_incompatible_qos(dds_entity_t, const dds_requested_incompatible_qos_status_t s, void* arg) {
-  static_cast<ReaderCounters*>(arg)->incompatible_qos.store(s.total_count, std::memory_order_relaxed);
-}
-void on_sample_lost(dds_entity_t, const dds_sample_lost_status_t s, void* arg) {
-  static_cast<ReaderCounters*>(arg)->samples_lost.store(s.total_count, std::memory_order_relaxed);
-}
-void on_data_available(dds_entity_t, void* arg) { static_cast<ReaderCore*>(arg)->on_dds_data(); }
 
 }  // namespace
 
 ReaderCore::ReaderCore(Participant& participant, std::size_t topic_index, std::size_t sample_size)
-    : sample_size_(sample_size), buffers_(std::make_unique<Buffers>()) {
-  if (participant.shm_enabled() && kTopics[topic_index].profile == QosProfile::fast_path) {
-    iox_token_ = participant.iox_token();
-    const auto depth = static_cast<std::size_t>(participant.config().qos.fast_path_depth);
-    iox_ = std::make_unique<iox_path::Subscriber>(participant.config(), topic_index, sample_size, depth);
-    shm_ = true;
-  }
-  if (participant.fast_state() != nullptr) {
-    fast_ = std::make_unique<fast::Reader>(participant, topic_index, counters_, iox_ ? this : nullptr);
-    if (!iox_) shm_ = fast_->shm_in_use();
-    return;
-  }
-  const EntityHandle topic = participant.topic(topic_index);
-  dds_qos_t* q = make_qos(kTopics[topic_index].profile, participant.config().qos);
-  if (!iox_token_.empty()) dds_qset_userdata(q, iox_token_.data(), iox_token_.size());
-  dds_listener_t* l = dds_create_listener(&counters_);
-  if (iox_) dds_lset_data_available_arg(l, on_data_available, this, false);
-  dds_lset_liveliness_changed(l, on_liveliness_changed);
-  dds_lset_requested_deadline_missed(l, on_requested_deadline_missed);
-  dds_lset_subscription_matched(l, on_subscription_matched);
-  dds_lset_requested_incompatible_qos(l, on_requested_incompatible_qos);
-  dds_lset_sample_lost(l, on_sample_lost);
-  reader_ = dds_create_reader(participant.subscriber(), topic, q, l);
-  dds_delete_listener(l);
-  dds_delete_qos(q);
-  const std::string name(kTopics[topic_index].name);
-  if (reader_ < 0) throw TransportError(dds_error(("creating reader for " + name).c_str(), reader_));
-  // Cyclone does not call listeners for status changes during dds_create_reader: seed them.
-  dds_subscription_matched_status_t sm{};
-  dds_requested_incompatible_qos_status_t iq{};
-  if (dds_get_subscription_matched_status(reader_, &sm) == DDS_RETCODE_OK) seed(counters_.matched, static_cast<std::int32_t>(sm.current_count));
-  if (dds_get_requested_incompatible_qos_status(reader_, &iq) == DDS_RETCODE_OK) seed(counters_.incompatible_qos, std::uint64_t{iq.total_count});
-  if (iox_) {
-    known_ = std::make_unique<KnownWriters>();
-    return;  // the loop sleeps on the iceoryx WaitSet; DDS wakes it through on_data_available
-  }
-  const dds_entity_t cond = dds_create_readcondition(reader_, DDS_ANY_STATE);
-  waitset_ = dds_create_waitset(participant.participant());
-  if (cond < 0 || waitset_ < 0 || dds_waitset_attach(waitset_, cond, reader_) != DDS_RETCODE_OK) {
-    dds_delete(reader_);
-    throw TransportError("creating the waitset for " + name + " failed");
-  }
-}
+    : backend_(make_backend(participant, {topic_index, sample_size, counters_, {}, nullptr})) {}
 
-ReaderCore::~ReaderCore() {
-  if (fast_) {
-    fast_.reset();  // its listener may wake iox_
-    return;
-  }
-  if (waitset_ > 0) dds_delete(waitset_);
-  dds_delete(reader_);  // also deletes its read condition; no listener runs after this
-}
-
-void ReaderCore::on_dds_data() noexcept {
-  dds_pending_.store(true, std::memory_order_release);
-  iox_->wake();
-}
-
-bool ReaderCore::from_local_writer(std::uint64_t handle) noexcept {
-  KnownWriters& k = *known_;
-  for (std::size_t i = 0; i < k.size; ++i) {
-    if (k.entries[i].handle == handle) return k.entries[i].local;
-  }
-  // First DDS sample of this writer: ask Cyclone once (allocates; not repeated per sample).
-  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader_, handle);
-  const bool local = ep != nullptr && has_user_data(ep->qos, iox_token_);
-  if (ep != nullptr) dds_builtintopic_free_endpoint(ep);
-  const std::size_t slot = k.size < KnownWriters::kCapacity ? k.size++ : (k.next++ % KnownWriters::kCapacity);
-  k.entries[slot] = {handle, local};
-  return local;
-}
+ReaderCore::~ReaderCore() = default;
 
 long ReaderCore::take(void* out, std::size_t capacity) noexcept {
   const std::size_t n = capacity < kMaxBatch ? capacity : kMaxBatch;
   if (n == 0) return 0;
-  if (!iox_) {
-    if (fast_) return fast_->take(out, n, sample_size_, counters_);
-    return take_dds(static_cast<unsigned char*>(out), n);
-  }
-  // iceoryx first: a writer delivers there before it writes the DDS copy, so a copy found below
-  // belongs to a sample already taken (and is dropped by its writer's token).
-  auto* base = static_cast<unsigned char*>(out);
-  const std::size_t got = iox_->take(base, n);
-  bump(counters_.iox_samples, std::uint64_t{got});
-  if (got == n || !dds_pending_.exchange(false, std::memory_order_acq_rel)) return static_cast<long>(got);
-  const long more = fast_ ? fast_->take(base + got * sample_size_, n - got, sample_size_, counters_) : take_dds(base + got * sample_size_, n - got);
-  if (more < 0) return got > 0 ? static_cast<long>(got) : -1;
-  if (got + static_cast<std::size_t>(more) == n) dds_pending_.store(true, std::memory_order_release);  // may hold more
-  return static_cast<long>(got) + more;
+  return backend_->take(static_cast<unsigned char*>(out), n);
 }
 
-long ReaderCore::take_dds(unsigned char* base, std::size_t n) noexcept {
-  // Take with loans and copy out; lent samples are returned right here.
-  for (std::size_t i = 0; i < n; ++i) buffers_->ptrs[i] = nullptr;
-  const dds_return_t got = dds_take(reader_, buffers_->ptrs.data(), buffers_->infos.data(), n, static_cast<std::uint32_t>(n));
-  if (got < 0) return -1;
-  // Keep the valid samples only, in order (invalid ones carry instance-state changes).
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < static_cast<std::size_t>(got); ++i) {
-    if (!buffers_->infos[i].valid_data) continue;
-    if (iox_ && from_local_writer(buffers_->infos[i].publication_handle)) {
-      bump(counters_.dds_local_dropped, std::uint64_t{1});
-      continue;
-    }
-    std::memcpy(base + kept * sample_size_, buffers_->ptrs[i], sample_size_);
-    ++kept;
-  }
-  if (got > 0) dds_return_loan(reader_, buffers_->ptrs.data(), got);
-  bump(counters_.dds_samples, std::uint64_t{kept});
-  return static_cast<long>(kept);
-}
+WaitResult ReaderCore::wait_for_data(std::chrono::nanoseconds timeout) noexcept { return backend_->wait_for_data(timeout); }
 
-WaitResult ReaderCore::wait_for_data(std::chrono::nanoseconds timeout) noexcept {
-  if (iox_) {
-    if (dds_pending_.load(std::memory_order_acquire)) return WaitResult::data;
-    return iox_->wait(timeout);
-  }
-  if (fast_) return fast_->wait_for_data(timeout);
-  const dds_return_t rc = dds_waitset_wait(waitset_, nullptr, 0, to_duration(timeout));
-  if (rc < 0) return WaitResult::error;
-  return rc > 0 ? WaitResult::data : WaitResult::timeout;
-}
+bool ReaderCore::shm_in_use() const noexcept { return backend_->shm_in_use(); }
+
+bool ReaderCore::last_take_was_zero_copy() const { return backend_->last_take_was_zero_copy(); }
 
 bool ReaderCore::wait_for_match(std::int32_t writers, std::chrono::nanoseconds timeout) const noexcept {
   return wait_for_count(counters_.matched, writers, timeout);
-}
-
-}  // namespace hdrive::transport::detail
-
-namespace hdrive::transport::detail {
-
-bool ReaderCore::last_take_was_zero_copy() const {
-  return fast_ && fast::in_shared_memory_segment(fast_->last_loan());
 }
 
 }  // namespace hdrive::transport::detail

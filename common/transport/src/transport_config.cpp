@@ -26,6 +26,7 @@ std::string_view vendor_name(Vendor v) noexcept {
   switch (v) {
     case Vendor::cyclonedds: return "cyclonedds";
     case Vendor::fastdds: return "fastdds";
+    case Vendor::memory: return "memory";
   }
   return "?";
 }
@@ -81,7 +82,8 @@ ShmMode parse_shm(const std::string& text, const std::string& source, const std:
 Vendor parse_vendor(const std::string& text, const std::string& source, const std::string& key) {
   if (text == "cyclonedds" || text == "cyclone") return Vendor::cyclonedds;
   if (text == "fastdds" || text == "fastrtps") return Vendor::fastdds;
-  throw ConfigError(source, key, "expected cyclonedds|fastdds, got '" + text + "'");
+  if (text == "memory") return Vendor::memory;
+  throw ConfigError(source, key, "expected cyclonedds|fastdds|memory, got '" + text + "'");
 }
 
 std::vector<std::string> split_commas(const std::string& text) {
@@ -132,7 +134,7 @@ void validate(const TransportConfig& c, const std::string& source) {
     throw ConfigError(source, "transport.qos.fast_path_depth", "must be 1..1024");
   // Over SHM each sample in a reader's history holds an iceoryx chunk; iceoryx lets a
   // subscriber hold at most 256 at once (TOO_MANY_CHUNKS_HELD_IN_PARALLEL beyond).
-  if (c.shm != ShmMode::off && (q.fast_path_depth > 256 || q.telemetry_depth > 256))
+  if (c.shm != ShmMode::off && c.vendor != Vendor::memory && (q.fast_path_depth > 256 || q.telemetry_depth > 256))
     throw ConfigError(source, "transport.qos.fast_path_depth",
                       "must be <= 256 with shared memory (iceoryx holds a chunk per history sample); use shm: off for deeper histories");
   if (q.telemetry_depth < 1 || q.telemetry_depth > 1024)
@@ -171,7 +173,7 @@ TransportConfig parse_transport_section(const YAML::Node& t, const std::string& 
   if (t["interface"]) c.network_interface = read_as<std::string>(t["interface"], source, "transport.interface", "a string");
   if (t["multicast"]) c.multicast = read_as<bool>(t["multicast"], source, "transport.multicast", "true|false");
   if (t["shm"]) c.shm = parse_shm(read_as<std::string>(t["shm"], source, "transport.shm", "on|off|auto"), source, "transport.shm");
-  if (t["dds"]) c.vendor = parse_vendor(read_as<std::string>(t["dds"], source, "transport.dds", "cyclonedds|fastdds"), source, "transport.dds");
+  if (t["dds"]) c.vendor = parse_vendor(read_as<std::string>(t["dds"], source, "transport.dds", "cyclonedds|fastdds|memory"), source, "transport.dds");
   if (t["discovery_server"]) c.discovery_server = read_as<std::string>(t["discovery_server"], source, "transport.discovery_server", "ADDR:PORT");
   if (t["shm_log_level"]) c.shm_log_level = read_as<std::string>(t["shm_log_level"], source, "transport.shm_log_level", "a string");
   if (const YAML::Node peers = t["peers"]) {

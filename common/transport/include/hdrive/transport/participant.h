@@ -1,17 +1,15 @@
 #pragma once
-// Participant: one DDS domain participant with its publisher and subscriber (both in the
-// configured partition) and the topics created on demand. Construction decides whether shared
-// memory is used (ShmMode, RouDi detection) and throws TransportError when it cannot start.
-// Shared memory means the iceoryx fast path: fast-path topics between processes on this host go
-// through raw iceoryx (src/iox_path.h), whatever the DDS vendor; DDS carries everything else and
-// the fast-path samples that readers off this host's iceoryx need (docs/transport.md).
+// Participant: one participant of the backend named by TransportConfig::vendor (Cyclone DDS by
+// default, Fast DDS, or the in-memory backend for unit tests), with its endpoints in the
+// configured domain and partition (docs/transport.md, "Backends"; src/backend.h). Construction
+// decides whether shared memory is used (ShmMode, RouDi detection) and throws TransportError
+// when it cannot start. Shared memory means the iceoryx fast path: fast-path topics between
+// processes on this host go through raw iceoryx (src/iox_fast_path.h), whatever the DDS vendor;
+// DDS carries everything else and the fast-path samples that readers off this host's iceoryx
+// need. The in-memory backend never uses shared memory: it delivers between the participants of
+// this process on the same domain and partition only.
 // Not thread-safe: create readers and writers from one thread at start-up.
-// The DDS implementation is TransportConfig::vendor (Cyclone DDS by default, or Fast DDS); every
-// class of this API behaves the same on both (docs/transport.md, "Backends").
 
-#include <array>
-#include <cstddef>
-#include <cstdint>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -27,14 +25,8 @@ class TransportError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Middleware entity handle (a dds_entity_t for the Cyclone backend).
-using EntityHandle = std::int32_t;
-
-namespace detail::fast {
-struct State;
-}
 namespace detail {
-class MatchMonitor;
+class ParticipantBackend;
 }
 
 class Participant {
@@ -50,30 +42,17 @@ class Participant {
   /// The iceoryx domain this participant's fast path is on ("" without SHM); announced in the
   /// USER_DATA of the participant and its fast-path endpoints.
   const std::string& iox_token() const noexcept { return iox_token_; }
-  /// The DDS implementation of this participant.
+  /// The backend of this participant (a DDS implementation, or memory).
   Vendor vendor() const noexcept { return config_.vendor; }
 
-  // Backend internals used by Writer/Reader (the EntityHandles are Cyclone's; 0 on Fast DDS).
-  EntityHandle participant() const noexcept { return participant_; }
-  EntityHandle publisher() const noexcept { return publisher_; }
-  EntityHandle subscriber() const noexcept { return subscriber_; }
-  /// The topic entity of kTopics[index], created on first use.
-  EntityHandle topic(std::size_t index);
-  /// Fast DDS entities; nullptr on Cyclone.
-  detail::fast::State* fast_state() const noexcept { return fast_.get(); }
-  /// Cyclone with the iceoryx fast path: who recounts the writers' network readers; else nullptr.
-  detail::MatchMonitor* match_monitor() const noexcept { return monitor_.get(); }
+  /// The middleware side (src/backend.h), used by Writer/Reader to create their endpoints.
+  detail::ParticipantBackend& backend() noexcept { return *backend_; }
 
  private:
   TransportConfig config_;
   bool shm_enabled_ = false;
   std::string iox_token_;
-  EntityHandle participant_ = 0;
-  EntityHandle publisher_ = 0;
-  EntityHandle subscriber_ = 0;
-  std::array<EntityHandle, kTopics.size()> topics_{};
-  std::unique_ptr<detail::fast::State> fast_;
-  std::unique_ptr<detail::MatchMonitor> monitor_;  // destroyed first: its thread uses the writers' entities
+  std::unique_ptr<detail::ParticipantBackend> backend_;
 };
 
 }  // namespace hdrive::transport

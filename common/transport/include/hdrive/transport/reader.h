@@ -12,13 +12,12 @@
 // iceoryx subscriber whose WaitSet the loop sleeps on; samples from other writers (remote hosts,
 // non-hdrive tools) through DDS, whose listener wakes the same WaitSet. DDS copies of samples
 // that already came over iceoryx are dropped (their writer announces our iceoryx token).
+// The in-memory backend (dds: memory) copies samples from writers of this process only.
 
-#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
-#include <string>
 #include <span>
 
 #include "hdrive/transport/participant.h"
@@ -29,13 +28,11 @@ namespace hdrive::transport {
 
 namespace detail {
 
-namespace fast {
-class Reader;
-}
-namespace iox_path {
-class Subscriber;
-}
+class ReaderBackend;
 
+/// The vendor-free part of a reader: the batch limit and the status counters; everything else
+/// goes to the ReaderBackend chosen at construction (src/backend.h: the participant's backend,
+/// or the iceoryx fast-path composition).
 class ReaderCore {
  public:
   static constexpr std::size_t kMaxBatch = 64;  // samples per take() call at most
@@ -50,30 +47,14 @@ class ReaderCore {
   long take(void* out, std::size_t capacity) noexcept;
   WaitResult wait_for_data(std::chrono::nanoseconds timeout) noexcept;
 
-  bool shm_in_use() const noexcept { return shm_; }
+  bool shm_in_use() const noexcept;
   ReaderStatus status() const noexcept { return counters_.snapshot(); }
   bool wait_for_match(std::int32_t writers, std::chrono::nanoseconds timeout) const noexcept;
-  ReaderCounters& counters() noexcept { return counters_; }
   bool last_take_was_zero_copy() const;
-  /// Called by the DDS side when a sample arrived while the loop sleeps on iceoryx (any thread).
-  void on_dds_data() noexcept;
 
  private:
-  struct Buffers;
-  struct KnownWriters;
-  long take_dds(unsigned char* out, std::size_t n) noexcept;
-  bool from_local_writer(std::uint64_t publication_handle) noexcept;
-  EntityHandle reader_ = 0;
-  EntityHandle waitset_ = 0;
-  std::size_t sample_size_;
-  bool shm_ = false;
-  std::unique_ptr<Buffers> buffers_;  // pointer and sample-info arrays, sized at construction
-  ReaderCounters counters_;
-  std::unique_ptr<fast::Reader> fast_;  // Fast DDS backend; null on Cyclone
-  std::unique_ptr<iox_path::Subscriber> iox_;  // iceoryx fast path; null when not used
-  std::unique_ptr<KnownWriters> known_;        // Cyclone: which writers are on our iceoryx
-  std::atomic<bool> dds_pending_{true};        // with iox_: DDS may hold samples
-  std::string iox_token_;
+  ReaderCounters counters_;                 // declared before backend_: its listeners write here
+  std::unique_ptr<ReaderBackend> backend_;
 };
 
 }  // namespace detail

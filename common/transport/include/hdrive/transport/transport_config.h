@@ -37,10 +37,13 @@ enum class ShmMode : std::uint8_t { off, on, automatic };
 
 std::string_view shm_mode_name(ShmMode m) noexcept;
 
-/// DDS implementation behind a Participant (chosen per participant at run time).
-enum class Vendor : std::uint8_t { cyclonedds, fastdds };
+/// Backend behind a Participant (chosen per participant at run time): a DDS implementation, or
+/// `memory`, the in-process backend for unit tests of the service loops (delivers only between
+/// the participants of one process on the same domain and partition; shm is ignored; service
+/// processes refuse it, docs/transport.md "In-memory backend").
+enum class Vendor : std::uint8_t { cyclonedds, fastdds, memory };
 
-/// "cyclonedds" or "fastdds" (the spelling of the `dds:` key, HDRIVE_DDS and --dds).
+/// "cyclonedds", "fastdds" or "memory" (the spelling of the `dds:` key, HDRIVE_DDS and --dds).
 std::string_view vendor_name(Vendor v) noexcept;
 
 struct TransportConfig {
@@ -54,7 +57,7 @@ struct TransportConfig {
   std::string roudi_config = "deploy/roudi.toml"; ///< named in the "start RouDi" message only
   std::string shm_log_level = "warn";             ///< iceoryx log level inside Cyclone
   QosSettings qos;
-  Vendor vendor = Vendor::cyclonedds;   ///< `dds:` cyclonedds | fastdds
+  Vendor vendor = Vendor::cyclonedds;   ///< `dds:` cyclonedds | fastdds | memory
   /// Fast DDS only: "ADDR:PORT" of a Fast DDS Discovery Server this participant is a client of
   /// ("" = none; simple discovery through multicast/peers). Cyclone cannot be such a client.
   std::string discovery_server;
@@ -70,12 +73,12 @@ TransportConfig parse_transport_section(const YAML::Node& transport, const std::
 
 /// Applies HDRIVE_DOMAIN, HDRIVE_PARTITION, HDRIVE_INTERFACE, HDRIVE_PEERS (comma list),
 /// HDRIVE_MULTICAST (on|off), HDRIVE_SHM (on|off|auto), HDRIVE_ROUDI_SOCKET, HDRIVE_DDS
-/// (cyclonedds|fastdds), HDRIVE_DISCOVERY_SERVER (ADDR:PORT) when set.
+/// (cyclonedds|fastdds|memory), HDRIVE_DISCOVERY_SERVER (ADDR:PORT) when set.
 void apply_transport_environment(TransportConfig& config);
 
 /// Consumes transport flags from args (--domain N, --partition P, --interface I, --peer A
 /// (repeatable), --multicast on|off, --shm on|off|auto, --roudi-socket PATH, --dds
-/// cyclonedds|fastdds, --discovery-server ADDR:PORT) and returns the
+/// cyclonedds|fastdds|memory, --discovery-server ADDR:PORT) and returns the
 /// remaining arguments in order. --transport-config is not handled here (see below).
 std::vector<std::string> apply_transport_flags(TransportConfig& config,
                                                const std::vector<std::string>& args);

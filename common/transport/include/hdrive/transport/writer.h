@@ -11,6 +11,8 @@
 // slot of writer-owned storage that publish() writes through DDS (Fast DDS converts it field by
 // field into its own sample). At most kMaxLoans loans are outstanding per writer; a Loan not
 // published returns itself when destroyed.
+// The in-memory backend (dds: memory) lends a pool slot whose publish() copies it into the
+// histories of the readers in this process.
 // Hot path (loan, publish, write, status) allocates nothing in this layer and never throws.
 // Single-threaded: one thread uses a given writer.
 
@@ -18,7 +20,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
-#include <string>
 #include <utility>
 
 #include "hdrive/transport/participant.h"
@@ -29,24 +30,21 @@ namespace hdrive::transport {
 
 namespace detail {
 
-namespace fast {
-class Writer;
-}
-namespace iox_path {
-class Publisher;
-}
-class MatchMonitor;
+class WriterBackend;
 
+/// The vendor-free part of a writer: the loan limit, zero-filled loans and the status counters;
+/// everything else goes to the WriterBackend chosen at construction (src/backend.h: the
+/// participant's backend, or the iceoryx fast-path composition).
 class WriterCore {
  public:
-  static constexpr std::size_t kMaxLoans = 8;  // Cyclone 0.10: max outstanding loans per writer
+  static constexpr std::size_t kMaxLoans = 8;  // iceoryx 2.0 and Cyclone 0.10: max outstanding loans per writer
 
   WriterCore(Participant& participant, std::size_t topic_index, std::size_t sample_size);
   ~WriterCore();
   WriterCore(const WriterCore&) = delete;
   WriterCore& operator=(const WriterCore&) = delete;
 
-  /// A sample buffer to fill, or nullptr when kMaxLoans are outstanding or SHM refused a chunk.
+  /// A zero-filled sample buffer, or nullptr when kMaxLoans are outstanding or the backend has none.
   void* loan() noexcept;
   /// Writes a loaned buffer and ends the loan (also on error).
   WriteResult publish(void* sample) noexcept;
@@ -54,37 +52,16 @@ class WriterCore {
   void release(void* sample) noexcept;
   WriteResult write(const void* sample) noexcept;
 
-  bool shm_in_use() const noexcept { return shm_; }
-  bool loans_in_use() const noexcept { return loans_; }
+  bool shm_in_use() const noexcept;
+  bool loans_in_use() const noexcept;
   WriterStatus status() const noexcept { return counters_.snapshot(); }
   bool wait_for_match(std::int32_t readers, std::chrono::nanoseconds timeout) const noexcept;
-  WriterCounters& counters() noexcept { return counters_; }
-  /// Our iceoryx domain's token ("" without the iceoryx fast path), see Participant::iox_token.
-  const std::string& iox_token() const noexcept { return iox_token_; }
-  /// Cyclone: asks which matched readers are off our iceoryx (MatchMonitor's thread, never the loop).
-  void recount_network_readers() noexcept;
-  /// Cyclone: the participant's monitor, poked by this writer's match listener (null without iceoryx).
-  MatchMonitor* match_monitor() const noexcept { return monitor_; }
 
  private:
-  bool is_fallback(const void* sample, std::size_t* slot) const noexcept;
-  WriteResult write_dds(const void* sample) noexcept;
-
-  EntityHandle writer_ = 0;
   std::size_t sample_size_;
-  bool shm_ = false;
-  bool zero_copy_ = false;  // Cyclone: loan() lends iceoryx chunks
-  bool loans_ = false;      // zero-copy loans: iceoryx chunks (Cyclone) or DataWriter loans (Fast DDS)
   int outstanding_ = 0;
-  std::unique_ptr<std::max_align_t[]> fallback_;  // kMaxLoans slots when loans are unavailable
-  std::size_t slot_stride_ = 0;                    // in max_align_t units
-  std::uint32_t fallback_used_ = 0;                // bit i: slot i is lent out
-  WriterCounters counters_;
-  std::unique_ptr<fast::Writer> fast_;  // Fast DDS backend; null on Cyclone
-  std::unique_ptr<iox_path::Publisher> iox_;   // iceoryx fast path; null when not used
-  std::unique_ptr<std::max_align_t[]> copy_;   // the sample kept for DDS after iox took the chunk
-  std::string iox_token_;
-  MatchMonitor* monitor_ = nullptr;
+  WriterCounters counters_;                 // declared before backend_: its listeners write here
+  std::unique_ptr<WriterBackend> backend_;
 };
 
 }  // namespace detail
