@@ -10,6 +10,11 @@ target_link_libraries(hdrive-graph-injector PRIVATE hdrive_service)
 set_target_properties(hdrive-graph-injector PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
 hdrive_gtest(test_graph_wiring SOURCES test_graph_wiring.cpp LIBS hdrive_service LABELS nodes)
+# The servo's service loop in-process over the in-memory transport backend (no RouDi, no DDS):
+# compiled from the service's own source, so the test runs exactly the loop hdrive-servo runs.
+hdrive_gtest(test_servo_loop_memory SOURCES test_servo_loop_memory.cpp ${PROJECT_SOURCE_DIR}/services/servo/servo_service.cpp
+             LIBS hdrive_service LABELS "nodes;memory")
+target_include_directories(test_servo_loop_memory PRIVATE ${PROJECT_SOURCE_DIR}/services/servo)
 
 find_program(HDRIVE_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 set(_script ${CMAKE_CURRENT_SOURCE_DIR}/test_graph.py)

@@ -59,6 +59,10 @@ int run_service(const std::string& name, const std::string& summary, int argc, c
     (void)transport::apply_transport_flags(ctx.deployment.transport, args);
     if (adjust) adjust(ctx.deployment);
     transport::validate(ctx.deployment.transport, config_path);
+    // The in-memory backend reaches only this process: a service on it would wait for peers for ever.
+    if (ctx.deployment.transport.vendor == transport::Vendor::memory)
+      throw transport::ConfigError(config_path, "transport.dds",
+                                   "memory delivers only inside one process (unit tests); a service needs cyclonedds or fastdds");
   } catch (const std::exception& e) {
     std::cerr << program << ": " << e.what() << "\n";
     return 2;
