@@ -7,9 +7,9 @@
 // Fast-path topics with SHM on: loan() hands out an iceoryx chunk and publish() delivers it to
 // every reader on this host's iceoryx (zero-copy, the reader's WaitSet is woken directly); the
 // sample is also written to DDS, by copy, only while a matched reader is not on our iceoryx
-// (another host, a third-party tool): status().network_readers. Every other case: loan() lends a
-// slot of writer-owned storage that publish() writes through DDS (Fast DDS converts it field by
-// field into its own sample). At most kMaxLoans loans are outstanding per writer; a Loan not
+// (another host, a third-party tool): status().network_readers. Without the fast path, loan()
+// lends a slot of a writer-owned pool that publish() writes through DDS (Fast DDS converts it
+// field by field into its own sample). At most kMaxLoans loans are outstanding per writer; a Loan not
 // published returns itself when destroyed.
 // The in-memory backend (dds: memory) lends a pool slot whose publish() copies it into the
 // histories of the readers in this process.
