@@ -18,7 +18,7 @@ target_include_directories(test_servo_loop_memory PRIVATE ${PROJECT_SOURCE_DIR}/
 
 find_program(HDRIVE_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 set(_script ${CMAKE_CURRENT_SOURCE_DIR}/test_graph.py)
-# name domain timeout [extra label]
+# name domain timeout [extra label] (label `open`: required, not achieved yet; docs/status.md)
 set(_tests
     "periodic_lockstep 30 240"
     "constant_lockstep 31 180"
@@ -26,7 +26,7 @@ set(_tests
     "kill_supervisor_and_restart 33 90"
     "kill_servo 34 90"
     "kill_sim 35 90"
-    "kill_logger 36 90"
+    "kill_logger 36 90 open"
     "bad_setpoints 37 90"
     "bad_commands_and_config 38 90"
     "lockstep_waits_for_logger 40 150"
