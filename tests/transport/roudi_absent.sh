@@ -1,7 +1,7 @@
 #!/bin/bash
 # Without RouDi (private mount namespace with empty /tmp and /dev/shm, so the shared RouDi is not
 # visible): shm on fails at once with a message saying how to start RouDi; shm auto runs over UDP
-# and says so on stderr. The 10 s hang guard catches the 60 s iceoryx wait-and-abort.
+# and says so on stderr. The failure's time is asserted below 10 s against iceoryx's 60 s wait-and-abort.
 source "$(dirname "$0")/lib.sh"
 [ "$(id -u)" = 0 ] || { echo "needs root for unshare -m"; exit 77; }
 # /tmp is replaced inside the namespace: a build or checkout under /tmp (a CI clone) would vanish,
@@ -26,6 +26,10 @@ unshare -m bash "$OUT/inner.sh" || fail "namespace set-up failed ($?)"
 cp "$OUT"/*.out "$WORK_DIR"/
 cat "$WORK_DIR/on.out"
 expect on "^rc=2 "
+# Failing "at once" asserted: iceoryx's own behaviour is a 60 s wait, then SIGABRT; ours answers
+# from one connect() on RouDi's socket, so 10 s (the hang guard) separates the two on any machine.
+elapsed=$(sed -n 's/^rc=[0-9]* elapsed=//p' "$WORK_DIR/on.out")
+[ -n "$elapsed" ] && [ "$(echo "$elapsed < 10" | bc)" = 1 ] || fail "shm: on without RouDi took ${elapsed:-?} s to fail (iceoryx's 60 s wait?)"
 expect on "RouDi is not running .* Start it with \`iox-roudi -c deploy/roudi.toml\`"
 expect auto_pub "RouDi is not running \(/tmp/roudi\); shm: auto, so running without shared memory"
 expect auto_pub "shm=0 loans=0"; expect auto_pub "^rc=0"
