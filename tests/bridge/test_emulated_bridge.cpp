@@ -9,7 +9,7 @@
 
 #include "hdrive/bridge/bridge_node.h"
 #include "hdrive/bridge/emulated_device.h"
-#include "alloc_counter.h"
+#include "../support/alloc_counter.h"
 #include "hdrive/model/plant.h"
 
 namespace hdrive::bridge {
@@ -418,11 +418,11 @@ TEST(EmulatedBridge, PerSampleCallsDoNotAllocate) {
   Rig r;
   r.home_and_activate();
   r.cycle(kPush);
-  const long before = testing::allocation_count();
+  const std::size_t before = hdrive::testing::thread_allocations();
   for (int k = 0; k < 200; ++k) r.cycle(kPush);
   r.device.set_limit_switch(0, true);
   for (int k = 0; k < 20; ++k) r.cycle(kPush);  // through a trip and the latched state
-  EXPECT_EQ(testing::allocation_count(), before);
+  EXPECT_EQ(hdrive::testing::thread_allocations(), before);
 }
 
 TEST(EmulatedBridge, Tilt4PlantRunsBehindTheSameBridgeAndTheSkewLimitTrips) {

@@ -6,7 +6,7 @@ hdrive_gtest(log_tests
 hdrive_gtest(log_quality_tests SOURCES test_run_quality.cpp LIBS hdrive_log hdrive_signals LABELS log)
 # Separate binary: it replaces the global operator new to count allocations.
 hdrive_gtest(log_push_allocation_tests
-  SOURCES test_push_allocation.cpp
+  SOURCES test_push_allocation.cpp ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp
   LIBS hdrive_log
   LABELS log)
 

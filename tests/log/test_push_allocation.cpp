@@ -2,33 +2,20 @@
 // thread, and the producer thread's count must not move while it pushes.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <new>
 #include <string>
 
 #include "hdrive/log/async_log_writer.h"
 #include "log_test_util.h"
-
-namespace {
-thread_local std::size_t allocations = 0;
-}
-
-void* operator new(std::size_t size) {
-  ++allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "../support/alloc_counter.h"
 
 namespace hdrive::log {
 namespace {
 
 TEST(PushAllocation, CounterSeesAllocations) {  // the probe itself works
-  const std::size_t before = allocations;
+  const std::size_t before = hdrive::testing::thread_allocations();
   auto* s = new std::string(100, 'x');
   delete s;
-  EXPECT_GT(allocations, before);
+  EXPECT_GT(hdrive::testing::thread_allocations(), before);
 }
 
 TEST(PushAllocation, PushAndPushGapDoNotAllocate) {
@@ -41,7 +28,7 @@ TEST(PushAllocation, PushAndPushGapDoNotAllocate) {
                  {"message", ColumnType::text, "", ""}}});
   writer.start();
   const std::string message(200, 'm');  // longer than a ring cell: truncated, still no allocation
-  const std::size_t before = allocations;
+  const std::size_t before = hdrive::testing::thread_allocations();
   for (int i = 0; i < 5000; ++i) {  // more than the ring holds: drops must not allocate either
     const double row[] = {i * 1.0, 0.5};
     writer.push(numbers, row);
@@ -49,7 +36,7 @@ TEST(PushAllocation, PushAndPushGapDoNotAllocate) {
     writer.push(events, event);
     writer.push_gap(numbers, i * 1.0, i, i + 1);
   }
-  EXPECT_EQ(allocations, before);
+  EXPECT_EQ(hdrive::testing::thread_allocations(), before);
   writer.stop();
 }
 

@@ -9,7 +9,7 @@ set_target_properties(hdrive-transport-probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY
 hdrive_gtest(transport_config_tests SOURCES test_transport_config.cpp LIBS hdrive_transport yaml-cpp LABELS transport)
 hdrive_gtest(transport_pubsub_tests SOURCES test_pubsub.cpp LIBS hdrive_transport LABELS transport)
 # The in-memory backend: no middleware, no RouDi (its own executable: it replaces operator new).
-hdrive_gtest(transport_memory_tests SOURCES test_memory_backend.cpp LIBS hdrive_transport LABELS transport)
+hdrive_gtest(transport_memory_tests SOURCES test_memory_backend.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/alloc_counter.cpp LIBS hdrive_transport LABELS transport)
 
 get_filename_component(_src ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 set(_env "PROBE=$<TARGET_FILE:hdrive-transport-probe>;SRC=${_src};WORK=${CMAKE_BINARY_DIR}/tests/transport-work")

@@ -8,9 +8,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
-#include <cstdlib>
 #include <memory>
-#include <new>
 #include <optional>
 #include <thread>
 #include <vector>
@@ -19,22 +17,7 @@
 #include "hdrive/transport/participant.h"
 #include "hdrive/transport/reader.h"
 #include "hdrive/transport/writer.h"
-
-// Counts the allocations of the calling thread while `g_counting` is set on it. GCC 12 sees the
-// malloc/free pair behind the replaced operators and warns about a mismatch that is not one.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-thread_local bool g_counting = false;
-thread_local std::size_t g_allocations = 0;
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting) ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "../support/alloc_counter.h"
 
 namespace hdrive::transport {
 namespace {
@@ -171,13 +154,10 @@ TEST(MemoryBackend, HotPathDoesNotAllocate) {
   Writer<Measured> w(p);
   Reader<Measured> r(p);
   std::array<Measured, 4> buf{};
-  g_allocations = 0;
-  g_counting = true;
+  const std::size_t probe = hdrive::testing::thread_allocations();
   const std::vector<int> sees(16, 1);  // the counter works: this one is counted
-  g_counting = false;
-  ASSERT_EQ(g_allocations, 1u) << sees.size();
-  g_allocations = 0;
-  g_counting = true;
+  ASSERT_EQ(hdrive::testing::thread_allocations() - probe, 1u) << sees.size();
+  const std::size_t before = hdrive::testing::thread_allocations();
   for (std::uint64_t s = 0; s < 100; ++s) {
     (void)send(w, s);
     (void)w.write(Measured{});
@@ -187,8 +167,7 @@ TEST(MemoryBackend, HotPathDoesNotAllocate) {
     (void)r.status();
   }
   (void)r.wait_for_data(1ms);  // a wait that times out
-  g_counting = false;
-  EXPECT_EQ(g_allocations, 0u);
+  EXPECT_EQ(hdrive::testing::thread_allocations() - before, 0u);
 }
 
 // One writer thread against one reader thread: every sample the reader gets is newer than the

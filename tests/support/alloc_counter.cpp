@@ -1,19 +1,20 @@
 #include "alloc_counter.h"
 
-#include <atomic>
 #include <cstdlib>
 #include <new>
 
+// GCC 12 pairs the replaced operator new with std::free and warns; both sides are malloc/free.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 namespace {
-std::atomic<long> g_allocations{0};
+thread_local std::size_t g_allocations = 0;
 }
 
 void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  ++g_allocations;
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
-long hdrive::bridge::testing::allocation_count() { return g_allocations.load(); }
+std::size_t hdrive::testing::thread_allocations() { return g_allocations; }
