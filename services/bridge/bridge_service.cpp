@@ -13,6 +13,7 @@
 #include "hdrive/model/machine_coordinates.h"
 #include "hdrive/model/tilt4.h"
 #include "hdrive/nodes/source_gate.h"
+#include "hdrive/service/command_intake.h"
 #include "hdrive/params/plant_params.h"
 #include "hdrive/runtime/loop_stats.h"
 #include "hdrive/runtime/periodic_timer.h"
@@ -111,6 +112,7 @@ const char* trip_message(BridgeFault fault) {
     case BridgeFault::position_limit: return "interlock position_limit tripped: amplifiers disabled (send reset)";
     case BridgeFault::skew_limit: return "interlock skew_limit tripped: amplifiers disabled (send reset)";
     case BridgeFault::device_error: return "interlock device_error tripped: amplifiers disabled (send reset)";
+    case BridgeFault::foreign_writer: return "interlock foreign_writer tripped: another writer than the servo commanded currents, amplifiers disabled (send reset)";
   }
   return "interlock (unknown) tripped: amplifiers disabled (send reset)";
 }
@@ -152,6 +154,8 @@ int run_bridge(service::ServiceContext& ctx) {
   // With the simulator also in the graph the bridge waits for the supervisor's selection; as the
   // only plant source it still does (the supervisor then selects hardware at start).
   nodes::SourceGate gate(signals::PlantSource::hardware, kSelectionTimeout);
+  service::CommandIntake intake(service::command_gate_config(period, cfg.safety.max_command_age_periods, cfg.safety.command_timeout_periods),
+                                *ctx.status, "hdrive-bridge");
   BridgeIo io(*ctx.participant);
   std::fprintf(stderr, "hdrive-bridge: %s device at %.0f Hz, homed, inactive until selected\n",
                cfg.device == bridge::DeviceKind::emulated ? "emulated" : "comedi", d.simulation.rate);
@@ -170,6 +174,7 @@ int run_bridge(service::ServiceContext& ctx) {
       active = !active;
       node.set_source_active(active);
       first_active_seq = node.seq() + 1;  // the first sample published in this activation
+      intake.release();                   // the selection changed: the servo is locked afresh
       ctx.status->post_event(signals::Severity::info, active ? 10u : 11u,
                              active ? "plant source hardware active (selected by the supervisor)"
                                     : "plant source hardware inactive: no measured state, amplifiers off",
@@ -181,6 +186,7 @@ int run_bridge(service::ServiceContext& ctx) {
       const BridgeStatus r = node.reset();
       const bool ok = r == BridgeStatus::ok && node.on_activate() == BridgeStatus::ok;
       if (ok) {
+        intake.reset(m.t);
         node.set_source_active(active);
         first_active_seq = node.seq() + 1;
         reported = BridgeFault::none;
@@ -196,17 +202,23 @@ int run_bridge(service::ServiceContext& ctx) {
       io.parameters.take_each([&](const signals::ParameterUpdate& u) { (void)apply_fault_input(*emulated, u); });
     }
     const BridgeStatus read = node.read(m);
+    if (intake.tripped()) m.flags |= signals::flags::foreign_command;
     if (active && read != BridgeStatus::not_homed) io.measured.publish(m);
     stats.record(start, runtime::monotonic_now());
     timer.wait_next();
-    io.commands.take_each([&](const signals::CurrentCommand& c) {
-      // Answers to samples before this activation are another source's (or pre-reset): not ours.
-      if (!active || c.measured_seq < first_active_seq) {
-        ++foreign;
-        return;
-      }
-      (void)node.command(c);  // every command is checked (a bad one trips), the last one is held
-    });
+    if (!active) {
+      foreign += intake.drain(io.commands);
+    } else {
+      intake.take(io.commands, node.seq(), runtime::monotonic_now(), m.t, [&](const signals::CurrentCommand& c) {
+        // Answers to samples before this activation are another source's (or pre-reset): not ours.
+        if (c.measured_seq < first_active_seq) {
+          ++foreign;
+          return;
+        }
+        (void)node.command(c);  // every obeyed command is checked (a bad one trips), the last one is held
+      });
+      if (intake.tripped() && node.fault() == BridgeFault::none) node.on_error(BridgeFault::foreign_writer);
+    }
     (void)node.write();
     (void)node.hold_period();
     if (node.fault() != reported) {
@@ -222,6 +234,7 @@ int run_bridge(service::ServiceContext& ctx) {
   node.set_source_active(false);
   (void)node.write();
   node.on_cleanup();
+  intake.print_tally(stderr);
   std::fprintf(stderr, "hdrive-bridge: stopped at sample %llu; %llu commands not for this bridge ignored\n",
                static_cast<unsigned long long>(node.seq()), static_cast<unsigned long long>(foreign));
   return 0;

@@ -12,6 +12,7 @@
 #include "hdrive/nodes/source_gate.h"
 #include "hdrive/runtime/loop_stats.h"
 #include "hdrive/runtime/periodic_timer.h"
+#include "hdrive/service/command_intake.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/graph_wiring.h"
 
@@ -27,13 +28,14 @@ constexpr double kSelectionTimeout = 0.5;
 
 struct SimIo {
   explicit SimIo(transport::Participant& p)
-      : measured(p), truth(p), commands(p), selection(p), progress(p), status(p) {}
+      : measured(p), truth(p), commands(p), selection(p), progress(p), status(p), operator_commands(p) {}
   Publisher<signals::MeasuredState> measured;
   Publisher<signals::PlantTruth> truth;
   Subscriber<signals::CurrentCommand> commands;
   Subscriber<signals::PlantSelection> selection;
   Subscriber<signals::LoggerProgress> progress;
   Subscriber<signals::ServiceStatus> status;
+  Subscriber<signals::OperatorCommand> operator_commands;  // `reset` clears a command-gate trip
 };
 
 /// Lockstep start: the listed peers whose newest status is not yet active (each turns active once
@@ -63,20 +65,23 @@ bool wait_for_logger(SimIo& io, nodes::LogBackpressure& bp, CaughtUp caught_up, 
   return true;
 }
 
-/// Lockstep: waits for the command answering sample `seq`. False when none came in time.
-bool wait_command(SimIo& io, std::uint64_t seq, double timeout, signals::CurrentCommand& out) {
+/// Lockstep: waits for the command answering sample `seq` (through the command gate). False
+/// when none came in time.
+bool wait_command(SimIo& io, service::CommandIntake& intake, std::uint64_t seq, double t, double timeout,
+                  signals::CurrentCommand& out) {
   const auto deadline = steady_clock::now() + duration<double>(timeout);
   bool got = false;
   while (!got) {
     const auto left = deadline - steady_clock::now();
     if (left <= nanoseconds(0)) return false;
     if (!io.commands.wait(duration_cast<nanoseconds>(left))) continue;
-    io.commands.take_each([&](const signals::CurrentCommand& c) {
+    intake.take(io.commands, seq, runtime::monotonic_now(), t, [&](const signals::CurrentCommand& c) {
       if (c.measured_seq == seq) {
         out = c;
         got = true;
       }
     });
+    if (intake.tripped()) return false;
   }
   return true;
 }
@@ -135,6 +140,7 @@ int run_sim(service::ServiceContext& ctx) {
   const double period = 1.0 / d.simulation.rate;
   runtime::LoopStats stats(period);
   runtime::PeriodicTimer timer(period);
+  service::CommandIntake intake(service::command_gate_config(period, node.config().watchdog_periods, node.config().watchdog_periods), *ctx.status, "hdrive-sim");
   std::uint64_t late = 0, missing = 0;
   bool watchdog_reported = false;
   while (!ctx.stop_requested()) {
@@ -145,6 +151,7 @@ int run_sim(service::ServiceContext& ctx) {
       if (gate.active(start) != active) {
         active = !active;
         ctx.status->set_lifecycle(active ? signals::Lifecycle::active : signals::Lifecycle::inactive);
+        intake.release();  // the selection changed: the servo is locked afresh
         ctx.status->post_event(signals::Severity::info, active ? 10u : 11u,
                                active ? "plant source sim active (selected by the supervisor)"
                                       : "plant source sim inactive: no measured state, no current",
@@ -154,7 +161,7 @@ int run_sim(service::ServiceContext& ctx) {
     if (!active) {  // publishes nothing into the loop, drains and ignores commands, holds zero current
       stats.record(start, runtime::monotonic_now());
       timer.wait_next();
-      io.commands.take_each([](const signals::CurrentCommand&) {});
+      intake.drain(io.commands);
       signals::CurrentCommand off;
       off.measured_seq = node.seq();
       (void)node.apply(off);
@@ -169,21 +176,30 @@ int run_sim(service::ServiceContext& ctx) {
       std::fprintf(stderr, "hdrive-sim: the logger is %llu samples behind for %.1f s: no longer waiting for it\n",
                    static_cast<unsigned long long>(node.seq() - backpressure.recorded_until()), d.lockstep_timeout);
     }
-    io.measured.publish(node.measure());
+    io.operator_commands.take_each([&](const signals::OperatorCommand& c) {
+      if (c.kind == signals::CommandKind::reset) intake.reset(node.time());
+    });
+    signals::MeasuredState m = node.measure();
+    if (intake.tripped()) m.flags |= signals::flags::foreign_command;
+    io.measured.publish(m);
     signals::CurrentCommand cmd;
     bool got = false;
     if (lockstep) {
-      got = wait_command(io, node.seq(), d.lockstep_timeout, cmd);
+      got = wait_command(io, intake, node.seq(), node.time(), d.lockstep_timeout, cmd);
     } else {
       stats.record(start, runtime::monotonic_now());
       timer.wait_next();
-      io.commands.take_each([&](const signals::CurrentCommand& c) {
-        if (c.measured_seq <= node.seq() && (!got || c.measured_seq >= cmd.measured_seq)) {
-          cmd = c;
-          got = true;
-        }
+      // The gate passes answers to this or earlier samples only, each newer than the last.
+      intake.take(io.commands, node.seq(), runtime::monotonic_now(), node.time(), [&](const signals::CurrentCommand& c) {
+        cmd = c;
+        got = true;
       });
       if (got && cmd.measured_seq != node.seq()) ++late;
+    }
+    if (intake.tripped()) {  // a persistent foreign writer: amplifiers off until reset
+      cmd = signals::CurrentCommand{};
+      cmd.measured_seq = node.seq();
+      got = true;
     }
     if (got) {
       if (node.apply(cmd) != nodes::CommandRejection::none) {
@@ -196,7 +212,9 @@ int run_sim(service::ServiceContext& ctx) {
     if (!node.advance()) {
       ctx.status->post_event(signals::Severity::error, 3, "plant model failed (non-finite state): currents zeroed", node.time());
     }
-    if (node.watchdog_tripped() && !watchdog_reported) {
+    if (intake.tripped()) {
+      // the gate's fault stands; the watchdog cannot trip while the gate holds the currents off
+    } else if (node.watchdog_tripped() && !watchdog_reported) {
       ctx.status->post_event(signals::Severity::warning, 1, "watchdog: no current command, currents zeroed", node.time());
       ctx.status->set_fault(1, "watchdog: commands stopped, currents zeroed");
     } else if (!node.watchdog_tripped() && watchdog_reported) {
@@ -213,6 +231,7 @@ int run_sim(service::ServiceContext& ctx) {
                  static_cast<unsigned long long>(backpressure.recorded_until()),
                  static_cast<unsigned long long>(node.seq()));
   }
+  intake.print_tally(stderr);
   std::fprintf(stderr, "hdrive-sim: stopped at sample %llu (t = %.3f s); %llu late and %llu missing commands\n",
                static_cast<unsigned long long>(node.seq()), node.time(), static_cast<unsigned long long>(late),
                static_cast<unsigned long long>(missing));

@@ -563,3 +563,36 @@ TEST(SupervisorNames, EveryKindAndStateHasAName) {
 
 }  // namespace
 }  // namespace hdrive::nodes
+
+namespace hdrive::nodes {
+namespace {
+
+TEST_F(Supervisor, AForeignCommandTripOfThePlantSourceFaultsWhileEnabled) {
+  // Idle: the flag is reported, nothing to fault (the amplifiers are off anyway).
+  signals::MeasuredState m = sample(k++, q);
+  m.flags |= signals::flags::foreign_command;
+  (void)node.on_sample(m);
+  EXPECT_EQ(node.state(), SupervisorState::idle);
+  for (const auto source : {signals::PlantSource::sim, signals::PlantSource::hardware}) {
+    SupervisorNode n(config());
+    if (source == signals::PlantSource::hardware) {
+      ASSERT_TRUE(n.handle(cmd(CommandKind::select_plant, "hardware")).accepted);
+    }
+    signals::MeasuredState first = sample(k++, q);
+    first.source = source;
+    (void)n.on_sample(first);
+    ASSERT_TRUE(n.handle(cmd(CommandKind::enable)).accepted);
+    first = sample(k++, q);
+    first.source = source;
+    (void)n.on_sample(first);
+    m = sample(k++, q);
+    m.source = source;
+    m.flags |= signals::flags::foreign_command;
+    expect_disabled(n.on_sample(m));
+    EXPECT_EQ(n.state(), SupervisorState::fault);
+    EXPECT_NE(n.fault_reason().find("foreign writer"), std::string::npos) << n.fault_reason();
+  }
+}
+
+}  // namespace
+}  // namespace hdrive::nodes

@@ -29,6 +29,7 @@ set(_tests
     "kill_logger 36 90 open"
     "bad_setpoints 37 90"
     "bad_commands_and_config 38 90"
+    "intruder_commands 41 120"
     "lockstep_waits_for_logger 40 150"
     "realtime_2min_no_gaps 39 300 long open")
 foreach(t ${_tests})
@@ -47,6 +48,7 @@ foreach(t ${_tests})
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/transport/private_roudi.sh ${PROJECT_SOURCE_DIR}/deploy/roudi.toml
                    ${HDRIVE_SYSTEM_PYTHON3} ${_script} --bin $<TARGET_FILE_DIR:hdrive>
                    --injector $<TARGET_FILE:hdrive-graph-injector>
+                   --intruder $<TARGET_FILE:hdrive-interop-cyclone-intruder>
                    --work ${CMAKE_CURRENT_BINARY_DIR}/work-${name} --domain ${domain} ${name})
   set_tests_properties(services.${name} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout} FIXTURES_REQUIRED roudi)
   # Real-time runs alone (lockstep results do not depend on load, so those may overlap).

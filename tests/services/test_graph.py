@@ -500,8 +500,71 @@ def lockstep_waits_for_logger(g, c):
     c.check(log.meta("rows_dropped") == "0", "no rows dropped by the writer (%s)" % log.meta("rows_dropped"))
 
 
+INTRUDER_SEQ = 1000000000  # the intruder's seq (and, ahead, measured_seq) start here (tests/interop/cyclone_intruder.c)
+
+
+def intruder_commands(g, c):
+    """Issue 12: a foreign participant (plain Cyclone C, tests/interop/cyclone_intruder.c) writes
+    hdrive/current_command with enable = 1 and 5 A on every motor during the real-time
+    experiment: in one graph with sequence numbers far ahead of the servo's, in a second one
+    answering the newest measured sample it sniffed. The sim obeys only its servo: no current of
+    the intruder is ever applied, the run trips the sim's command gate (amplifiers off, the
+    supervisor faults), and the log keeps every good sample."""
+    for mode in ("ahead", "answer"):
+        rt = Realtime(g, name=mode)
+        rt.start_experiment()
+        time.sleep(1.5)
+        p = g.start("intruder-" + mode, [g.intruder, str(g.domain), "1.0", mode])
+        code = p.wait(timeout=30)
+        c.check(code == 0, "%s: the intruder published (exit %s): %s" % (mode, code, g.output("intruder-" + mode).strip()))
+        time.sleep(0.5)
+        log = rt.finish()
+        intruder_checks(c, log, mode, g.output("sim"))
+
+
+def intruder_checks(c, log, mode, sim_out):
+    # The intruder's commands reached the graph (the logger recorded them): the test is not vacuous.
+    where = "measured_seq >= %d" % INTRUDER_SEQ if mode == "ahead" else "measured_seq < %d" % INTRUDER_SEQ
+    n = log.one("SELECT COUNT(*) FROM current_command WHERE seq >= ? AND %s" % where, INTRUDER_SEQ)
+    c.check(n > 100, "%s: the logger recorded the intruder's commands (%d)" % (mode, n))
+    # Not one of them applied: every current the plant held is one the servo commanded.
+    foreign = log.one("SELECT COUNT(*) FROM plant_truth p WHERE (p.i_x != 0 OR p.i_y1 != 0 OR p.i_y2 != 0) AND NOT EXISTS "
+                      "(SELECT 1 FROM current_command c WHERE c.seq < ? AND c.i_x = p.i_x AND c.i_y1 = p.i_y1 AND c.i_y2 = p.i_y2)",
+                      INTRUDER_SEQ)
+    c.check(foreign == 0, "%s: every non-zero plant current was commanded by the servo (%d samples were not)" % (mode, foreign))
+    fives = log.one("SELECT COUNT(*) FROM plant_truth WHERE i_x = 5 AND i_y1 = 5 AND i_y2 = 5")
+    c.check(fives == 0, "%s: the intruder's 5 A on every motor never held (%d samples)" % (mode, fives))
+    # The run tripped the gate: refusal events, one trip, zero current and the flag after it.
+    events = log.rows("SELECT t, message FROM event WHERE message LIKE 'sim: %' ORDER BY rowid")
+    refused = [t for t, m in events if "from a writer other than the servo" in m]
+    trips = [t for t, m in events if "foreign writer of hdrive/current_command persists" in m]
+    c.check(len(refused) >= 1, "%s: the sim reported the foreign commands (%d events)" % (mode, len(refused)))
+    c.check(len(trips) == 1, "%s: the persistent intruder tripped the gate once (%s)" % (mode, trips))
+    c.check(refused and trips and refused[0] <= trips[0], "%s: refusals before the trip (%s, %s)" % (mode, refused[:1], trips[:1]))
+    for t in trips:
+        # The trip is decided in the sample stamped t: the currents held after the next one are
+        # zero to the end of the run (1 sample of slack for the command applied at t).
+        held = log.one("SELECT COUNT(*) FROM plant_truth WHERE t > ? + 0.001 AND (i_x != 0 OR i_y1 != 0 OR i_y2 != 0)", t)
+        c.check(held == 0, "%s: no current held after the trip at t = %.4f (%d samples)" % (mode, t, held))
+        flagged = log.one("SELECT COUNT(*) FROM measured_state WHERE t > ? + 0.001 AND (flags & 32) = 0", t)
+        c.check(flagged == 0, "%s: measured_state flags the tripped gate after t = %.4f (%d samples without)" % (mode, t, flagged))
+        sup = log.one("SELECT COUNT(*) FROM event WHERE message = 'supervisor: fault latched' AND t >= ?", t)
+        c.check(sup >= 1, "%s: the supervisor latched a fault after the trip" % mode)
+    tally = [line for line in sim_out.splitlines() if "current commands:" in line]
+    c.check(len(tally) == 1 and " 0 foreign_writer" not in tally[0] and "TRIPPED" in tally[0],
+            "%s: the sim's tally counts the foreign commands and the trip: %s" % (mode, tally))
+    # Every good sample logged: the only sequence gaps are in current_command, where the intruder's
+    # far-ahead seq numbers interleave with the servo's; the servo's own seq is gap-free.
+    gaps = {r[0] for r in log.gaps()}
+    c.check(gaps <= {"current_command"}, "%s: sequence gaps only where the intruder wrote (%s)" % (mode, sorted(gaps)))
+    lo, hi, n = log.one("SELECT MIN(seq), MAX(seq), COUNT(DISTINCT seq) FROM current_command WHERE seq < ?", INTRUDER_SEQ)
+    c.check(n == hi - lo + 1, "%s: the servo's commands are all logged (%d of %d)" % (mode, n, hi - lo + 1))
+    for table in ("measured_state", "plant_truth"):
+        lo, hi, n = log.one("SELECT MIN(seq), MAX(seq), COUNT(*) FROM %s" % table)
+        c.check(n == hi - lo + 1, "%s: %s: every sample logged once (%d of %d)" % (mode, table, n, hi - lo + 1))
+
 GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, constant_lockstep, repeatable_under_load, kill_supervisor_and_restart,
-                                  kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config,
+                                  kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands,
                                   realtime_2min_no_gaps)}
 
 
@@ -509,6 +572,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", required=True)
     ap.add_argument("--injector", required=True)
+    ap.add_argument("--intruder", required=True)
     ap.add_argument("--work", required=True)
     ap.add_argument("--domain", type=int, required=True)
     ap.add_argument("group", choices=sorted(GROUPS))
@@ -516,6 +580,7 @@ def main():
     shutil.rmtree(a.work, ignore_errors=True)
     g = Graph(a.bin, a.work, a.domain)
     g.injector = a.injector
+    g.intruder = a.intruder
     c = Checks(a.group)
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(3))  # CTest timeout: clean up below
     try:

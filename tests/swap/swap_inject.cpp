@@ -1,8 +1,10 @@
 // swap_inject: the test's hand on the running graph (tests/swap). It publishes what no service
-// would, to trip the bridge's interlocks:
+// would, as a writer other than the servo (so the bridge's command gate refuses it):
 //   swap_inject DOMAIN late|nan|over    one CurrentCommand answering the newest bridge sample:
 //                                       late: measured_seq 100 samples old; nan: i_x = NaN;
 //                                       over: i_x = 100 A (beyond any trip_current)
+//   swap_inject DOMAIN flood            0.3 s of commands at 2 kHz answering the newest bridge
+//                                       sample (enable, 5 A): trips the foreign_writer interlock
 //   swap_inject DOMAIN param NAME VALUE a ParameterUpdate to target "bridge" (emulated fault inputs)
 // Exit 0 when published, 1 when no bridge sample was seen, 2 for bad usage.
 #include <chrono>
@@ -38,7 +40,7 @@ void wait_for_readers(const Writer& writer) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: swap_inject DOMAIN late|nan|over | swap_inject DOMAIN param NAME VALUE\n");
+    std::fprintf(stderr, "usage: swap_inject DOMAIN late|nan|over|flood | swap_inject DOMAIN param NAME VALUE\n");
     return 2;
   }
   hdrive::transport::TransportConfig tc;
@@ -59,7 +61,7 @@ int main(int argc, char** argv) {
     std::this_thread::sleep_for(milliseconds(200));  // reliable delivery before the participant goes
     return ok ? 0 : 1;
   }
-  if (what != "late" && what != "nan" && what != "over") return 2;
+  if (what != "late" && what != "nan" && what != "over" && what != "flood") return 2;
   hdrive::service::Subscriber<hdrive::signals::MeasuredState> measured(participant);
   hdrive::service::Publisher<hdrive::signals::CurrentCommand> commands(participant);
   wait_for_readers(commands.writer());
@@ -83,7 +85,23 @@ int main(int argc, char** argv) {
   c.enable = true;
   if (what == "nan") c.i_x = std::numeric_limits<double>::quiet_NaN();
   if (what == "over") c.i_x = 100.0;
-  const bool ok = commands.publish(c);
+  bool ok = true;
+  if (what == "flood") {
+    c.i_x = c.i_y1 = c.i_y2 = 5.0;
+    const auto end = steady_clock::now() + milliseconds(300);
+    while (steady_clock::now() < end) {
+      hdrive::signals::MeasuredState s;
+      if (measured.take_latest(s) && s.source == hdrive::signals::PlantSource::hardware) {
+        c.measured_seq = s.seq;
+        c.t = s.t;
+      }
+      ok = commands.publish(c) && ok;
+      ++c.seq;
+      std::this_thread::sleep_for(microseconds(500));
+    }
+  } else {
+    ok = commands.publish(c);
+  }
   std::this_thread::sleep_for(milliseconds(200));
   return ok ? 0 : 1;
 }

@@ -191,12 +191,23 @@ class Interlocks(unittest.TestCase):
             time.sleep(2.0)
             ok(self, g.cmd("select-plant", "hardware"))
             time.sleep(1.0)
+            # A single bad command from a writer other than the servo is refused by the bridge's
+            # command gate before any interlock sees it (the bridge obeys its servo only): no
+            # trip, so the supervisor has no fault to reset. (The late, non-finite and over-limit
+            # interlocks on the servo's own commands are tested on the node, tests/bridge.)
+            for stray in ("late", "nan", "over"):
+                ok(self, g.cmd("enable"))
+                time.sleep(0.5)
+                ok(self, g.inject(stray))
+                time.sleep(0.5)
+                code, text = g.cmd("reset")
+                self.assertNotEqual(code, 0, f"a stray '{stray}' command from a foreign writer tripped something: {text}")
+                self.assertIn("no fault to reset", text)
+                ok(self, g.cmd("disable"))
             triggers = [
                 ("command_timeout", lambda: (os.kill(g.procs["servo"].pid, signal.SIGSTOP), time.sleep(0.6),
                                              os.kill(g.procs["servo"].pid, signal.SIGCONT))),
-                ("late_command", lambda: ok(self, g.inject("late"))),
-                ("non_finite_command", lambda: ok(self, g.inject("nan"))),
-                ("over_limit_command", lambda: ok(self, g.inject("over"))),
+                ("foreign_writer", lambda: ok(self, g.inject("flood"))),
                 ("limit_switch", lambda: with_fault_input(g, self, "emulated.limit_switch.3", 0.3)),
                 ("amp_fault", lambda: with_fault_input(g, self, "emulated.amp_fault.1", 0.3)),
             ]
@@ -220,13 +231,15 @@ class Interlocks(unittest.TestCase):
         g.assert_clean_stop(self, codes)
         db = g.db()
         events = [m for (m,) in db.execute("SELECT message FROM event ORDER BY rowid")]
-        for name, _ in [("command_timeout", 0), ("late_command", 0), ("non_finite_command", 0),
-                        ("over_limit_command", 0), ("limit_switch", 0), ("amp_fault", 0)]:
+        for name in ("command_timeout", "foreign_writer", "limit_switch", "amp_fault"):
             self.assertTrue(any(f"interlock {name} tripped" in m for m in events), (name, events))
+        for name in ("late_command", "non_finite_command", "over_limit_command"):
+            self.assertFalse(any(f"interlock {name} tripped" in m for m in events), (name, events))
+        self.assertTrue(any("bridge: current command refused: from a writer other than the servo" in m for m in events), events)
         # The bridge took each reset (its own answer to the operator command, not the supervisor's).
         bridge_resets = [m for m in events if "interlock reset" in m]
         self.assertEqual(bridge_resets,
-                         ["bridge: interlock reset: bridge active again, amplifiers off until enabled"] * 6, events)
+                         ["bridge: interlock reset: bridge active again, amplifiers off until enabled"] * 4, events)
         rows = db.execute("SELECT flags FROM measured_state WHERE source = 2 ORDER BY rowid").fetchall()
         faulted = [f for (f,) in rows if f & (FLAG_WATCHDOG | FLAG_LIMIT | FLAG_AMP_FAULT)]
         # Every sample with a latched interlock shows the amplifiers disabled.

@@ -68,6 +68,30 @@ TEST(MemoryBackend, DeliversWithinDomainAndPartitionOnly) {
   EXPECT_TRUE(take_all(p2).empty());
 }
 
+TEST(MemoryBackend, TakeNamesEachSamplesWriter) {
+  // What a plant source's command gate relies on (nodes/command_gate.h): one writer keeps its id,
+  // two writers never share one, and a writer made after another is gone gets a new one.
+  Participant p(memory(4));
+  Reader<Measured> r(p);
+  std::array<Measured, 8> buf{};
+  std::array<WriterId, 8> from{};
+  WriterId first_id;
+  {
+    Writer<Measured> a(p), b(p);
+    ASSERT_TRUE(send(a, 1) && send(b, 2) && send(a, 3));
+    ASSERT_EQ(r.take(buf, from), 3u);
+    EXPECT_EQ(from[0].path, WriterId::Path::memory);
+    EXPECT_EQ(from[0], from[2]);
+    EXPECT_NE(from[0], from[1]);
+    first_id = from[0];
+  }
+  Writer<Measured> later(p);
+  ASSERT_TRUE(send(later, 4));
+  ASSERT_EQ(r.take(buf, from), 1u);
+  EXPECT_TRUE(from[0].known());
+  EXPECT_NE(from[0], first_id);
+}
+
 TEST(MemoryBackend, KeepLastKeepsTheNewestDepthSamplesInOrder) {
   TransportConfig c = memory(3);
   c.qos.fast_path_depth = 5;

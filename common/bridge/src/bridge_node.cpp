@@ -19,13 +19,14 @@ const char* to_string(BridgeFault f) {
     case BridgeFault::position_limit: return "position_limit";
     case BridgeFault::skew_limit: return "skew_limit";
     case BridgeFault::device_error: return "device_error";
+    case BridgeFault::foreign_writer: return "foreign_writer";
   }
   return "unknown";
 }
 
 bool is_command_fault(BridgeFault f) {
   return f == BridgeFault::command_timeout || f == BridgeFault::late_command ||
-         f == BridgeFault::non_finite_command || f == BridgeFault::over_limit_command;
+         f == BridgeFault::non_finite_command || f == BridgeFault::over_limit_command || f == BridgeFault::foreign_writer;
 }
 
 namespace {

@@ -224,6 +224,9 @@ SupervisorNodeOutput SupervisorNode::on_sample(const signals::MeasuredState& m) 
   if (enabled && m.source == signals::PlantSource::hardware && (m.flags & latched) != 0u) {
     enter_fault("hardware bridge interlock tripped (amplifiers disabled by the bridge)");
   }
+  if (enabled && (m.flags & signals::flags::foreign_command) != 0u) {
+    enter_fault("plant source disabled the amplifiers: a foreign writer commanded currents");
+  }
   if (!signals::all_finite(m)) {
     if (enabled) enter_fault("measured state has a non-finite value");
     return disabled_output(m.seq);

@@ -75,8 +75,9 @@ class ReaderBackend {
  public:
   virtual ~ReaderBackend() = default;
   /// Takes up to `n` (1..ReaderCore::kMaxBatch) valid samples, oldest first, into `out`
-  /// (sample_size apart); returns how many, or -1 on a middleware error.
-  virtual long take(unsigned char* out, std::size_t n) noexcept = 0;
+  /// (sample_size apart) and, when `from` is not null, each one's writer into from[i]; returns
+  /// how many, or -1 on a middleware error.
+  virtual long take(unsigned char* out, WriterId* from, std::size_t n) noexcept = 0;
   virtual WaitResult wait_for_data(std::chrono::nanoseconds timeout) noexcept = 0;
   virtual bool shm_in_use() const noexcept = 0;
   /// Diagnostic (may read /proc): the last take read its first sample in place from shared memory.

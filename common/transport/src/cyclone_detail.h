@@ -102,7 +102,7 @@ class CycloneReader final : public ReaderBackend {
  public:
   CycloneReader(CycloneParticipant& participant, const ReaderSpec& spec);
   ~CycloneReader() override;
-  long take(unsigned char* out, std::size_t n) noexcept override;
+  long take(unsigned char* out, WriterId* from, std::size_t n) noexcept override;
   WaitResult wait_for_data(std::chrono::nanoseconds timeout) noexcept override;
   bool shm_in_use() const noexcept override { return false; }
 

@@ -107,7 +107,7 @@ bool CycloneReader::from_local_writer(std::uint64_t handle) noexcept {
   return local;
 }
 
-long CycloneReader::take(unsigned char* base, std::size_t n) noexcept {
+long CycloneReader::take(unsigned char* base, WriterId* from, std::size_t n) noexcept {
   // Take with loans and copy out; lent samples are returned right here.
   for (std::size_t i = 0; i < n; ++i) buffers_->ptrs[i] = nullptr;
   const dds_return_t got = dds_take(reader_, buffers_->ptrs.data(), buffers_->infos.data(), n, static_cast<std::uint32_t>(n));
@@ -121,6 +121,7 @@ long CycloneReader::take(unsigned char* base, std::size_t n) noexcept {
       continue;
     }
     std::memcpy(base + kept * sample_size_, buffers_->ptrs[i], sample_size_);
+    if (from != nullptr) from[kept] = {WriterId::Path::dds, 0, buffers_->infos[i].publication_handle};
     ++kept;
   }
   if (got > 0) dds_return_loan(reader_, buffers_->ptrs.data(), got);

@@ -163,7 +163,7 @@ class Reader final : public ReaderBackend {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
-  long take(unsigned char* out, std::size_t n) noexcept override;
+  long take(unsigned char* out, WriterId* from, std::size_t n) noexcept override;
   WaitResult wait_for_data(std::chrono::nanoseconds timeout) noexcept override;
   bool shm_in_use() const noexcept override { return shm_; }
   /// The first sample lent by the last successful take lay in a data-sharing segment.

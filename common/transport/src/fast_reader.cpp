@@ -1,9 +1,24 @@
 // Fast DDS reader: listener-fed counters, waitset on DATA_AVAILABLE, loaned take (in place from
 // the writer's segment with data-sharing and plain types) converted into the caller's C structs.
 
+#include <cstring>
+
 #include "fast_detail.h"
 
 namespace hdrive::transport::detail::fast {
+
+namespace {
+
+/// The writer's GUID (a publication handle is its 16 bytes) as a WriterId.
+WriterId writer_id(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) noexcept {
+  WriterId id{WriterId::Path::dds, 0, 0};
+  const eprosima::fastrtps::rtps::octet* bytes = handle.value;
+  std::memcpy(&id.hi, bytes, 8);
+  std::memcpy(&id.lo, bytes + 8, 8);
+  return id;
+}
+
+}  // namespace
 
 class Reader::Listener : public dds::DataReaderListener {
  public:
@@ -62,7 +77,7 @@ Reader::~Reader() {
   state_->subscriber->delete_datareader(reader_);
 }
 
-long Reader::take(unsigned char* base, std::size_t capacity) noexcept {
+long Reader::take(unsigned char* base, WriterId* from, std::size_t capacity) noexcept {
   const std::size_t sample_size = sample_size_;
   ReaderCounters& counters = counters_;
   LoanedSamples data;
@@ -85,6 +100,7 @@ long Reader::take(unsigned char* base, std::size_t capacity) noexcept {
       continue;
     }
     if (kept == 0) last_loan_ = sample;
+    if (from != nullptr) from[kept] = writer_id(infos[i].publication_handle);
     ++kept;
   }
   reader_->return_loan(data, infos);

@@ -48,13 +48,13 @@ void IoxFastPathReader::on_dds_data() noexcept {
   iox_.wake();
 }
 
-long IoxFastPathReader::take(unsigned char* out, std::size_t n) noexcept {
+long IoxFastPathReader::take(unsigned char* out, WriterId* from, std::size_t n) noexcept {
   // iceoryx first: a writer delivers there before it writes the DDS copy, so a copy found below
   // belongs to a sample already taken (and is dropped by its writer's token).
-  const std::size_t got = iox_.take(out, n);
+  const std::size_t got = iox_.take(out, from, n);
   bump(counters_.iox_samples, std::uint64_t{got});
   if (got == n || !dds_pending_.exchange(false, std::memory_order_acq_rel)) return static_cast<long>(got);
-  const long more = dds_->take(out + got * sample_size_, n - got);
+  const long more = dds_->take(out + got * sample_size_, from != nullptr ? from + got : nullptr, n - got);
   if (more < 0) return got > 0 ? static_cast<long>(got) : -1;
   if (got + static_cast<std::size_t>(more) == n) dds_pending_.store(true, std::memory_order_release);  // may hold more
   return static_cast<long>(got) + more;

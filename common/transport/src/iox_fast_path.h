@@ -50,7 +50,7 @@ class IoxFastPathReader final : public ReaderBackend, private DataNotifier {
  public:
   IoxFastPathReader(Participant& participant, const ReaderSpec& spec);
 
-  long take(unsigned char* out, std::size_t n) noexcept override;
+  long take(unsigned char* out, WriterId* from, std::size_t n) noexcept override;
   WaitResult wait_for_data(std::chrono::nanoseconds timeout) noexcept override;
   bool shm_in_use() const noexcept override { return true; }
   bool last_take_was_zero_copy() const override { return dds_->last_take_was_zero_copy(); }

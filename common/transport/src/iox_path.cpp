@@ -109,7 +109,7 @@ Subscriber::~Subscriber() {
   waitset_.detachState(sub_, iox::popo::SubscriberState::HAS_DATA);
 }
 
-std::size_t Subscriber::take(void* out, std::size_t capacity) noexcept {
+std::size_t Subscriber::take(void* out, WriterId* from, std::size_t capacity) noexcept {
   auto* base = static_cast<unsigned char*>(out);
   std::size_t n = 0;
   while (n < capacity) {
@@ -117,6 +117,10 @@ std::size_t Subscriber::take(void* out, std::size_t capacity) noexcept {
     sub_.take().and_then([&](const void* p) { chunk = p; });
     if (chunk == nullptr) break;
     std::memcpy(base + n * sample_size_, chunk, sample_size_);
+    if (from != nullptr) {
+      const auto origin = iox::mepoo::ChunkHeader::fromUserPayload(chunk)->originId();
+      from[n] = {WriterId::Path::iceoryx, 0, static_cast<std::uint64_t>(origin)};
+    }
     sub_.release(chunk);
     ++n;
   }

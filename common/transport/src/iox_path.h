@@ -68,9 +68,10 @@ class Subscriber {
   Subscriber(const Subscriber&) = delete;
   Subscriber& operator=(const Subscriber&) = delete;
 
-  /// Copies up to `capacity` samples, oldest first, into `out` (sample_size apart) and returns
-  /// every chunk at once; the count is returned.
-  std::size_t take(void* out, std::size_t capacity) noexcept;
+  /// Copies up to `capacity` samples, oldest first, into `out` (sample_size apart), and their
+  /// publishers' port ids into `from` when not null, and returns every chunk at once; the count
+  /// is returned.
+  std::size_t take(void* out, WriterId* from, std::size_t capacity) noexcept;
   bool has_data() const noexcept { return sub_.hasData(); }
   /// Sleeps until a sample arrives, wake() is called, or `timeout` passes.
   WaitResult wait(std::chrono::nanoseconds timeout) noexcept;

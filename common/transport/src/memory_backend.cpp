@@ -32,7 +32,7 @@ std::size_t depth_of(QosProfile profile, const QosSettings& q) {
 
 class Writer final : public PooledWriterBackend {
  public:
-  Writer(TopicBus& bus, const WriterSpec& spec) : PooledWriterBackend(spec.sample_size), bus_(bus), port_{spec.counters, {}, false} {
+  Writer(TopicBus& bus, const WriterSpec& spec) : PooledWriterBackend(spec.sample_size), bus_(bus), port_{spec.counters, {}, {}, false} {
     bus_.attach(port_);
   }
   ~Writer() override { bus_.detach(port_); }
@@ -52,7 +52,9 @@ class Reader final : public ReaderBackend {
     bus_.attach(port_);
   }
   ~Reader() override { bus_.detach(port_); }
-  long take(unsigned char* out, std::size_t n) noexcept override { return static_cast<long>(bus_.take(port_, out, n)); }
+  long take(unsigned char* out, WriterId* from, std::size_t n) noexcept override {
+    return static_cast<long>(bus_.take(port_, out, from, n));
+  }
   WaitResult wait_for_data(std::chrono::nanoseconds timeout) noexcept override { return bus_.wait(port_, timeout); }
   bool shm_in_use() const noexcept override { return false; }
 

@@ -3,6 +3,7 @@
 #include "memory_bus.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 #include <map>
 #include <tuple>
@@ -13,23 +14,26 @@ namespace hdrive::transport::detail::memory {
 
 History::History(std::size_t sample_size, std::size_t depth, bool keep_all)
     : sample_size_(sample_size), depth_(depth < 1 ? 1 : depth), keep_all_(keep_all),
-      ring_(std::make_unique<unsigned char[]>(sample_size_ * depth_)) {}
+      ring_(std::make_unique<unsigned char[]>(sample_size_ * depth_)), from_(std::make_unique<WriterId[]>(depth_)) {}
 
-bool History::push(const void* sample) noexcept {
+bool History::push(const void* sample, const WriterId& from) noexcept {
   if (count_ == depth_) {
     if (keep_all_) return false;
     head_ = (head_ + 1) % depth_;  // KEEP_LAST: the oldest goes
     --count_;
   }
-  std::memcpy(&ring_[((head_ + count_) % depth_) * sample_size_], sample, sample_size_);
+  const std::size_t slot = (head_ + count_) % depth_;
+  std::memcpy(&ring_[slot * sample_size_], sample, sample_size_);
+  from_[slot] = from;
   ++count_;
   return true;
 }
 
-std::size_t History::pop(unsigned char* out, std::size_t n) noexcept {
+std::size_t History::pop(unsigned char* out, WriterId* from, std::size_t n) noexcept {
   std::size_t got = 0;
   for (; got < n && count_ > 0; ++got, --count_) {
     std::memcpy(out + got * sample_size_, &ring_[head_ * sample_size_], sample_size_);
+    if (from != nullptr) from[got] = from_[head_];
     head_ = (head_ + 1) % depth_;
   }
   return got;
@@ -60,6 +64,8 @@ void TopicBus::publish_matches() noexcept {
 }
 
 void TopicBus::attach(WriterPort& w) {
+  static std::atomic<std::uint64_t> writers_made{0};
+  w.id = {WriterId::Path::memory, 0, writers_made.fetch_add(1, std::memory_order_relaxed) + 1};
   if (transient_local_) w.last = std::make_unique<unsigned char[]>(sample_size_);
   const std::lock_guard lock(mutex_);
   writers_.push_back(&w);
@@ -76,7 +82,7 @@ void TopicBus::attach(ReaderPort& r) {
   const std::lock_guard lock(mutex_);
   readers_.push_back(&r);
   for (WriterPort* w : writers_) {
-    if (w->has_last) (void)r.history.push(w->last.get());  // transient-local: what a late reader gets
+    if (w->has_last) (void)r.history.push(w->last.get(), w->id);  // transient-local: what a late reader gets
   }
   publish_matches();
 }
@@ -95,16 +101,16 @@ WriteResult TopicBus::deliver(WriterPort& from, const void* sample) noexcept {
       std::memcpy(from.last.get(), sample, sample_size_);
       from.has_last = true;
     }
-    for (ReaderPort* r : readers_) refused |= !r->history.push(sample);
+    for (ReaderPort* r : readers_) refused |= !r->history.push(sample, from.id);
     // Notify under the lock: a reader being detached cannot be woken after it is gone.
     for (ReaderPort* r : readers_) r->data.notify_all();
   }
   return refused ? WriteResult::error : WriteResult::ok;
 }
 
-std::size_t TopicBus::take(ReaderPort& r, unsigned char* out, std::size_t n) noexcept {
+std::size_t TopicBus::take(ReaderPort& r, unsigned char* out, WriterId* from, std::size_t n) noexcept {
   const std::lock_guard lock(mutex_);
-  return r.history.pop(out, n);
+  return r.history.pop(out, from, n);
 }
 
 WaitResult TopicBus::wait(ReaderPort& r, std::chrono::nanoseconds timeout) noexcept {

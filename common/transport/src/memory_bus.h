@@ -28,9 +28,10 @@ class History {
  public:
   History(std::size_t sample_size, std::size_t depth, bool keep_all);
   /// Appends a copy; a full KEEP_LAST history drops its oldest, a full KEEP_ALL one refuses (false).
-  bool push(const void* sample) noexcept;
-  /// Moves up to `n` samples, oldest first, into `out`; returns how many.
-  std::size_t pop(unsigned char* out, std::size_t n) noexcept;
+  bool push(const void* sample, const WriterId& from) noexcept;
+  /// Moves up to `n` samples, oldest first, into `out` (and their writers into `from`, if not
+  /// null); returns how many.
+  std::size_t pop(unsigned char* out, WriterId* from, std::size_t n) noexcept;
   bool empty() const noexcept { return count_ == 0; }
 
  private:
@@ -38,12 +39,14 @@ class History {
   std::size_t depth_;
   bool keep_all_;
   std::unique_ptr<unsigned char[]> ring_;
+  std::unique_ptr<WriterId[]> from_;
   std::size_t head_ = 0;  // oldest sample
   std::size_t count_ = 0;
 };
 
 struct WriterPort {
   WriterCounters& counters;
+  WriterId id;                            // unique per writer of the process (TopicBus::attach)
   std::unique_ptr<unsigned char[]> last;  // transient-local topics: the last sample written
   bool has_last = false;
 };
@@ -72,7 +75,7 @@ class TopicBus {
 
   /// Copies `sample` into every attached reader and wakes them; error when a KEEP_ALL reader was full.
   WriteResult deliver(WriterPort& from, const void* sample) noexcept;
-  std::size_t take(ReaderPort& r, unsigned char* out, std::size_t n) noexcept;
+  std::size_t take(ReaderPort& r, unsigned char* out, WriterId* from, std::size_t n) noexcept;
   WaitResult wait(ReaderPort& r, std::chrono::nanoseconds timeout) noexcept;
 
  private:

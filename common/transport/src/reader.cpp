@@ -22,10 +22,10 @@ ReaderCore::ReaderCore(Participant& participant, std::size_t topic_index, std::s
 
 ReaderCore::~ReaderCore() = default;
 
-long ReaderCore::take(void* out, std::size_t capacity) noexcept {
+long ReaderCore::take(void* out, WriterId* from, std::size_t capacity) noexcept {
   const std::size_t n = capacity < kMaxBatch ? capacity : kMaxBatch;
   if (n == 0) return 0;
-  return backend_->take(static_cast<unsigned char*>(out), n);
+  return backend_->take(static_cast<unsigned char*>(out), from, n);
 }
 
 WaitResult ReaderCore::wait_for_data(std::chrono::nanoseconds timeout) noexcept { return backend_->wait_for_data(timeout); }

@@ -21,13 +21,15 @@
 //   non_finite_command: a NaN or infinite current
 //   over_limit_command: |current| > trip_current (below that, currents are clamped to
 //                       +-current_limit)
+//   foreign_writer:     (on_error, by the service's command gate) a writer other than the servo
+//                       kept sending commands
 //   limit_switch, amp_fault: the digital inputs;  position_limit: a measured X/Y1/Y2 outside the
 //   soft limits;  skew_limit: |Y1 - Y2| > max_skew;  device_error: a failed card access.
 // The command checks run in `active` only (elsewhere commands are ignored); the input checks trip
 // in `active`; flags always report the inputs.
 //
 // MeasuredState.flags: amp_enabled (enable line high), amp_fault and limit_switch (inputs now;
-// limit_switch also for a soft or skew limit), watchdog (the latched fault is one of the four
+// limit_switch also for a soft or skew limit), watchdog (the latched fault is one of the five
 // command faults), inactive (this bridge is not the active plant source: no current applied).
 // Velocities: velocity_estimator.h.
 //
@@ -56,11 +58,12 @@ enum class BridgeFault : std::uint32_t {
   position_limit,
   skew_limit,
   device_error,
+  foreign_writer,  ///< on_error by the service: a foreign writer of current commands persisted (service/command_intake.h)
 };
 
 /// Stable lower-case name, e.g. "command_timeout".
 [[nodiscard]] const char* to_string(BridgeFault f);
-/// True for the four faults reported through the watchdog flag.
+/// True for the five command faults reported through the watchdog flag.
 [[nodiscard]] bool is_command_fault(BridgeFault f);
 
 enum class BridgeStatus {

@@ -136,6 +136,20 @@ class Subscriber {
       if (n < buffer_.size()) return total;
     }
   }
+  /// As take_each, calling f(const T&, const transport::WriterId&) with each sample's writer.
+  template <typename F>
+  std::size_t take_each_from(F&& f) noexcept {
+    std::size_t total = 0;
+    for (;;) {
+      const std::size_t n = reader_.take(std::span<Wire<T>>(buffer_), std::span<transport::WriterId>(from_));
+      for (std::size_t i = 0; i < n; ++i) {
+        from_wire(buffer_[i], msg_);
+        f(static_cast<const T&>(msg_), static_cast<const transport::WriterId&>(from_[i]));
+      }
+      total += n;
+      if (n < buffer_.size()) return total;
+    }
+  }
   /// Takes every pending sample and keeps the newest in `out`; false when there was none.
   bool take_latest(T& out) noexcept {
     return take_each([&](const T& m) { out = m; }) > 0;
@@ -150,6 +164,7 @@ class Subscriber {
   }
   transport::Reader<Wire<T>> reader_;
   std::array<Wire<T>, kBatch> buffer_{};
+  std::array<transport::WriterId, kBatch> from_{};
   T msg_{};
 };
 

@@ -18,6 +18,7 @@ inline constexpr std::uint32_t amp_fault = 2;
 inline constexpr std::uint32_t limit_switch = 4;
 inline constexpr std::uint32_t watchdog = 8;
 inline constexpr std::uint32_t inactive = 16;
+inline constexpr std::uint32_t foreign_command = 32;  ///< command gate tripped (service/command_intake.h)
 }  // namespace flags
 
 /// Bits of ServoTelemetry::status.

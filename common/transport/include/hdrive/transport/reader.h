@@ -42,9 +42,10 @@ class ReaderCore {
   ReaderCore(const ReaderCore&) = delete;
   ReaderCore& operator=(const ReaderCore&) = delete;
 
-  /// Takes up to `capacity` (<= kMaxBatch) samples into `out` (contiguous, sample_size apart);
-  /// returns the number of valid samples stored there, or -1 on error.
-  long take(void* out, std::size_t capacity) noexcept;
+  /// Takes up to `capacity` (<= kMaxBatch) samples into `out` (contiguous, sample_size apart),
+  /// and each one's writer into `from` when not null; returns the number of valid samples
+  /// stored there, or -1 on error.
+  long take(void* out, WriterId* from, std::size_t capacity) noexcept;
   WaitResult wait_for_data(std::chrono::nanoseconds timeout) noexcept;
 
   bool shm_in_use() const noexcept;
@@ -70,7 +71,13 @@ class Reader {
   /// Takes up to min(out.size(), kMaxBatch) samples; returns how many valid ones were stored.
   /// A middleware error returns 0 and counts nothing (use status()).
   std::size_t take(std::span<T> out) noexcept {
-    const long n = core_->take(out.data(), out.size());
+    const long n = core_->take(out.data(), nullptr, out.size());
+    return n > 0 ? static_cast<std::size_t>(n) : 0;
+  }
+  /// As take(), and from[i] tells which writer sent out[i] (from.size() >= out.size()).
+  std::size_t take(std::span<T> out, std::span<WriterId> from) noexcept {
+    const std::size_t capacity = from.size() < out.size() ? from.size() : out.size();
+    const long n = core_->take(out.data(), from.data(), capacity);
     return n > 0 ? static_cast<std::size_t>(n) : 0;
   }
   /// Waits until a sample (or an instance-state change) is available, at most `timeout`.

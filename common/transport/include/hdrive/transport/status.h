@@ -11,6 +11,20 @@ namespace hdrive::transport {
 enum class WaitResult : std::uint8_t { data, timeout, error };
 enum class WriteResult : std::uint8_t { ok, error };
 
+/// Which writer sent a sample, as this reader's transport tells writers apart: the iceoryx
+/// publisher port, the DDS publication (its GUID on Fast DDS, its instance handle on Cyclone) or
+/// the in-memory writer port. One writer keeps one id for its life and two writers never share
+/// one, so a plant source can obey a single servo (nodes/command_gate.h). It is not proof of
+/// who the writer is: only DDS Security authenticates writers.
+struct WriterId {
+  enum class Path : std::uint8_t { none, iceoryx, dds, memory };
+  Path path = Path::none;
+  std::uint64_t hi = 0;
+  std::uint64_t lo = 0;
+  bool operator==(const WriterId&) const = default;
+  [[nodiscard]] bool known() const noexcept { return path != Path::none; }
+};
+
 struct ReaderStatus {
   std::int32_t matched_writers = 0;      ///< writers currently matched
   std::int32_t alive_writers = 0;        ///< matched writers whose liveliness is asserted
