@@ -29,6 +29,7 @@ class RecordingPlant final : public Plant {
   LinkState link_state() const override { return {}; }
   void reset(const LinkState&) override {}
   int substeps() const override { return 1; }
+  std::uint32_t end_stops() const override { return 0; }
   PlantStatus status = PlantStatus::ok;
 
  private:
@@ -219,6 +220,7 @@ void expect_matches_direct_plant(const Params& params, const LinkState& x0) {
     ASSERT_EQ(m.y2, p.y2);
     ASSERT_EQ(m.theta, p.theta);
     ASSERT_EQ(m.y1_dot, direct.machine_velocity().y1);
+    ASSERT_EQ(m.flags & signals::flags::limit_switch, 0u);  // inside the travel: no stop touched
     if constexpr (std::is_same_v<PlantT, Tilt4Plant>) {
       ASSERT_EQ(t.phi, direct.state()(1));
       ASSERT_EQ(t.phi_dot, direct.state()(5));
@@ -254,6 +256,45 @@ TEST(SimNode, Tilt4ReportsTheBeamTilt) {
   const auto t = node.truth();
   EXPECT_NEAR(t.phi, 0.5 * 2 * 8.571 * 0.1 * 0.1, 0.01);
   EXPECT_NEAR(t.phi_dot, 2 * 8.571 * 0.1, 0.1);
+}
+
+/// Some machine coordinate on an end stop (to rounding; a moving axis is millimetres away).
+bool on_a_stop(const signals::MeasuredState& m, const MachineTravel& t) {
+  const auto on = [](double v, double stop) { return std::abs(v - stop) < 1e-12; };
+  return on(m.x, t.x_min) || on(m.x, t.x_max) || on(m.y1, t.y_min) || on(m.y1, t.y_max) || on(m.y2, t.y_min) ||
+         on(m.y2, t.y_max);
+}
+
+template <typename PlantT, typename Params>
+void expect_limit_switch_on_the_stops(const Params& params) {
+  // The intruder of issue 12: 5 A (the limit, accepted) on every motor, then -5 A. The measured
+  // machine never leaves the travel and carries limit_switch exactly while on a stop.
+  const MachineTravel t;
+  SimNode node(std::make_unique<PlantT>(params), SimNodeConfig{});
+  node.reset(LinkState{});
+  int flagged = 0;
+  for (double i : {5.0, -5.0}) {
+    for (int k = 0; k < 4000; ++k) {
+      const auto m = node.measure();
+      ASSERT_TRUE(t.x_min <= m.x && m.x <= t.x_max && t.y_min <= m.y1 && m.y1 <= t.y_max && t.y_min <= m.y2 &&
+                  m.y2 <= t.y_max)
+          << k;
+      const bool flag = (m.flags & signals::flags::limit_switch) != 0;
+      ASSERT_EQ(flag, on_a_stop(m, t)) << "i = " << i << " A, sample " << k;
+      flagged += flag ? 1 : 0;
+      ASSERT_EQ(node.apply(command(i, i, i)), CommandRejection::none);
+      ASSERT_TRUE(node.advance());
+    }
+    EXPECT_NE(node.measure().flags & signals::flags::limit_switch, 0u);  // pressed on the stops
+  }
+  EXPECT_GT(flagged, 0);
+  node.reset(LinkState{});
+  EXPECT_EQ(node.measure().flags & signals::flags::limit_switch, 0u);
+}
+
+TEST(SimNode, FlagsLimitSwitchWhileAPlantEndStopIsTouched) {
+  expect_limit_switch_on_the_stops<Rigid3Plant>(Rigid3Params{});
+  expect_limit_switch_on_the_stops<Tilt4Plant>(Tilt4Params{});
 }
 
 }  // namespace

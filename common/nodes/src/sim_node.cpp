@@ -35,7 +35,8 @@ signals::MeasuredState SimNode::measure() const {
   m.seq = seq_;
   m.t = time();
   m.source = config_.source;
-  m.flags = (enabled_ ? signals::flags::amp_enabled : 0u) | (watchdog_ ? signals::flags::watchdog : 0u);
+  m.flags = (enabled_ ? signals::flags::amp_enabled : 0u) | (watchdog_ ? signals::flags::watchdog : 0u) |
+            (plant_->end_stops() != 0 ? signals::flags::limit_switch : 0u);
   m.x = p.x;
   m.y1 = p.y1;
   m.y2 = p.y2;

@@ -6,6 +6,8 @@
 // The centres put the link-coordinate origin in the middle of the travel (Figure A.1).
 #pragma once
 
+#include <limits>
+
 #include "hdrive/model/types.h"
 
 namespace hdrive {
@@ -13,6 +15,25 @@ namespace hdrive {
 struct MachineGeometry {
   double y_centre = 0.5;  ///< Y-motor position at r_x = 0 [m]
   double x_centre = 0.3;  ///< X-motor position at r_y = 0 [m]
+};
+
+/// The rig's mechanical travel in machine coordinates [m]: where the end stops sit. A fact of the
+/// machine, used by the plant models to simulate the stops (plant.h), not a control feature. The
+/// report states no travel; these are the full ranges the bridge assumes by default
+/// (bridge_config.h position_min/max 0..0.6, 0..1.0), which put the link origin (x_centre,
+/// y_centre) in their middle as Figure A.1 draws it, and lie just outside the bridge's soft limits
+/// (deploy/bridge-*.yaml: X 0.02..0.58, Y1/Y2 0.05..0.95). Infinite bounds mean no stop.
+struct MachineTravel {
+  double x_min = 0.0;  ///< X carriage [m]
+  double x_max = 0.6;
+  double y_min = 0.0;  ///< each of Y1 and Y2 [m]
+  double y_max = 1.0;
+
+  /// No stops at all (every bound infinite).
+  [[nodiscard]] static constexpr MachineTravel unbounded() {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    return MachineTravel{-inf, inf, -inf, inf};
+  }
 };
 
 /// Machine positions [m, m, m] and link angle [rad].

@@ -23,19 +23,29 @@ template <int N, int M, typename F>
   return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 
-/// One control period dt [s] as `substeps` RK4 steps of dt/substeps with u held (ZOH).
+/// One control period dt [s] as `substeps` RK4 steps of dt/substeps with u held (ZOH); after each
+/// sub-step `after(x)` may change the state in place (the plants' end stops).
 /// substeps < 1 is treated as 1.
-template <int N, int M, typename F>
+template <int N, int M, typename F, typename G>
 [[nodiscard]] Eigen::Matrix<double, N, 1> rk4_steps(const F& f, const Eigen::Matrix<double, N, 1>& x,
                                                     const Eigen::Matrix<double, M, 1>& u, double dt,
-                                                    int substeps) {
+                                                    int substeps, const G& after) {
   const int n = substeps < 1 ? 1 : substeps;
   const double h = dt / static_cast<double>(n);
   Eigen::Matrix<double, N, 1> y = x;
   for (int i = 0; i < n; ++i) {
     y = rk4_step(f, y, u, h);
+    after(y);
   }
   return y;
+}
+
+/// One control period dt [s] as `substeps` RK4 steps of dt/substeps with u held (ZOH).
+template <int N, int M, typename F>
+[[nodiscard]] Eigen::Matrix<double, N, 1> rk4_steps(const F& f, const Eigen::Matrix<double, N, 1>& x,
+                                                    const Eigen::Matrix<double, M, 1>& u, double dt,
+                                                    int substeps) {
+  return rk4_steps(f, x, u, dt, substeps, [](Eigen::Matrix<double, N, 1>&) {});
 }
 
 }  // namespace hdrive

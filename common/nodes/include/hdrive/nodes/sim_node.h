@@ -3,6 +3,9 @@
 // recent current command (zero-order hold), and its own watchdog zeroes the currents when
 // commands stop for `watchdog_periods` samples. A command with a non-finite current or an
 // out-of-range one is not applied: currents go to zero, as a real amplifier's enable would.
+// The plant's mechanical end stops (plant.h) hold the machine inside its travel whatever it is
+// commanded; while the last step pressed an axis on a stop, the measured state carries the
+// limit_switch flag, as the bridge reports its soft and skew limits.
 // No middleware here: the service wraps it with DDS, the in-process simulator calls it directly.
 #pragma once
 
@@ -32,7 +35,7 @@ class SimNode {
   /// Restart at sample 0 from a link state, currents zero.
   void reset(const LinkState& initial);
 
-  /// The measured state of the current sample.
+  /// The measured state of the current sample (limit_switch while a plant end stop is touched).
   [[nodiscard]] signals::MeasuredState measure() const;
   /// The true state of the current sample, with the currents that will be held after it.
   [[nodiscard]] signals::PlantTruth truth() const;
