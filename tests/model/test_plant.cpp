@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "../support/alloc_counter.h"
 #include "random_state.h"
 
 namespace hdrive {
@@ -233,6 +234,18 @@ TEST(PlantEndStops, ARunInsideTheTravelIsBitIdenticalWithoutStops) {
       EXPECT_GT(y_max, 0.7) << j;  // the run did travel (swings above, less the link's pull)
       EXPECT_GT(x_max, 0.5) << j;
     }
+  }
+}
+
+TEST(PlantEndStops, SteppingAgainstTheStopsDoesNotAllocate) {
+  for (auto& plant : both(4)) {
+    plant->reset(spinning());
+    const std::size_t before = hdrive::testing::thread_allocations();
+    for (int k = 0; k < kTwoSeconds; ++k) {
+      (void)plant->step(MachineCurrents{5.0, 5.0, 4.0}, kPeriod);
+    }
+    EXPECT_EQ(hdrive::testing::thread_allocations(), before);
+    EXPECT_NE(plant->end_stops(), 0u);  // the stop path did run
   }
 }
 
