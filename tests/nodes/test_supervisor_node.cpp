@@ -567,6 +567,19 @@ TEST(SupervisorNames, EveryKindAndStateHasAName) {
 namespace hdrive::nodes {
 namespace {
 
+TEST_F(Supervisor, TheSimulatorsEndStopFaultsWhileEnabledItsWatchdogDoesNot) {
+  to_hold();
+  signals::MeasuredState m = sample(k++, q);
+  m.flags |= signals::flags::watchdog;  // a stalled servo for a few samples: not latched
+  (void)node.on_sample(m);
+  EXPECT_EQ(node.state(), SupervisorState::hold);
+  m = sample(k++, q);
+  m.flags |= signals::flags::limit_switch;
+  expect_disabled(node.on_sample(m));
+  EXPECT_EQ(node.state(), SupervisorState::fault);
+  EXPECT_NE(node.fault_reason().find("end stop"), std::string::npos) << node.fault_reason();
+}
+
 TEST_F(Supervisor, AForeignCommandTripOfThePlantSourceFaultsWhileEnabled) {
   // Idle: the flag is reported, nothing to fault (the amplifiers are off anyway).
   signals::MeasuredState m = sample(k++, q);

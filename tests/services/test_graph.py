@@ -534,6 +534,11 @@ def intruder_checks(c, log, mode, sim_out):
     c.check(foreign == 0, "%s: every non-zero plant current was commanded by the servo (%d samples were not)" % (mode, foreign))
     fives = log.one("SELECT COUNT(*) FROM plant_truth WHERE i_x = 5 AND i_y1 = 5 AND i_y2 = 5")
     c.check(fives == 0, "%s: the intruder's 5 A on every motor never held (%d samples)" % (mode, fives))
+    # After the trip the carriages coast with the amplifiers off; the plant's end stops (X 0..0.6 m,
+    # Y 0..1.0 m, MachineTravel) bound the link at |r_x| <= 0.5 m, |r_y| <= 0.3 m whatever happens.
+    rx, ry = log.one("SELECT MAX(ABS(r_x)), MAX(ABS(r_y)) FROM plant_truth")
+    c.check(rx is not None and rx <= 0.5 + 1e-12 and ry <= 0.3 + 1e-12,
+            "%s: the link stayed inside the travel (max |r_x| %s, |r_y| %s)" % (mode, rx, ry))
     # The run tripped the gate: refusal events, one trip, zero current and the flag after it.
     events = log.rows("SELECT t, message FROM event WHERE message LIKE 'sim: %' ORDER BY rowid")
     refused = [t for t, m in events if "from a writer other than the servo" in m]

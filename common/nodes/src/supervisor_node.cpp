@@ -224,6 +224,10 @@ SupervisorNodeOutput SupervisorNode::on_sample(const signals::MeasuredState& m) 
   if (enabled && m.source == signals::PlantSource::hardware && (m.flags & latched) != 0u) {
     enter_fault("hardware bridge interlock tripped (amplifiers disabled by the bridge)");
   }
+  // The simulator flags its mechanical end stops as limit_switch (its watchdog flag is a transient).
+  if (enabled && m.source == signals::PlantSource::sim && (m.flags & signals::flags::limit_switch) != 0u) {
+    enter_fault("simulated plant at a mechanical end stop");
+  }
   if (enabled && (m.flags & signals::flags::foreign_command) != 0u) {
     enter_fault("plant source disabled the amplifiers: a foreign writer commanded currents");
   }
