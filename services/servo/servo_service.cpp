@@ -10,6 +10,7 @@
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/graph_wiring.h"
+#include "hdrive/service/measured_intake.h"
 #include "hdrive/sim/closed_loop.h"
 
 namespace hdrive::services {
@@ -25,11 +26,29 @@ struct ServoIo {
   service::Publisher<signals::ServoTelemetry> telemetry;
 };
 
+/// The servo follows one supervisor: set-points of any other writer are refused (docs/safety.md).
+struct SetpointIntake {
+  nodes::WriterLock lock;
+  service::RefusalReport refusals;
+};
+
 /// Takes pending set-points into `ring`; waits up to `wait` until it covers sample `seq`.
-void collect_setpoints(ServoIo& io, std::uint64_t seq, nanoseconds wait, nodes::SetpointRing& ring) {
+void collect_setpoints(ServoIo& io, SetpointIntake& intake, service::StatusReporter& status, std::uint64_t seq,
+                       nanoseconds wait, nodes::SetpointRing& ring) {
   const auto deadline = steady_clock::now() + wait;
   for (;;) {
-    io.setpoints.take_each([&](const signals::ServoSetpoint& s) { ring.push(s); });
+    const double now = runtime::monotonic_now();
+    io.setpoints.take_each_from([&](const signals::ServoSetpoint& s, const transport::WriterId& w) {
+      const nodes::SenderId from = service::sender_of(w);
+      if (intake.lock.foreign(from, now)) {
+        if (intake.refusals.refused(now)) {
+          status.post_event(signals::Severity::warning, 5, "set-point refused: from a writer other than the supervisor this servo follows", s.t);
+        }
+        return;
+      }
+      (void)intake.lock.obey(from, now);
+      ring.push(s);
+    });
     if (ring.covers(seq)) return;
     const auto left = deadline - steady_clock::now();
     if (left <= nanoseconds(0)) return;
@@ -69,10 +88,28 @@ int run_servo(service::ServiceContext& ctx) {
   runtime::LoopStats stats(period);
   signals::MeasuredState m;
   nodes::SetpointRing setpoints;
+  const double timeout_s = duration<double>(sample_timeout).count();
+  service::MeasuredIntake measured(timeout_s, *ctx.status, 4);
+  SetpointIntake setpoint_intake{nodes::WriterLock({timeout_s, 0.05, 0.25}), {}};
   bool seen_sample = false, faulted = false, refusing = false;
+  double last_good = 0.0;  // [s] when the last sample of the followed writer arrived
   std::uint64_t last_command_seq = 0;
   while (!ctx.stop_requested()) {
-    if (!io.measured.wait(seen_sample ? sample_timeout : nanoseconds(milliseconds(100)))) {
+    bool got = false;
+    nodes::SenderId from{};
+    double start = 0.0;
+    if (io.measured.wait(seen_sample ? sample_timeout : nanoseconds(milliseconds(100)))) {
+      start = runtime::monotonic_now();
+      // Newest sample only: in real time a late servo skips stale samples instead of queueing.
+      (void)measured.take(io.measured, start, [&](const signals::MeasuredState& s, const nodes::SenderId& f) {
+        m = s;
+        from = f;
+        got = true;
+      });
+      // Refused samples alone (an impostor flooding the topic) do not hide a missing one.
+      if (!got && (!seen_sample || start - last_good <= timeout_s)) continue;
+    }
+    if (!got) {
       if (!seen_sample) continue;  // nothing to guard before the plant source starts
       const auto out = node.on_missing_sample();
       last_command_seq = out.command.seq;
@@ -86,11 +123,9 @@ int run_servo(service::ServiceContext& ctx) {
       }
       continue;
     }
-    const double start = runtime::monotonic_now();
-    // Newest sample only: in real time a late servo skips stale samples instead of queueing.
-    if (!io.measured.take_latest(m)) continue;
     seen_sample = true;
-    if (with_supervisor) collect_setpoints(io, m.seq, setpoint_wait, setpoints);
+    last_good = start;
+    if (with_supervisor) collect_setpoints(io, setpoint_intake, *ctx.status, m.seq, setpoint_wait, setpoints);
     const signals::ServoSetpoint* sp = setpoints.select(m.seq);
     signals::ServoSetpoint used = sp != nullptr ? *sp : signals::ServoSetpoint{};
     const bool refuse = sp != nullptr && sp->valid && !within_travel(*sp, limits);
@@ -100,6 +135,7 @@ int run_servo(service::ServiceContext& ctx) {
     }
     refusing = refuse;
     const auto out = node.on_sample(m, sp != nullptr ? &used : nullptr);
+    if (!node.faulted()) measured.accepted(m, from, start);
     last_command_seq = out.command.seq;
     io.commands.publish(out.command);
     io.telemetry.publish(out.telemetry);
@@ -123,6 +159,9 @@ int run_servo(service::ServiceContext& ctx) {
   off.measured_seq = m.seq;
   off.t = m.t;
   io.commands.publish(off);
+  std::fprintf(stderr, "hdrive-servo: refused %llu measured samples and %llu set-points from second writers\n",
+               static_cast<unsigned long long>(measured.refused()),
+               static_cast<unsigned long long>(setpoint_intake.refusals.count()));
   return 0;
 }
 

@@ -8,6 +8,7 @@
 #include "hdrive/runtime/loop_stats.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
+#include "hdrive/service/measured_intake.h"
 #include "hdrive/service/graph_wiring.h"
 
 namespace hdrive::services {
@@ -117,42 +118,57 @@ int run_supervisor(service::ServiceContext& ctx) {
   ctx.status->set_detail(nodes::state_name(node.state()));
   runtime::LoopStats stats(period);
   signals::MeasuredState m;
+  const double timeout_s = duration<double>(sample_timeout).count();
+  service::MeasuredIntake measured(timeout_s, *ctx.status, 23);
+  std::uint64_t selection_seen = node.selection();
+  double last_good = 0.0;  // [s] when the last sample of the followed writer arrived
   bool seen_sample = false;
   signals::SupervisorState last_state = node.state();
   while (!ctx.stop_requested()) {
     handle_commands(io, node, ctx, m.t);
     selection.tick(io, node, runtime::monotonic_now());
-    if (!io.measured.wait(seen_sample ? sample_timeout : nanoseconds(milliseconds(50)))) {
+    if (node.selection() != selection_seen) {  // a swap: the new source's writer is locked afresh
+      selection_seen = node.selection();
+      measured.release();
+    }
+    bool timed_out = !io.measured.wait(seen_sample ? sample_timeout : nanoseconds(milliseconds(50)));
+    bool got = false;
+    const double start = runtime::monotonic_now();
+    auto serve = [&] {
+      const auto out = node.on_sample(m);
+      if (node.take_swap_completed()) {
+        ctx.status->post_event(signals::Severity::info, 22, feeds_message(m.source), m.t);
+        std::fprintf(stderr, "hdrive-supervisor: plant source %s feeds the loop from seq %llu (x %.4f, y1 %.4f, y2 %.4f m)\n",
+                     nodes::plant_source_name(m.source), static_cast<unsigned long long>(m.seq), m.x, m.y1, m.y2);
+      }
+      io.setpoints.publish(out.setpoint);
+      io.telemetry.publish(out.telemetry);
+    };
+    if (!timed_out) {
+      // Only the selected source's samples, from the writer followed, reach the node. Real time:
+      // the newest (a late supervisor skips stale samples). Lockstep: every one in order, as
+      // `hdrive simulate`; with two hops per cycle the servo does not wait for the set-point of
+      // a sample, so the plant can publish the next sample before this one was served.
+      (void)measured.take(io.measured, start, [&](const signals::MeasuredState& s, const nodes::SenderId& from) {
+        if (!node.accepts(s)) return;
+        m = s;
+        got = true;
+        measured.accepted(s, from, start);
+        if (lockstep) serve();
+      });
+      // Refused samples alone (an impostor flooding the topic) do not hide a missing one.
+      timed_out = !got && seen_sample && start - last_good > timeout_s;
+    }
+    if (timed_out) {
       if (!seen_sample) continue;
       const auto out = node.on_missing_sample();
       io.setpoints.publish(out.setpoint);
       io.telemetry.publish(out.telemetry);
       seen_sample = false;  // one fault per outage; wait quietly for the source to return
     } else {
-      const double start = runtime::monotonic_now();
-      auto serve = [&] {
-        const auto out = node.on_sample(m);
-        if (node.take_swap_completed()) {
-          ctx.status->post_event(signals::Severity::info, 22, feeds_message(m.source), m.t);
-          std::fprintf(stderr, "hdrive-supervisor: plant source %s feeds the loop from seq %llu (x %.4f, y1 %.4f, y2 %.4f m)\n",
-                       nodes::plant_source_name(m.source), static_cast<unsigned long long>(m.seq), m.x, m.y1, m.y2);
-        }
-        io.setpoints.publish(out.setpoint);
-        io.telemetry.publish(out.telemetry);
-      };
-      // Only the selected source's samples reach the node. Real time: the newest (a late
-      // supervisor skips stale samples). Lockstep: every one in order, as `hdrive simulate`; with
-      // two hops per cycle the servo does not wait for the set-point of a sample, so the plant
-      // can publish the next sample before this one was served.
-      bool got = false;
-      io.measured.take_each([&](const signals::MeasuredState& s) {
-        if (!node.accepts(s)) return;
-        m = s;
-        got = true;
-        if (lockstep) serve();
-      });
       if (!got) continue;
       seen_sample = true;
+      last_good = start;
       if (!lockstep) serve();
       stats.record(start, runtime::monotonic_now());
       ctx.status->publish_stats(stats.snapshot());
@@ -168,6 +184,8 @@ int run_supervisor(service::ServiceContext& ctx) {
       }
     }
   }
+  std::fprintf(stderr, "hdrive-supervisor: refused %llu measured samples from second writers\n",
+               static_cast<unsigned long long>(measured.refused()));
   return 0;
 }
 

@@ -1,4 +1,4 @@
 hdrive_gtest(hdrive_nodes_tests
-  SOURCES test_supervisor_node.cpp test_servo_node.cpp test_sim_node.cpp test_log_backpressure.cpp test_setpoint_ring.cpp test_command_gate.cpp
+  SOURCES test_supervisor_node.cpp test_servo_node.cpp test_sim_node.cpp test_log_backpressure.cpp test_setpoint_ring.cpp test_command_gate.cpp test_writer_lock.cpp
   LIBS hdrive_nodes
   LABELS nodes)

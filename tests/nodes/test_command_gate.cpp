@@ -11,8 +11,8 @@ namespace hdrive::nodes {
 namespace {
 
 constexpr double kT = 5e-4;  // 2 kHz
-const CommandSender kServo{1, 0, 7};
-const CommandSender kIntruder{2, 0x1234, 99};
+const SenderId kServo{1, 0, 7};
+const SenderId kIntruder{2, 0x1234, 99};
 
 signals::CurrentCommand answer(std::uint64_t seq, std::uint64_t measured_seq) {
   signals::CurrentCommand c;
@@ -152,7 +152,7 @@ TEST(CommandGate, TheLockLapsesOnlyAfterTheServoFellSilent) {
   cfg.lock_lapse = 5e-3;  // 10 samples
   CommandGate g(cfg);
   run_servo(g, 0, 100);
-  const CommandSender restarted{1, 0, 8};
+  const SenderId restarted{1, 0, 8};
   // 10 samples of silence: still locked.
   EXPECT_EQ(g.check(answer(1, 110), restarted, 110, 110 * kT), CommandVerdict::foreign_writer);
   // 11: the lock lapsed, the restarted servo (a new writer) is locked by its first valid answer.

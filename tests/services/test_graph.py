@@ -568,8 +568,52 @@ def intruder_checks(c, log, mode, sim_out):
         lo, hi, n = log.one("SELECT MIN(seq), MAX(seq), COUNT(*) FROM %s" % table)
         c.check(n == hi - lo + 1, "%s: %s: every sample logged once (%d of %d)" % (mode, table, n, hi - lo + 1))
 
+def impostor_inputs(g, c):
+    """Issue 12: a second plant source (measured state claiming source = sim, numbered as the real
+    one's next sample, X 0.05 m off) and then a second supervisor (enabling set-points 0.05 m off,
+    5 A feed-forward), both plain Cyclone C (tests/interop/cyclone_intruder.c), during the real-time
+    experiment. Servo and supervisor follow one writer of each topic (nodes/writer_lock.h): no
+    impostor sample or set-point is ever served, control goes on, the log keeps every good sample."""
+    rt = Realtime(g)
+    rt.start_experiment()
+    time.sleep(1.0)
+    for mode in ("plant", "setpoint"):
+        p = g.start("intruder-" + mode, [g.intruder, str(g.domain), "1.0", mode])
+        code = p.wait(timeout=30)
+        c.check(code == 0, "%s: the impostor published (exit %s): %s" % (mode, code, g.output("intruder-" + mode).strip()))
+        time.sleep(0.3)
+    log = rt.finish()
+    fakes = log.one("SELECT COUNT(*) FROM measured_state WHERE t >= 1e5")
+    c.check(fakes > 100, "the logger recorded the impostor's measured samples (%d): the test is not vacuous" % fakes)
+    fake_sp = log.one("SELECT COUNT(*) FROM servo_setpoint WHERE seq >= ?", INTRUDER_SEQ)
+    c.check(fake_sp > 100, "the logger recorded the impostor's set-points (%d)" % fake_sp)
+    for table in ("servo_telemetry", "supervisor_telemetry"):
+        served = log.one("SELECT COUNT(*) FROM %s WHERE t >= 1e5" % table)
+        c.check(served == 0, "%s: no impostor sample served (%d rows)" % (table, served))
+    invalid = log.one("SELECT COUNT(*) FROM servo_telemetry WHERE (status & 2) != 0")
+    c.check(invalid == 0, "the servo never saw an invalid or out-of-order sample (%d cycles)" % invalid)
+    faults = log.one("SELECT COUNT(*) FROM supervisor_telemetry WHERE state = 3")
+    c.check(faults == 0, "the supervisor never faulted (%d fault rows)" % faults)
+    # An impostor set-point used for one cycle would put the servo error near its 0.05 m offset
+    # (the start transient, saturated, is larger: only the impostor's window is looked at).
+    lo, hi = log.one("SELECT MIN(measured_seq), MAX(measured_seq) FROM servo_setpoint WHERE seq >= ?", INTRUDER_SEQ)
+    e = log.one("SELECT MAX(MAX(ABS(e_x), ABS(e_y1), ABS(e_y2))) FROM servo_telemetry WHERE measured_seq BETWEEN ? AND ?", lo, hi)
+    c.check(e is not None and e < 0.025, "servo error below half the impostor's offset while it wrote (max %s m)" % e)
+    servo_tally = [line for line in g.output("servo").splitlines() if "from second writers" in line]
+    c.check(servo_tally and not servo_tally[0].startswith("hdrive-servo: refused 0 ") and " and 0 set-points" not in servo_tally[0],
+            "the servo counted refused measured samples and set-points: %s" % servo_tally)
+    sup_tally = [line for line in g.output("supervisor").splitlines() if "from second writers" in line]
+    c.check(sup_tally and "refused 0 " not in sup_tally[0], "the supervisor counted refused measured samples: %s" % sup_tally)
+    events = [m for (m,) in log.rows("SELECT message FROM event")]
+    for who, text in (("servo", "a second writer claims the plant source"), ("supervisor", "a second writer claims the plant source"),
+                      ("servo", "from a writer other than the supervisor")):
+        c.check(any(m.startswith(who + ":") and text in m for m in events), "%s reported: %s" % (who, text))
+    lo, hi, n = log.one("SELECT MIN(seq), MAX(seq), COUNT(*) FROM measured_state WHERE t < 1e5")
+    c.check(n == hi - lo + 1, "every real sample logged once (%d of %d)" % (n, hi - lo + 1))
+
+
 GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, constant_lockstep, repeatable_under_load, kill_supervisor_and_restart,
-                                  kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands,
+                                  kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs,
                                   realtime_2min_no_gaps)}
 
 

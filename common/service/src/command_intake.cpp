@@ -4,9 +4,6 @@ namespace hdrive::service {
 
 namespace {
 
-/// [s] a refusal of the same kind is reported again at most this often.
-constexpr double kReportInterval = 1.0;
-
 const char* refusal_message(nodes::CommandVerdict v) {
   switch (v) {
     case nodes::CommandVerdict::foreign_writer:
@@ -37,10 +34,7 @@ CommandIntake::CommandIntake(const nodes::CommandGateConfig& config, StatusRepor
     : gate_(config), status_(status), who_(who) {}
 
 void CommandIntake::note_refusal(nodes::CommandVerdict v, double now, double t) noexcept {
-  const auto i = static_cast<std::size_t>(v);
-  if (reported_[i] && now - reported_at_[i] < kReportInterval) return;
-  reported_[i] = true;
-  reported_at_[i] = now;
+  if (!reports_[static_cast<std::size_t>(v)].refused(now)) return;
   status_.post_event(signals::Severity::warning, kCommandRefusedEvent + static_cast<std::uint32_t>(v), refusal_message(v), t);
 }
 

@@ -19,18 +19,10 @@
 #include <array>
 #include <cstdint>
 
+#include "hdrive/nodes/writer_lock.h"
 #include "hdrive/signals/messages.h"
 
 namespace hdrive::nodes {
-
-/// Who sent a command, as the transport tells writers apart (service::sender_of converts a
-/// transport::WriterId); opaque here.
-struct CommandSender {
-  std::uint64_t path = 0;
-  std::uint64_t hi = 0;
-  std::uint64_t lo = 0;
-  bool operator==(const CommandSender&) const = default;
-};
 
 struct CommandGateConfig {
   std::uint64_t max_age = 10;   ///< [samples] an answer to an older sample is stale
@@ -59,40 +51,32 @@ class CommandGate {
 
   /// Whether to obey `c`, sent by `from`, at time `now` [s], while `seq` is the newest sample
   /// this source has published. Every call is counted by its verdict.
-  CommandVerdict check(const signals::CurrentCommand& c, const CommandSender& from, std::uint64_t seq, double now) noexcept;
+  CommandVerdict check(const signals::CurrentCommand& c, const SenderId& from, std::uint64_t seq, double now) noexcept;
 
   /// The supervisor changed the plant selection: the next valid writer is locked afresh.
-  void release() noexcept { locked_ = false; }
+  void release() noexcept { lock_.release(); }
   /// Clears a trip (and the lock: the servo is locked again by its next valid command).
   void reset() noexcept;
 
-  [[nodiscard]] bool tripped() const noexcept { return tripped_; }
-  [[nodiscard]] bool locked() const noexcept { return locked_; }
-  [[nodiscard]] const CommandSender& obeyed() const noexcept { return obeyed_; }
+  [[nodiscard]] bool tripped() const noexcept { return lock_.tripped(); }
+  [[nodiscard]] bool locked() const noexcept { return lock_.locked(); }
+  [[nodiscard]] const SenderId& obeyed() const noexcept { return lock_.obeyed(); }
   /// How many writers were obeyed in turn (1 in a run without restarts of the servo; the same
   /// writer locked again after a lapse is not counted again).
-  [[nodiscard]] std::uint64_t locks() const noexcept { return locks_; }
+  [[nodiscard]] std::uint64_t locks() const noexcept { return lock_.writers(); }
   [[nodiscard]] std::uint64_t count(CommandVerdict v) const noexcept { return counts_[static_cast<std::size_t>(v)]; }
   /// Every verdict but accepted.
   [[nodiscard]] std::uint64_t refused() const noexcept;
 
  private:
-  CommandVerdict judge(const signals::CurrentCommand& c, const CommandSender& from, std::uint64_t seq, double now) noexcept;
-  void note_foreign(double now) noexcept;
+  CommandVerdict judge(const signals::CurrentCommand& c, const SenderId& from, std::uint64_t seq, double now) noexcept;
 
   CommandGateConfig config_;
-  bool locked_ = false;
-  bool tripped_ = false;
-  CommandSender obeyed_{};
-  double last_obeyed_ = 0.0;        // [s] time of the locked writer's last accepted command
+  WriterLock lock_;
   bool has_last_ = false;
   std::uint64_t last_seq_ = 0;      // the locked writer's last accepted seq
   bool has_measured_ = false;
   std::uint64_t last_measured_ = 0; // the last accepted measured_seq (kept across locks)
-  bool foreign_active_ = false;
-  double foreign_since_ = 0.0;      // [s] start of the current run of foreign commands
-  double foreign_last_ = 0.0;       // [s] the newest foreign command
-  std::uint64_t locks_ = 0;
   std::array<std::uint64_t, kCommandVerdicts> counts_{};
 };
 

@@ -12,6 +12,8 @@
 
 #include "hdrive/nodes/command_gate.h"
 #include "hdrive/service/endpoints.h"
+#include "hdrive/service/refusal_report.h"
+#include "hdrive/service/sender.h"
 #include "hdrive/service/status_reporter.h"
 #include "hdrive/signals/messages.h"
 #include "hdrive/transport/status.h"
@@ -23,9 +25,6 @@ inline constexpr std::uint32_t kCommandRefusedEvent = 20;  ///< + CommandVerdict
 inline constexpr std::uint32_t kCommandGateTripped = 26;   ///< also the status fault code while tripped
 inline constexpr std::uint32_t kCommandWriterLocked = 27;  ///< commands obeyed from a new writer
 
-[[nodiscard]] inline nodes::CommandSender sender_of(const transport::WriterId& id) noexcept {
-  return {static_cast<std::uint64_t>(id.path), id.hi, id.lo};
-}
 
 /// The gate's configuration for a plant source of sample period `period` that obeys answers at
 /// most `max_age` samples old and whose own watchdog acts after `watchdog_periods` samples
@@ -73,8 +72,7 @@ class CommandIntake {
   nodes::CommandGate gate_;
   StatusReporter& status_;
   const char* who_;
-  std::array<double, nodes::kCommandVerdicts> reported_at_{};
-  std::array<bool, nodes::kCommandVerdicts> reported_{};
+  std::array<RefusalReport, nodes::kCommandVerdicts> reports_{};
   bool trip_reported_ = false;
   std::uint64_t locks_reported_ = 0;
 };
