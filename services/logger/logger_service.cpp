@@ -84,6 +84,9 @@ std::string read_file(const std::string& path) {
 template <typename... T>
 using Recorders = std::tuple<std::unique_ptr<TopicRecorder<T>>...>;
 
+/// Status fault and event code of a storage failure of the log file.
+constexpr std::uint32_t kLogStorageFailed = 1;
+
 }  // namespace
 
 int run_logger(service::ServiceContext& ctx) {
@@ -131,12 +134,25 @@ int run_logger(service::ServiceContext& ctx) {
   nodes::ProgressReporter reporter;
   const auto& measured = *std::get<0>(recorders);
   auto report = [&](bool idle) {
-    const bool queue_ok = writer.fullest_ring() < 0.5;
+    // A failed file does not hold a lockstep plant source back: its rows are lost either way.
+    const bool queue_ok = writer.failure() != log::StorageFailure::none || writer.fullest_ring() < 0.5;
     if (auto m = reporter.update(measured.newest(), queue_ok, idle, runtime::monotonic_now())) progress.publish(*m);
   };
+  // Built before the loop; static because the status reporter keeps the pointers until it stops,
+  // after this function returns.
+  static const std::string disk_full_text = "disk full: rows for " + d.log_path + " are lost from now on (counted)";
+  static const std::string io_error_text = "I/O error: rows for " + d.log_path + " are lost from now on (counted)";
+  bool failure_reported = false;
   while (!ctx.stop_requested()) {
     const std::size_t n = drain_all();
     report(n == 0);
+    // The take loop goes on after a storage failure: no publisher may wait for this reader.
+    if (const log::StorageFailure f = writer.failure(); f != log::StorageFailure::none && !failure_reported) {
+      const char* text = f == log::StorageFailure::disk_full ? disk_full_text.c_str() : io_error_text.c_str();
+      ctx.status->set_fault(kLogStorageFailed, text);
+      ctx.status->post_event(signals::Severity::error, kLogStorageFailed, text, runtime::monotonic_now() - t0);
+      failure_reported = true;
+    }
     if (n == 0) std::this_thread::sleep_for(milliseconds(1));
   }
   // Samples already delivered are still taken after the stop request.
@@ -144,9 +160,18 @@ int run_logger(service::ServiceContext& ctx) {
   }
   std::uint64_t gaps = 0, rows = 0;
   std::apply([&](auto&... r) { ((gaps += r->gaps(), rows += r->rows()), ...); }, recorders);
-  writer.set_meta("sequence_gaps", std::to_string(gaps));
-  writer.set_meta("rows_dropped", std::to_string(writer.dropped()));
+  (void)writer.set_meta("sequence_gaps", std::to_string(gaps));
+  (void)writer.set_meta("rows_dropped", std::to_string(writer.dropped()));
   writer.stop();
+  if (writer.failure() != log::StorageFailure::none) {
+    std::fprintf(stderr,
+                 "hdrive-logger: %s is incomplete: %s; it holds every row committed before, %llu rows lost; "
+                 "%s: %s\n",
+                 d.log_path.c_str(), writer.failure_message().c_str(), static_cast<unsigned long long>(writer.lost()),
+                 writer.loss_recorded() ? "recorded in _meta storage_loss" : "not recorded in the file",
+                 writer.loss_json().c_str());
+    return kExitLogIncomplete;
+  }
   std::fprintf(stderr, "hdrive-logger: %s complete: %llu rows, %llu sequence gaps, %llu dropped\n",
                d.log_path.c_str(), static_cast<unsigned long long>(rows), static_cast<unsigned long long>(gaps),
                static_cast<unsigned long long>(writer.dropped()));

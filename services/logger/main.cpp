@@ -2,6 +2,8 @@
 // in the same schema as `hdrive simulate`, plus the configuration, parameters, version and
 // events. Sequence gaps of the per-cycle topics are counted and recorded (_gaps); rows go through
 // lock-free rings to a background writer committing in batches; SIGINT/SIGTERM leave a complete file.
+// On a full disk or an I/O error it keeps taking every topic (no publisher waits for it), counts
+// the rows it loses, reports a fault and an error event, and exits 3 (docs/log-format.md).
 //   subscribes every hdrive/* topic
 #include "hdrive/service/graph_wiring.h"
 #include "hdrive/service/service_main.h"

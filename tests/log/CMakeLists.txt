@@ -1,6 +1,6 @@
 hdrive_gtest(log_tests
   SOURCES test_table_spec.cpp test_log_writer.cpp test_row_ring.cpp test_async_log_writer.cpp
-          test_export.cpp
+          test_export.cpp test_storage_failure.cpp
   LIBS hdrive_log SQLite::SQLite3 PkgConfig::MATIO
   LABELS log)
 hdrive_gtest(log_quality_tests SOURCES test_run_quality.cpp LIBS hdrive_log hdrive_signals LABELS log)
@@ -21,3 +21,13 @@ add_test(NAME log.plot_run
           ${CMAKE_CURRENT_SOURCE_DIR}/../../scripts/plot_run.py
           $<TARGET_FILE:make_plot_fixture> ${CMAKE_CURRENT_BINARY_DIR}/plot_run)
 set_tests_properties(log.plot_run PROPERTIES LABELS log)
+
+# The log on a full disk (issue 12): the probe fills a 512 KiB tmpfs in a private mount namespace.
+add_executable(disk_full_probe disk_full_probe.cpp)
+hdrive_warnings(disk_full_probe)
+target_link_libraries(disk_full_probe PRIVATE hdrive_log)
+set_target_properties(disk_full_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME log.disk_full
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/disk_full.sh $<TARGET_FILE:disk_full_probe> ${HDRIVE_SYSTEM_PYTHON3}
+          ${CMAKE_CURRENT_SOURCE_DIR}/check_disk_full.py ${CMAKE_CURRENT_BINARY_DIR}/disk_full)
+set_tests_properties(log.disk_full PROPERTIES LABELS log SKIP_RETURN_CODE 77 TIMEOUT 120)

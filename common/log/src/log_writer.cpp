@@ -32,13 +32,46 @@ int bind_double(sqlite3_stmt* stmt, int index, double value) noexcept {
                            : sqlite3_bind_double(stmt, index, value);
 }
 
+double number(const Value& v) noexcept {
+  if (const double* d = std::get_if<double>(&v)) return *d;
+  if (const std::int64_t* n = std::get_if<std::int64_t>(&v)) return static_cast<double>(*n);
+  return std::nan("");
+}
+
+/// A double that holds an integer as int64 (none for NaN, infinities and out-of-range values).
+std::optional<std::int64_t> integral(double d) noexcept {
+  if (!(std::fabs(d) < 9.2e18)) return std::nullopt;
+  return static_cast<std::int64_t>(d);
+}
+
 }  // namespace
 
 struct LogWriter::Impl {
+  /// Rows of one table (or of _gaps) on their way into the file.
+  struct Counter {
+    TableCounts counts;
+    RowMark first_pending;
+
+    void add_pending(const RowMark& mark) {
+      if (counts.pending++ == 0) first_pending = mark;
+    }
+    void commit() {
+      counts.committed += counts.pending;
+      counts.pending = 0;
+    }
+    void abandon() {
+      if (counts.pending == 0) return;
+      if (!counts.first_lost) counts.first_lost = first_pending;
+      counts.lost += counts.pending;
+      counts.pending = 0;
+    }
+  };
+
   struct Table {
     TableSpec spec;
     detail::Statement insert;
     bool has_text = false;
+    std::optional<std::size_t> seq_column;  // an INTEGER column named seq
   };
 
   Impl(const std::string& path, WriterOptions opts)
@@ -61,12 +94,16 @@ struct LogWriter::Impl {
     if (!db.is_open()) throw std::logic_error("hdrive::log: log '" + db.path() + "' is closed");
   }
 
-  const Table& table(TableHandle handle) const {
-    check_open();
-    if (handle.index >= tables.size()) {
+  void check_handle(TableHandle handle) const {
+    if (handle.index >= counters.size()) {
       throw std::invalid_argument("hdrive::log: no table #" + std::to_string(handle.index) +
                                   " in '" + db.path() + "'");
     }
+  }
+
+  const Table& table(TableHandle handle) const {
+    check_open();
+    check_handle(handle);
     return tables[handle.index];
   }
 
@@ -78,21 +115,47 @@ struct LogWriter::Impl {
     }
   }
 
+  /// Throws what SQLite reported; on a storage failure the open transaction is rolled back
+  /// first and its rows are counted lost.
+  [[noreturn]] void fail(std::string_view what) {
+    try {
+      db.fail(what);
+    } catch (const StorageError&) {
+      abandon_transaction();
+      throw;
+    }
+  }
+
+  void abandon_transaction() noexcept {
+    // SQLite may already have rolled back (SQLITE_FULL, SQLITE_IOERR); a rollback needs no space.
+    if (sqlite3_get_autocommit(db.get()) == 0) sqlite3_exec(db.get(), "ROLLBACK", nullptr, nullptr, nullptr);
+    in_transaction = false;
+    for (Counter& c : counters) c.abandon();
+    gaps.abandon();
+  }
+
   void begin_if_needed() {
     if (in_transaction) return;
-    db.exec("BEGIN");
+    if (sqlite3_exec(db.get(), "BEGIN", nullptr, nullptr, nullptr) != SQLITE_OK) fail("beginning a transaction");
     in_transaction = true;
     rows_in_transaction = 0;
     transaction_start = Clock::now();
   }
 
-  /// Steps the bound insert statement and commits when the batch is full or old enough.
-  void insert(const Table& t) {
+  /// Steps the bound insert statement of table index and commits when the batch is full or old
+  /// enough. The row counts as pending before the step, so a storage failure counts it lost.
+  void insert(std::size_t index, const RowMark& mark) {
+    const Table& t = tables[index];
+    Counter& counter = counters[index];
+    counter.add_pending(mark);
     sqlite3_stmt* stmt = t.insert.get();
     const int rc = sqlite3_step(stmt);
     sqlite3_reset(stmt);
     sqlite3_clear_bindings(stmt);
-    if (rc != SQLITE_DONE) db.fail("appending to table '" + t.spec.name + "'");
+    if (rc != SQLITE_DONE) {
+      if (detail::storage_failure(rc) == StorageFailure::none) --counter.counts.pending;  // not in the file, not lost
+      fail("appending to table '" + t.spec.name + "'");
+    }
     ++rows;
     ++rows_in_transaction;
     if (rows_in_transaction >= options.commit_rows ||
@@ -103,8 +166,10 @@ struct LogWriter::Impl {
 
   void commit() {
     if (!in_transaction) return;
-    db.exec("COMMIT");
+    if (sqlite3_exec(db.get(), "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) fail("committing");
     in_transaction = false;
+    for (Counter& c : counters) c.commit();
+    gaps.commit();
   }
 
   WriterOptions options;
@@ -112,6 +177,8 @@ struct LogWriter::Impl {
   detail::Statement insert_meta;
   detail::Statement insert_gap;
   std::vector<Table> tables;
+  std::vector<Counter> counters;  // one per table; kept after close()
+  Counter gaps;
   bool in_transaction = false;
   std::size_t rows_in_transaction = 0;
   Clock::time_point transaction_start{};
@@ -171,7 +238,8 @@ TableHandle LogWriter::add_table(const TableSpec& spec) {
     db.step(document);
     sqlite3_reset(stmt);
   }
-  impl_->tables.push_back({spec, db.prepare(insert + ")"), has_text});
+  impl_->tables.push_back({spec, db.prepare(insert + ")"), has_text, seq_column(spec)});
+  impl_->counters.emplace_back();
   return TableHandle{impl_->tables.size() - 1};
 }
 
@@ -184,7 +252,7 @@ void LogWriter::set_meta(std::string_view key, std::string_view value) {
   detail::bind_text(stmt, 2, value);
   const int rc = sqlite3_step(stmt);
   sqlite3_reset(stmt);
-  if (rc != SQLITE_DONE) impl_->db.fail("setting meta '" + std::string(key) + "'");
+  if (rc != SQLITE_DONE) impl_->fail("setting meta '" + std::string(key) + "'");
 }
 
 void LogWriter::append(TableHandle table, std::span<const double> row) {
@@ -198,7 +266,7 @@ void LogWriter::append(TableHandle table, std::span<const double> row) {
   for (std::size_t i = 0; i < row.size(); ++i) {
     bind_double(t.insert.get(), static_cast<int>(i + 1), row[i]);
   }
-  impl_->insert(t);
+  impl_->insert(table.index, {row[0], t.seq_column ? integral(row[*t.seq_column]) : std::nullopt});
 }
 
 void LogWriter::append(TableHandle table, std::span<const Value> row) {
@@ -225,13 +293,14 @@ void LogWriter::append(TableHandle table, std::span<const Value> row) {
       detail::bind_text(stmt, index, std::get<std::string_view>(row[i]));
     }
   }
-  impl_->insert(t);
+  impl_->insert(table.index, row_mark(row, t.seq_column));
 }
 
 void LogWriter::record_gap(std::string_view topic, double t, std::int64_t expected_seq,
                            std::int64_t received_seq) {
   impl_->check_open();
   impl_->begin_if_needed();
+  impl_->gaps.add_pending({t, expected_seq});
   sqlite3_stmt* stmt = impl_->insert_gap.get();
   detail::bind_text(stmt, 1, topic);
   bind_double(stmt, 2, t);
@@ -239,7 +308,10 @@ void LogWriter::record_gap(std::string_view topic, double t, std::int64_t expect
   sqlite3_bind_int64(stmt, 4, received_seq);
   const int rc = sqlite3_step(stmt);
   sqlite3_reset(stmt);
-  if (rc != SQLITE_DONE) impl_->db.fail("recording a gap of '" + std::string(topic) + "'");
+  if (rc != SQLITE_DONE) {
+    if (detail::storage_failure(rc) == StorageFailure::none) --impl_->gaps.counts.pending;
+    impl_->fail("recording a gap of '" + std::string(topic) + "'");
+  }
 }
 
 void LogWriter::flush() {
@@ -249,15 +321,55 @@ void LogWriter::flush() {
 
 void LogWriter::close() {
   if (!impl_->db.is_open()) return;
-  impl_->commit();
-  impl_->tables.clear();  // finalize every statement before closing the connection
-  impl_->insert_meta = {};
-  impl_->insert_gap = {};
-  impl_->db.close();
+  auto finish = [this] {
+    impl_->tables.clear();  // finalize every statement before closing the connection
+    impl_->insert_meta = {};
+    impl_->insert_gap = {};
+    impl_->db.close();
+  };
+  try {
+    impl_->commit();
+  } catch (const StorageError&) {
+    finish();  // the rolled-back rows are counted lost; the committed ones stay readable
+    throw;
+  }
+  finish();
 }
 
 const std::string& LogWriter::path() const noexcept { return impl_->db.path(); }
 
 std::uint64_t LogWriter::rows_written() const noexcept { return impl_->rows; }
+
+TableCounts LogWriter::counts(TableHandle table) const {
+  impl_->check_handle(table);
+  return impl_->counters[table.index].counts;
+}
+
+TableCounts LogWriter::gap_counts() const noexcept { return impl_->gaps.counts; }
+
+RowMark row_mark(std::span<const Value> row, std::optional<std::size_t> seq_column) noexcept {
+  RowMark mark{row.empty() ? std::nan("") : number(row[0]), std::nullopt};
+  if (seq_column && *seq_column < row.size()) {
+    const std::int64_t* n = std::get_if<std::int64_t>(&row[*seq_column]);
+    mark.seq = n != nullptr ? std::optional(*n) : integral(number(row[*seq_column]));
+  }
+  return mark;
+}
+
+std::optional<std::size_t> seq_column(const TableSpec& spec) noexcept {
+  for (std::size_t i = 0; i < spec.columns.size(); ++i) {
+    if (spec.columns[i].name == "seq" && spec.columns[i].type == ColumnType::integer) return i;
+  }
+  return std::nullopt;
+}
+
+std::string_view storage_failure_name(StorageFailure failure) noexcept {
+  switch (failure) {
+    case StorageFailure::disk_full: return "disk full";
+    case StorageFailure::io_error: return "I/O error";
+    case StorageFailure::none: break;
+  }
+  return "";
+}
 
 }  // namespace hdrive::log

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "hdrive/log/log_writer.h"
+
 namespace hdrive::log::detail {
 
 Statement& Statement::operator=(Statement&& other) noexcept {
@@ -52,9 +54,20 @@ bool Db::step(const Statement& stmt) {
   fail("stepping \"" + std::string(sqlite3_sql(stmt.get())).substr(0, 80) + "\"");
 }
 
+StorageFailure storage_failure(int rc) noexcept {
+  switch (rc & 0xff) {  // the primary code of an extended one
+    case SQLITE_FULL: return StorageFailure::disk_full;
+    case SQLITE_IOERR: return StorageFailure::io_error;
+    default: return StorageFailure::none;
+  }
+}
+
 void Db::fail(std::string_view what) const {
-  throw std::runtime_error("hdrive::log: " + std::string(what) + " in '" + path_ +
-                           "': " + (db_ != nullptr ? sqlite3_errmsg(db_) : "not open"));
+  const StorageFailure failure = db_ != nullptr ? storage_failure(sqlite3_extended_errcode(db_)) : StorageFailure::none;
+  std::string message = "hdrive::log: " + std::string(what) + " in '" + path_ +
+                        "': " + (db_ != nullptr ? sqlite3_errmsg(db_) : "not open");
+  if (failure != StorageFailure::none) throw StorageError(failure, message);
+  throw std::runtime_error(message);
 }
 
 std::string quote(std::string_view name) {

@@ -1,5 +1,6 @@
 // Private RAII wrappers around the SQLite C API shared by LogWriter and LogReader.
-// Every failure throws std::runtime_error naming the file and SQLite's message.
+// Every failure throws std::runtime_error naming the file and SQLite's message (a StorageError
+// for SQLITE_FULL and SQLITE_IOERR).
 #pragma once
 
 #include <sqlite3.h>
@@ -7,7 +8,12 @@
 #include <string>
 #include <string_view>
 
+#include "hdrive/log/log_writer.h"
+
 namespace hdrive::log::detail {
+
+/// The storage failure an SQLite result code (primary or extended) means, none for any other.
+StorageFailure storage_failure(int rc) noexcept;
 
 /// One prepared statement; finalized on destruction.
 class Statement {
@@ -44,7 +50,8 @@ class Db {
   /// Steps stmt once; returns true for a row, false when done; throws on error.
   bool step(const Statement& stmt);
 
-  /// Throws std::runtime_error("hdrive::log: <what> in '<path>': <sqlite message>").
+  /// Throws std::runtime_error("hdrive::log: <what> in '<path>': <sqlite message>"), a
+  /// StorageError if the connection's last error is a storage failure.
   [[noreturn]] void fail(std::string_view what) const;
 
   const std::string& path() const noexcept { return path_; }

@@ -8,7 +8,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -26,6 +28,43 @@ struct WriterOptions {
   bool overwrite = false;  // false: refuse to open an existing file
 };
 
+/// Why the file stopped growing: SQLite reported SQLITE_FULL (disk or quota full, or the journal
+/// could not grow) or an SQLITE_IOERR (the storage failed).
+enum class StorageFailure { none, disk_full, io_error };
+/// "disk full", "I/O error" ("" for none).
+std::string_view storage_failure_name(StorageFailure failure) noexcept;
+
+/// Thrown by LogWriter on a storage failure. The open transaction was rolled back: the file keeps
+/// every committed row, and the rows of that transaction are counted in counts().lost.
+class StorageError : public std::runtime_error {
+ public:
+  StorageError(StorageFailure kind, const std::string& what) : std::runtime_error(what), kind_(kind) {}
+  [[nodiscard]] StorageFailure kind() const noexcept { return kind_; }
+
+ private:
+  StorageFailure kind_;
+};
+
+/// Where a row stands in its table: its t and, for a table with an INTEGER column named seq, its seq.
+struct RowMark {
+  double t = 0.0;
+  std::optional<std::int64_t> seq;
+};
+
+/// The mark of a row of values: row[0] as t, row[*seq_column] as seq (INTEGER or REAL cells).
+RowMark row_mark(std::span<const Value> row, std::optional<std::size_t> seq_column) noexcept;
+/// The index of spec's INTEGER column named seq, if it has one.
+std::optional<std::size_t> seq_column(const TableSpec& spec) noexcept;
+
+/// The fate of the rows handed to one table (or to _gaps): each is committed, pending in the open
+/// transaction, or lost (a storage failure rolled back its transaction or refused it).
+struct TableCounts {
+  std::uint64_t committed = 0;
+  std::uint64_t pending = 0;
+  std::uint64_t lost = 0;
+  std::optional<RowMark> first_lost;  ///< the earliest lost row
+};
+
 /// Identifies a table of one LogWriter (or AsyncLogWriter); returned by add_table.
 struct TableHandle {
   std::size_t index = 0;
@@ -37,6 +76,7 @@ class LogWriter {
   /// and _gaps tables, and sets the meta keys format, software_version and start_time.
   /// Throws std::runtime_error naming path if it exists (unless options.overwrite) or cannot be
   /// created.
+  /// Every call that writes throws StorageError (see there) when the disk is full or fails.
   explicit LogWriter(const std::string& path, WriterOptions options = {});
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;
@@ -67,12 +107,19 @@ class LogWriter {
 
   /// Commits the open transaction, if any.
   void flush();
-  /// Flushes and closes the file (idempotent). Afterwards every other call throws.
+  /// Flushes and closes the file (idempotent). Afterwards every other call throws. The connection
+  /// is closed even when the final commit meets a storage failure (then StorageError is thrown).
+  /// When SQLite cannot fold the WAL into the main file (disk full), it leaves `<path>-wal` and
+  /// `<path>-shm` beside it: the three files together hold every committed row.
   void close();
 
   const std::string& path() const noexcept;
-  /// Rows appended to every table so far.
+  /// Rows appended to every table so far (committed, pending or lost).
   std::uint64_t rows_written() const noexcept;
+  /// What became of table's rows (throws std::invalid_argument for an unknown handle).
+  TableCounts counts(TableHandle table) const;
+  /// The same for the _gaps records.
+  TableCounts gap_counts() const noexcept;
 
  private:
   struct Impl;
