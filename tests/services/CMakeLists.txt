@@ -31,6 +31,7 @@ set(_tests
     "bad_commands_and_config 38 90"
     "intruder_commands 41 120"
     "impostor_inputs 42 90"
+    "logger_disk_full 43 120"
     "lockstep_waits_for_logger 40 150"
     "realtime_2min_no_gaps 39 300 long open")
 foreach(t ${_tests})

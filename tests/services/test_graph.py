@@ -13,6 +13,7 @@ import math
 import os
 import shutil
 import signal
+import sqlite3
 import subprocess
 import sys
 import time
@@ -612,8 +613,68 @@ def impostor_inputs(g, c):
     c.check(n == hi - lo + 1, "every real sample logged once (%d of %d)" % (n, hi - lo + 1))
 
 
+def logger_disk_full(g, c):
+    """Issue 12: the logger's disk fills up (a 6 MiB tmpfs, in the test's private mount namespace)
+    while the real-time graph runs. A witness logger on a normal disk records the run: control is
+    undisturbed, the full logger reports the loss as an event and exits 3 with the loss on record,
+    and its file stays readable up to its last committed row (docs/log-format.md "Storage failures")."""
+    full = os.path.join(g.work, "full")
+    os.makedirs(full)
+    r = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=6m", "tmpfs", full], capture_output=True, text=True)
+    if r.returncode != 0:
+        c.check(False, "mount a 6 MiB tmpfs (needs root in a private mount namespace): %s" % r.stderr.strip())
+        return
+    try:
+        rt = Realtime(g, services=("sim", "supervisor", "servo"))
+        full_db = os.path.join(full, "run.db")
+        full_cfg = write_config(os.path.join(g.work, "full.yaml"), g.domain, "realtime", "periodic", 600.0, full_db, extra=REALTIME)
+        g.service("logger", full_cfg)
+        witness_db = os.path.join(g.work, "witness.db")
+        witness_cfg = write_config(os.path.join(g.work, "witness.yaml"), g.domain, "realtime", "periodic", 600.0, witness_db,
+                                   extra=REALTIME)
+        g.service("logger", witness_cfg, label="witness")
+        wait_until("the witness logger", lambda: os.path.exists(witness_db), 20)
+        rt.start_experiment()
+        # About 2 MB/s of rows at 2 kHz: the tmpfs is full within seconds.
+        wait_until("the full logger's disk to fill", lambda: "disk full" in g.output("witness") or
+                   os.statvfs(full).f_bavail == 0, 30, poll=0.2)
+        time.sleep(2.0)
+        for s in ("sim", "servo", "supervisor"):
+            g.stop(s)
+        code = g.stop("logger")
+        g.stop("witness")
+        c.check(code == 3, "the full logger exits 3, log incomplete (exit %s)" % code)
+        out = g.output("logger")
+        c.check("is incomplete" in out and "rows lost" in out, "the full logger prints the loss at exit: %s" % out[-400:])
+        w = Log(witness_db)
+        events = [m for (m,) in w.rows("SELECT message FROM event")]
+        c.check(any(m.startswith("logger: disk full") and full_db in m for m in events),
+                "the full logger's event names the cause and the path (%s)" % [m for m in events if "disk" in m])
+        no_gaps(c, w, "witness")
+        # Until the sim is stopped (its last sample; later rows are the stop's missing-sample faults).
+        last = w.one("SELECT MAX(seq) FROM measured_state")
+        c.check(w.one("SELECT COUNT(*) FROM supervisor_telemetry WHERE state = 3 AND measured_seq < ?", last) == 0,
+                "the supervisor never faulted while the sim ran")
+        c.check(w.one("SELECT COUNT(*) FROM servo_telemetry WHERE (status & 2) != 0") == 0, "no invalid servo cycle")
+        n = w.one("SELECT COUNT(*) FROM measured_state")
+        c.check(n > 4000, "the graph ran on past the full disk (%d samples in the witness)" % n)
+        db = sqlite3.connect("file:%s?mode=ro" % full_db, uri=True)
+        c.check(db.execute("PRAGMA integrity_check").fetchone()[0] == "ok", "the full logger's file passes integrity_check")
+        seqs = [r[0] for r in db.execute("SELECT seq FROM measured_state ORDER BY rowid")]
+        c.check(seqs and seqs == list(range(seqs[0], seqs[0] + len(seqs))) and len(seqs) < n,
+                "the full file holds a contiguous prefix of the run (%d of %d samples)" % (len(seqs), n))
+        loss = dict(db.execute("SELECT key, value FROM _meta")).get("storage_loss")
+        c.check(loss is not None and "disk full" in loss, "the loss is on record in _meta storage_loss (%s)" % (loss or "")[:200])
+        db.close()
+    finally:
+        for name in ("logger", "witness"):
+            if name in g.procs:
+                g.stop(name)
+        subprocess.run(["umount", "-l", full])
+
+
 GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, constant_lockstep, repeatable_under_load, kill_supervisor_and_restart,
-                                  kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs,
+                                  kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs, logger_disk_full,
                                   realtime_2min_no_gaps)}
 
 
