@@ -65,9 +65,9 @@ class Graph:
         self.procs[name] = p
         return p
 
-    def service(self, name, config, label=None):
+    def service(self, name, config, label=None, args=()):
         return self.start(label or name, [os.path.join(self.bin, "hdrive-" + name), "--config", config,
-                                          "--domain", str(self.domain)])
+                                          "--domain", str(self.domain), *args])
 
     def hdrive(self, *args, timeout=30):
         """Runs an hdrive subcommand on the test's domain; returns (exit code, output)."""

@@ -173,13 +173,13 @@ def repeatable_under_load(g, c):
 class Realtime:
     """The realtime graph started service by service (so each can be killed); operated with hdrive cmd."""
 
-    def __init__(self, g, name="rt", duration=600.0, services=("logger", "sim", "supervisor", "servo"), rate=2000):
+    def __init__(self, g, name="rt", duration=600.0, services=("logger", "sim", "supervisor", "servo"), rate=2000, args=None):
         self.g = g
         self.db = os.path.join(g.work, name + ".db")
         self.cfg = write_config(os.path.join(g.work, name + ".yaml"), g.domain, "realtime", "periodic", duration, self.db,
                                 rate=rate, extra=REALTIME)
         for s in services:
-            g.service(s, self.cfg)
+            g.service(s, self.cfg, args=(args or {}).get(s, ()))
 
     def cmd(self, *args, expect=0):
         code, out = self.g.hdrive("cmd", *args, "--timeout", "15")
@@ -390,10 +390,14 @@ def bad_setpoints(g, c):
 
 
 def bad_commands_and_config(g, c):
-    rt = Realtime(g)
+    # Cyclone DDS refuses an enum value out of range when it serializes and when it deserializes,
+    # so an unknown command kind could never reach the supervisor's own check. Fast DDS does
+    # neither: the injector and the supervisor run on Fast DDS (the rest on Cyclone), and the
+    # supervisor must refuse the unknown kinds itself.
+    rt = Realtime(g, args={"supervisor": ("--dds", "fastdds")})
     cases_path = os.path.join(g.work, "command-cases.txt")
     rt.cmd("start", "bogus", expect=1)  # before enable: refused
-    inj = g.start("injector", [g.injector, "--role", "commands", "--cases", cases_path, "--domain", str(g.domain)])
+    inj = g.start("injector", [g.injector, "--role", "commands", "--cases", cases_path, "--domain", str(g.domain), "--dds", "fastdds"])
     c.check(inj.wait(timeout=60) == 0, "injector got an ack for every command")
     rt.cmd("enable")
     rt.cmd("start", "nonexistent", expect=1)
@@ -404,21 +408,21 @@ def bad_commands_and_config(g, c):
               "negative_kind": "unknown command kind -1", "unknown_experiment": "unknown experiment 'bogus'",
               "empty_experiment": "unknown experiment ''", "long_experiment": "unknown experiment",
               "select_plant_bogus": "refused", "reset_without_fault": "no fault to reset"}
-    rejected = 0
+    unknown_kinds = ("unknown_kind_99", "negative_kind")
     for name, cid, how in read_cases(cases_path):
         ack = acks.get(int(cid))
         if how == "rejected_by_dds":
-            # Only an out-of-range enum may be stopped by DDS itself before it reaches the supervisor.
-            c.check(name in ("unknown_kind_99", "negative_kind") and ack is None,
-                    "%s rejected by the DDS writer (out-of-range enum), never executed" % name)
-            rejected += 1
+            c.check(False, "%s rejected by the Fast DDS writer: the supervisor's own check was not reached" % name)
         elif name in expect:
             c.check(ack is not None and ack[0] == 0 and expect[name] in ack[2],
                     "%s refused with reason containing %r: %s" % (name, expect[name], ack))
         else:
             c.check(ack is not None and ack[0] == 1, "%s accepted: %s" % (name, ack))
-    logged = log.one("SELECT COUNT(*) FROM operator_command WHERE client_id = 4242")
-    c.check(logged == 10 - rejected, "every command sent was logged (%d of %d)" % (logged, 10 - rejected))
+    # The logger (Cyclone) drops the two out-of-range kinds when it deserializes; their acks above are logged.
+    logged = {r[0] for r in log.rows("SELECT command_id FROM operator_command WHERE client_id = 4242")}
+    sent = {int(cid): name for name, cid, _ in read_cases(cases_path)}
+    c.check(logged == {cid for cid, name in sent.items() if name not in unknown_kinds},
+            "every command sent was logged but the out-of-range kinds (%d of %d)" % (len(logged), len(sent)))
     # In real time the servo uses the set-point for its sample (sent with the sample before, two
     # hops per cycle) if it has arrived, else the newest one for an earlier sample, so it may follow
     # a disable one sample late: a command is wrong only when the set-points for its sample and for
