@@ -90,6 +90,7 @@ void Launcher::spawn(Child& c, const std::vector<std::string>& argv) {
     std::vector<char*> args;
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
+    for (const auto& e : c.env) putenv(const_cast<char*>(e.c_str()));  // the child's copy of the strings
     execv(args[0], args.data());
     std::fprintf(stderr, "cannot run %s: %s\n", args[0], std::strerror(errno));
     _exit(127);
@@ -154,13 +155,26 @@ void Launcher::ensure_roudi() {
   std::fprintf(stderr, "hdrive launch: started RouDi (%s)\n", config.c_str());
 }
 
+std::string restart_log_path(const std::string& log_path, int n) {
+  const std::filesystem::path p(log_path);
+  const std::string tag = ".restart-" + std::to_string(n);
+  return (p.parent_path() / (p.stem().string() + tag + p.extension().string())).string();
+}
+
 void Launcher::start() {
-  const std::vector<std::string> names = service::services_on(deployment_, options_.host);
-  if (names.empty()) throw std::runtime_error("host '" + options_.host + "' runs no service in " + deployment_.path);
+  if (service::services_on(deployment_, options_.host).empty())
+    throw std::runtime_error("host '" + options_.host + "' runs no service in " + deployment_.path);
   ensure_roudi();
-  for (const auto& name : names) {
+  start_services();
+}
+
+void Launcher::start_services() {
+  for (const auto& name : service::services_on(deployment_, options_.host)) {
     Child c;
     c.name = name;
+    if (name == "logger" && roudi_restarts_ > 0) {  // never over the log of the graph before
+      c.env = {"HDRIVE_LOG_OUT=" + restart_log_path(deployment_.log_path, roudi_restarts_), "HDRIVE_LOG_NOTE=" + restart_note_};
+    }
     std::vector<std::string> argv{options_.bin_dir + "/hdrive-" + name, "--config", options_.config_path};
     argv.insert(argv.end(), options_.forwarded.begin(), options_.forwarded.end());
     if (access(argv[0].c_str(), X_OK) != 0) throw std::runtime_error("no executable " + argv[0]);
@@ -252,6 +266,25 @@ void Launcher::stop_all() {
   pump_output(0);
 }
 
+void Launcher::restart_after_roudi(const std::string& why) {
+  ++roudi_restarts_;
+  std::fprintf(stderr,
+               "hdrive launch: RouDi stopped unexpectedly (%s): stopping every service (amplifiers off), then "
+               "restarting RouDi and the graph (restart %d of %d); the logger writes %s\n",
+               why.c_str(), roudi_restarts_, kMaxRoudiRestarts,
+               restart_log_path(deployment_.log_path, roudi_restarts_).c_str());
+  // The services' iceoryx ports lived in the dead RouDi's segments: a new RouDi cannot reconnect
+  // them, so every service starts afresh (the supervisor idle: enable again to run).
+  stop_all();
+  children_.clear();
+  roudi_ = -1;
+  restart_note_ = "restarted by hdrive launch after RouDi stopped unexpectedly (" + why + "); the log before is " +
+                  (roudi_restarts_ == 1 ? deployment_.log_path : restart_log_path(deployment_.log_path, roudi_restarts_ - 1));
+  ensure_roudi();
+  start_services();
+  std::fprintf(stderr, "hdrive launch: graph restarted after RouDi's death (restart %d)\n", roudi_restarts_);
+}
+
 int Launcher::supervise() {
   const bool lockstep = deployment_.timing == service::Timing::lockstep;
   int code = 0;
@@ -263,6 +296,10 @@ int Launcher::supervise() {
       if (!c.running) ended = &c;
     }
     if (ended == nullptr) continue;
+    if (ended->pid == roudi_ && !lockstep && roudi_restarts_ < kMaxRoudiRestarts) {
+      restart_after_roudi(describe_status(ended->status));
+      continue;
+    }
     if (lockstep && ended->name == "sim" && WIFEXITED(ended->status) && WEXITSTATUS(ended->status) == 0) {
       std::fprintf(stderr, "hdrive launch: lockstep run complete; stopping the graph\n");
       // Let the logger take the last samples in flight before it is stopped.

@@ -1,7 +1,9 @@
 // Starts the services a deployment file lists (all of them, or those placed on one host with
 // --host NAME) as child processes, prefixes their output with
 // the service name, and stops them all cleanly on a stop request or when one fails (saying which
-// and why). Starts RouDi first when shared memory is wanted and none runs.
+// and why). Starts RouDi first when shared memory is wanted and none runs. When the RouDi it
+// started dies in a real-time graph, it stops every service (amplifiers off), starts RouDi again
+// and restarts the graph, the logger into a new file (docs/deployment.md "RouDi dies").
 #pragma once
 
 #include <string>
@@ -33,7 +35,10 @@ class Launcher {
   /// Supervises until a stop is requested (SIGINT/SIGTERM via hdrive/log/stop_signal.h), a
   /// service fails, or (lockstep) the plant source finished its run. Returns the exit code:
   /// 0 stopped or completed, 1 a service failed. Always stops every child before returning.
+  /// A RouDi this launcher started that dies is recovered up to kMaxRoudiRestarts times.
   int supervise();
+
+  static constexpr int kMaxRoudiRestarts = 3;
 
  private:
   struct Child {
@@ -43,8 +48,11 @@ class Launcher {
     std::string pending;  // partial output line
     bool running = false;
     int status = 0;
+    std::vector<std::string> env;  // NAME=value added to the launcher's environment
   };
   void spawn(Child& c, const std::vector<std::string>& argv);
+  void start_services();
+  void restart_after_roudi(const std::string& why);
   void pump_output(int timeout_ms);
   bool reap();  // true when some child exited
   void stop_all();
@@ -54,7 +62,12 @@ class Launcher {
   LaunchOptions options_;
   std::vector<Child> children_;
   pid_t roudi_ = -1;
+  int roudi_restarts_ = 0;
+  std::string restart_note_;  // for the restarted logger's _meta launch_note
 };
+
+/// The log file of the graph restarted for the n-th time: run.db -> run.restart-n.db.
+[[nodiscard]] std::string restart_log_path(const std::string& log_path, int n);
 
 /// Directory of the running executable (for sibling binaries).
 [[nodiscard]] std::string executable_dir();

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -89,6 +90,14 @@ constexpr std::uint32_t kLogStorageFailed = 1;
 
 }  // namespace
 
+void apply_launcher_environment(service::DeploymentConfig& d) {
+  if (const char* out = std::getenv("HDRIVE_LOG_OUT"); out != nullptr && *out != '\0') {
+    d.log_path = out;
+    d.log_overwrite = false;
+  }
+  if (const char* note = std::getenv("HDRIVE_LOG_NOTE"); note != nullptr) d.launch_note = note;
+}
+
 int run_logger(service::ServiceContext& ctx) {
   const service::DeploymentConfig& d = ctx.deployment;
   if (d.log_overwrite) std::filesystem::remove(d.log_path);
@@ -98,6 +107,7 @@ int run_logger(service::ServiceContext& ctx) {
   log::AsyncLogWriter writer(d.log_path, options);
   writer.set_meta("config", read_file(d.path));
   writer.set_meta("config_path", d.path);
+  if (!d.launch_note.empty()) writer.set_meta("launch_note", d.launch_note);
   writer.set_meta("timing", service::timing_name(d.timing));
   writer.set_meta("experiment", d.simulation.experiment);
   writer.set_meta("controller", d.simulation.controller == sim::ControllerKind::ideal ? "ideal" : "vimfc");

@@ -7,4 +7,7 @@ namespace hdrive::services {
 inline constexpr int kExitLogIncomplete = 3;
 /// The logger's loop (see main.cpp); returns the exit code (0, or kExitLogIncomplete).
 int run_logger(service::ServiceContext& ctx);
+/// Set by `hdrive launch` for a logger it restarts (after RouDi died): HDRIVE_LOG_OUT replaces
+/// services.logger.out (never overwritten), HDRIVE_LOG_NOTE goes into _meta("launch_note").
+void apply_launcher_environment(service::DeploymentConfig& d);
 }  // namespace hdrive::services

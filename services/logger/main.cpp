@@ -13,5 +13,8 @@ int main(int argc, char** argv) {
   return hdrive::service::run_service(
       "logger", "The logger service: records every topic of the graph into one SQLite run log.", argc, argv,
       [](hdrive::service::ServiceContext& ctx) { return hdrive::services::run_logger(ctx); },
-      hdrive::service::deepen_histories);
+      [](hdrive::service::DeploymentConfig& d) {
+        hdrive::service::deepen_histories(d);
+        hdrive::services::apply_launcher_environment(d);
+      });
 }

@@ -677,8 +677,53 @@ def logger_disk_full(g, c):
         subprocess.run(["umount", "-l", full])
 
 
+def roudi_killed(g, c):
+    """Issue 12: RouDi SIGKILLed under the real-time graph of `hdrive launch` (which started it;
+    this test runs in a private /tmp and /dev/shm without one). The launcher stops every service
+    (the servo's last command disables the amplifiers), starts RouDi again and restarts the
+    graph with the logger in a new file saying why; the first log stays complete."""
+    db = os.path.join(g.work, "run.db")
+    cfg = write_config(os.path.join(g.work, "launch.yaml"), g.domain, "realtime", "periodic", 600.0, db, extra=REALTIME)
+    launch = g.start("launch", [os.path.join(g.bin, "hdrive"), "launch", cfg, "--domain", str(g.domain)])
+    wait_until("the graph's first 2000 samples", lambda: logged_samples(db) >= 2000, 60, poll=0.2)
+    for cmd in (("enable",), ("start", "periodic")):
+        code, out = g.hdrive("cmd", *cmd, "--timeout", "15")
+        c.check(code == 0, "hdrive cmd %s: %s" % (" ".join(cmd), out.strip()))
+    time.sleep(1.0)
+    r = subprocess.run(["pgrep", "-P", str(launch.pid), "-x", "iox-roudi"], capture_output=True, text=True)
+    pids = r.stdout.split()
+    c.check(len(pids) == 1, "hdrive launch started one RouDi (%s)" % pids)
+    if len(pids) != 1:
+        return
+    os.kill(int(pids[0]), signal.SIGKILL)
+    wait_until("the launcher to restart the graph", lambda: "graph restarted after RouDi" in g.output("launch"), 60, poll=0.2)
+    restart_db = os.path.join(g.work, "run.restart-1.db")
+    wait_until("the restarted graph's samples", lambda: logged_samples(restart_db) >= 2000, 60, poll=0.2)
+    code, out = g.hdrive("cmd", "enable", "--timeout", "15")
+    c.check(code == 0, "the restarted supervisor takes enable: %s" % out.strip())
+    time.sleep(0.5)
+    launch.send_signal(signal.SIGINT)
+    code = launch.wait(timeout=60)
+    out = g.output("launch")
+    c.check(code == 0, "hdrive launch stops cleanly after the recovery (exit %s)" % code)
+    c.check("RouDi stopped unexpectedly (killed by signal" in out, "the launcher says RouDi was killed")
+    first = Log(db)
+    n = first.one("SELECT COUNT(*) FROM measured_state")
+    c.check(n >= 2000, "the first log kept its samples, not overwritten (%d)" % n)
+    running = first.one("SELECT COUNT(*) FROM supervisor_telemetry WHERE state = ?", RUNNING)
+    c.check(running > 0, "the experiment was running when RouDi died (%d running rows)" % running)
+    last = first.rows("SELECT enable, i_x, i_y1, i_y2 FROM current_command ORDER BY seq DESC LIMIT 1")
+    c.check(last == [(0, 0.0, 0.0, 0.0)], "the first graph's last command disables the amplifiers (%s)" % last)
+    second = Log(restart_db)
+    note = second.meta("launch_note") or ""
+    c.check("RouDi stopped unexpectedly" in note and db in note, "the new log says why it exists: %r" % note)
+    c.check(second.one("SELECT MIN(seq) FROM measured_state") == 0, "the restarted sim starts at sample 0")
+    acks = second.rows("SELECT reason FROM command_ack WHERE accepted = 1")
+    c.check(("enable done, state hold",) in acks, "the restarted graph logged the accepted enable (%s)" % acks)
+
+
 GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, constant_lockstep, repeatable_under_load, kill_supervisor_and_restart,
-                                  kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs, logger_disk_full,
+                                  kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs, logger_disk_full, roudi_killed,
                                   realtime_2min_no_gaps)}
 
 

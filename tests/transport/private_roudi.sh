@@ -9,10 +9,13 @@
 # that wedged it. Paths under /tmp that COMMAND needs (the working directory and any argument
 # under /tmp, e.g. a CI clone) are bound back into the private /tmp.
 # Without root (no unshare -m), COMMAND runs as is, on the machine's RouDi.
+# HDRIVE_PRIVATE_ROUDI_NONE=1: the private /tmp and /dev/shm without a RouDi (the test's
+# `hdrive launch` starts its own); without root that test cannot run (exit 77, skipped).
 set -u
 [ $# -ge 2 ] || { echo "usage: private_roudi.sh ROUDI_TOML COMMAND [ARGS...]" >&2; exit 2; }
 toml=$1; shift
 if [ "$(id -u)" != 0 ] || ! command -v unshare > /dev/null; then
+  if [ "${HDRIVE_PRIVATE_ROUDI_NONE:-}" = 1 ]; then echo "private_roudi.sh: needs root for a private /tmp: skipped" >&2; exit 77; fi
   echo "private_roudi.sh: not root, so running on the machine's RouDi" >&2
   exec "$@"
 fi
@@ -39,6 +42,7 @@ for top in "${keep[@]}"; do
 done
 cd "$PWD" || exit 1
 
+if [ "${HDRIVE_PRIVATE_ROUDI_NONE:-}" = 1 ]; then exec "$@"; fi
 log=/tmp/private-roudi.log
 # As hdrive launch starts it: FIFO 85 on CPU 0 where permitted (docs/deployment.md).
 policy=(chrt --other 0); chrt -f 85 true 2> /dev/null && policy=(chrt -f 85 taskset -c 0)

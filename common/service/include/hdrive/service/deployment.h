@@ -74,6 +74,7 @@ struct DeploymentConfig {
                                             ///< treating it as missing
   std::string log_path = "run.db";          ///< logger output
   bool log_overwrite = false;
+  std::string launch_note;                   ///< set by hdrive launch for a restarted logger (_meta launch_note)
   std::string bridge_config;                ///< services.bridge.config (resolved path)
   double telemetry_rate = 100.0;            ///< [Hz] services.telemetry.rate
 };
