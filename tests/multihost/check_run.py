@@ -28,12 +28,20 @@ if not run:
     failures.append("no running segment after the outage")
 else:
     settled = [r for r in run if r[0] > run[0][0] + 5.0]
-    worst = max((max(abs(r[2]), abs(r[3])) for r in settled), default=float("nan"))
-    print(f"running {run[-1][0] - run[0][0]:.1f} s after the outage; max |e_r| after 5 s: {worst:.3g} m")
+    length = run[-1][0] - run[0][0]
+    if not settled:
+        # No NaN in a check: say what the log shows instead (the run ended, or faulted, too soon).
+        after = [st for t, st, *_ in sup if t > run[-1][0]][:1]
+        failures.append(f"the running segment after the outage lasted {length:.2f} s, not the 5 s transient "
+                        f"(state after it: {after[0] if after else 'end of log'})")
+        worst = None
+    else:
+        worst = max(max(abs(r[2]), abs(r[3])) for r in settled)
+        print(f"running {length:.1f} s after the outage; max |e_r| after 5 s: {worst:.3g} m")
     # Calibrated, not derived: one process (hdrive simulate, same file) tracks to 8e-8 m after 5 s;
     # healthy three-host runs showed 1.25 mm and 1.7 mm (late/missing commands over the links of a
     # loaded 2-core machine). 5 mm is about 3x the worst healthy run (docs/deployment.md).
-    if not settled or not worst < 0.005:
+    if worst is not None and not worst < 0.005:
         failures.append(f"tracking error after the transient {worst} m (bound 0.005 m)")
 for f in failures:
     print("FAIL:", f)
