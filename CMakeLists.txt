@@ -18,6 +18,18 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 include(cmake/HdriveWarnings.cmake)
 
+# HDRIVE_FUZZ: the libFuzzer build of tests/fuzz (scripts/fuzz, docs/fuzzing.md), clang only.
+# Everything is compiled with coverage and sanitizer instrumentation; only fuzz_* link libFuzzer.
+option(HDRIVE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(HDRIVE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HDRIVE_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g -Wno-unknown-warning-option)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Every dependency is a Debian 12 package (scripts/setup installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
@@ -18,13 +19,20 @@ namespace {
 constexpr double kRunning = 2.0;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::uint64_t as_seq(double v) { return static_cast<std::uint64_t>(v); }
+/// A logged seq as a sample number; nullopt where no sample number can be (a NULL read as NaN,
+/// negative, 2^64 or more: converting those is undefined behaviour; found by tests/fuzz).
+std::optional<std::uint64_t> as_seq(double v) {
+  if (!(v >= 0.0 && v < 18446744073709551616.0)) return std::nullopt;
+  return static_cast<std::uint64_t>(v);
+}
 
 /// First row of each seq value in column (later rows with the same seq are ignored).
 std::unordered_map<std::uint64_t, std::size_t> first_row_of(const std::vector<double>& seqs) {
   std::unordered_map<std::uint64_t, std::size_t> rows;
   rows.reserve(seqs.size());
-  for (std::size_t k = 0; k < seqs.size(); ++k) rows.emplace(as_seq(seqs[k]), k);
+  for (std::size_t k = 0; k < seqs.size(); ++k) {
+    if (const auto s = as_seq(seqs[k])) rows.emplace(*s, k);
+  }
   return rows;
 }
 
@@ -62,8 +70,9 @@ RunQuality run_quality(const QualityTables& tables, const QualityOptions& option
   std::uint64_t last_answered = 0;
   bool any_answered = false;
   for (double v : tables.measured.column("seq").values) {
-    const std::uint64_t s = as_seq(v);
-    if (!measured.insert(s).second) continue;
+    const auto seq = as_seq(v);
+    if (!seq || !measured.insert(*seq).second) continue;
+    const std::uint64_t s = *seq;
     if (answer.count(s) != 0 && (!any_answered || s > last_answered)) {
       last_answered = s;
       any_answered = true;
@@ -137,14 +146,14 @@ RunQuality run_quality(const QualityTables& tables, const QualityOptions& option
   for (std::size_t k = 0; k < sup.rows(); ++k) {
     if (st[k] != kRunning || !(ts[k] - q.experiment_start >= options.transient)) continue;
     ++q.steady_cycles;
-    const std::uint64_t s = as_seq(sup_seq[k]);
-    if (const auto a = answer.find(s); a != answer.end()) {
+    const auto s = as_seq(sup_seq[k]);
+    if (const auto a = s ? answer.find(*s) : answer.end(); a != answer.end()) {
       bool at = false;
       for (const auto* col : cmd_i) at = at || std::abs((*col)[a->second]) >= options.current_limit - options.limit_epsilon;
       if (at) ++q.at_limit;
     }
     if (tables.truth) {
-      const auto t = truth_row.find(s);
+      const auto t = s ? truth_row.find(*s) : truth_row.end();
       if (t == truth_row.end()) continue;
       errors.push_back(std::hypot(tables.truth->column("r_x").values[t->second] - r_x_ref[k],
                                   tables.truth->column("r_y").values[t->second] - r_y_ref[k]));

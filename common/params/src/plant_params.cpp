@@ -94,6 +94,8 @@ P parse_fields(const std::array<Field<P>, N>& fields, const YAML::Node& root, co
     known.insert(f.key);
   }
   for (const auto& kv : root) {
+    // A list or map as a key would escape as YAML::BadConversion, without the file's name.
+    if (!kv.first.IsScalar()) fail(source, "a key is not a name (a list or map) for model " + std::string(model));
     const std::string key = kv.first.as<std::string>();
     if (known.count(key) == 0) {
       fail(source, "unknown key '" + key + "' for model " + model);

@@ -112,7 +112,11 @@ ConfigSection ConfigSection::section(const std::string& key) {
 std::vector<std::string> ConfigSection::keys() const {
   std::vector<std::string> out;
   if (!node_ || !node_.IsMap()) return out;
-  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  for (const auto& kv : node_) {
+    // A list or map as a key would escape as YAML::BadConversion, without the file's name.
+    if (!kv.first.IsScalar()) fail("", "has a key that is not a name (a list or map)");
+    out.push_back(kv.first.as<std::string>());
+  }
   return out;
 }
 
@@ -123,11 +127,17 @@ void ConfigSection::finish() const {
 }
 
 YAML::Node load_yaml_file(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw ConfigError(path + ": no such file");
+  std::error_code ec;  // the throwing overloads escape with filesystem_error (e.g. a name too long)
+  if (!std::filesystem::exists(path, ec)) throw ConfigError(path + ": no such file");
+  // yaml-cpp leaks its buffer when reading a directory fails (found by tests/fuzz).
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path + ": is a directory, not a file");
   try {
     return YAML::LoadFile(path);
   } catch (const YAML::Exception& e) {
     throw ConfigError(path + ": not valid YAML: " + e.what());
+  } catch (const std::ios_base::failure&) {
+    // libstdc++ opens a directory, then throws this on the first read.
+    throw ConfigError(path + ": cannot read file (a directory?)");
   }
 }
 

@@ -28,7 +28,8 @@ runtime::RealtimeConfig parse_realtime(ConfigSection s) {
 std::string resolve(const std::string& file, const std::string& p) {
   if (p.empty() || std::filesystem::path(p).is_absolute()) return p;
   const auto beside = std::filesystem::path(file).parent_path() / p;
-  return std::filesystem::exists(beside) ? beside.string() : p;
+  std::error_code ec;  // e.g. a name too long: not beside the file, then
+  return std::filesystem::exists(beside, ec) ? beside.string() : p;
 }
 
 bool lists_in(const std::vector<std::string>& names, const std::string& name) {

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -98,6 +99,8 @@ std::vector<std::string> split_commas(const std::string& text) {
 void check_keys(const YAML::Node& map, const std::set<std::string>& known, const std::string& source,
                 const std::string& prefix) {
   for (const auto& kv : map) {
+    // A list or map as a key would escape as YAML::BadConversion, without the source's name.
+    if (!kv.first.IsScalar()) throw ConfigError(source, prefix + "?", "a key is not a name (a list or map)" + at_line(kv.first));
     const std::string k = kv.first.as<std::string>();
     if (known.count(k) == 0) {
       std::string list;
@@ -193,6 +196,9 @@ TransportConfig parse_transport_section(const YAML::Node& t, const std::string& 
 }
 
 TransportConfig load_transport_config(const std::string& path) {
+  // yaml-cpp leaks its buffer when reading a directory fails (found by tests/fuzz).
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path, "(file)", "is a directory, not a file");
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -200,6 +206,9 @@ TransportConfig load_transport_config(const std::string& path) {
     throw ConfigError(path, "(file)", "cannot open file");
   } catch (const YAML::Exception& e) {
     throw ConfigError(path, "(file)", std::string("not valid YAML: ") + e.what());
+  } catch (const std::ios_base::failure&) {
+    // libstdc++ opens a directory, then throws this on the first read.
+    throw ConfigError(path, "(file)", "cannot read file (a directory?)");
   }
   if (!root.IsMap() || !root["transport"]) throw ConfigError(path, "transport", "missing section 'transport:'");
   return parse_transport_section(root["transport"], path, TransportConfig{});

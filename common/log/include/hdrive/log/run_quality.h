@@ -51,7 +51,9 @@ struct RunQuality {
 ///   previous period (plant_truth seq - 1): otherwise on time and late leave the same log
 ///   (while disabled, every command asks for the zero the plant holds);
 /// - tracking: r of plant_truth against r_ref of the supervisor row of the same sample; without
-///   plant_truth (a hardware run) the supervisor's own e_r.
+///   plant_truth (a hardware run) the supervisor's own e_r;
+/// - a row whose seq (or measured_seq) is no sample number (NULL, negative, >= 2^64) answers and
+///   matches nothing and is not a measured sample.
 /// Throws std::out_of_range naming a missing column.
 [[nodiscard]] RunQuality run_quality(const QualityTables& tables, const QualityOptions& options = {});
 

@@ -1,0 +1,29 @@
+# The service graph on the simulator, all on one host (docs/deployment.md).
+# hdrive launch deploy/sim-graph.yaml    starts RouDi if needed and the four services.
+# realtime: on the loop thread of sim, servo and supervisor when the process may (root or
+# CAP_SYS_NICE), one warning line each when not (docs/deployment.md "Real-time settings"):
+# FIFO priorities in the order the loop is paced (sample clock > servo > supervisor), all three
+# on CPU 1 of a 2-core machine (one hand-off chain, CPU 0 left to middleware threads, logger,
+# RouDi and tools), memory locked. The logger stays SCHED_OTHER.
+transport:
+  domain: 0
+  shm: auto              # shared memory when RouDi runs, else UDP (said on stderr)
+graph:
+  rate: 2000             # [Hz] control rate, 1..10000
+  timing: realtime       # realtime: paced by the wall clock; lockstep: deterministic, as fast as possible
+  experiment: periodic   # periodic (4.1) or constant (third-order profile); also the initial state
+  duration: 20           # [s] experiment length (0: the experiment's own)
+services:
+  logger:
+    out: run.db
+    overwrite: true
+  sim:
+    plant: rigid3        # rigid3 (3.2) or tilt4 (Appendix B)
+    params: ../sim/params/rigid3-table-4-1.yaml
+    realtime: {policy: fifo, priority: 81, cpus: [1], lock_memory: true}   # the sample clock
+  supervisor:
+    realtime: {policy: fifo, priority: 70, cpus: [1], lock_memory: true}
+  servo:
+    controller: vimfc    # vimfc: servo loops with IO-law feed-forward; ideal: IO-law currents only
+    current_limit: 5     # [A] per amplifier
+    realtime: {policy: fifo, priority: 80, cpus: [1], lock_memory: true}
