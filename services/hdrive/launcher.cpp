@@ -233,27 +233,30 @@ bool Launcher::reap() {
 }
 
 void Launcher::stop_all() {
-  // Services first (in reverse start order, so the logger stops last), RouDi after them.
-  for (auto it = children_.rbegin(); it != children_.rend(); ++it) {
-    if (it->running && it->pid != roudi_) kill(it->pid, SIGTERM);
-  }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.stop_timeout);
-  auto services_running = [&] {
+  // The loop services first, then the logger, so it records their last words (the servo's
+  // amplifiers-off command); RouDi after them all.
+  auto running = [&](bool logger) {
     for (const auto& c : children_) {
-      if (c.running && c.pid != roudi_) return true;
+      if (c.running && c.pid != roudi_ && (c.name == "logger") == logger) return true;
     }
     return false;
   };
-  while (services_running() && std::chrono::steady_clock::now() < deadline) {
-    pump_output(20);
-    reap();
-  }
-  for (auto& c : children_) {
-    if (c.running && c.pid != roudi_) {
-      std::fprintf(stderr, "hdrive launch: %s did not stop within %.0f s: killing it\n", c.name.c_str(), options_.stop_timeout);
-      kill(c.pid, SIGKILL);
-      waitpid(c.pid, &c.status, 0);
-      c.running = false;
+  for (const bool logger : {false, true}) {
+    for (auto it = children_.rbegin(); it != children_.rend(); ++it) {
+      if (it->running && it->pid != roudi_ && (it->name == "logger") == logger) kill(it->pid, SIGTERM);
+    }
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.stop_timeout);
+    while (running(logger) && std::chrono::steady_clock::now() < deadline) {
+      pump_output(20);
+      reap();
+    }
+    for (auto& c : children_) {
+      if (c.running && c.pid != roudi_ && (c.name == "logger") == logger) {
+        std::fprintf(stderr, "hdrive launch: %s did not stop within %.0f s: killing it\n", c.name.c_str(), options_.stop_timeout);
+        kill(c.pid, SIGKILL);
+        waitpid(c.pid, &c.status, 0);
+        c.running = false;
+      }
     }
   }
   for (auto& c : children_) {
