@@ -5,6 +5,7 @@
 # Public headers keep Cyclone types out (except messages.h, which includes the generated structs).
 add_library(hdrive_transport STATIC
   src/transport_config.cpp
+  src/security.cpp
   src/cyclone_config.cpp
   src/roudi.cpp
   src/participant.cpp

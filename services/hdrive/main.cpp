@@ -24,6 +24,7 @@ constexpr Subcommand kSubcommands[] = {
     {"echo", hdrive::tool::echo, "print a topic's samples as text"},
     {"cmd", hdrive::tool::cmd, "send an operator command to the supervisor"},
     {"demo", hdrive::tool::demo, "the main job: the graph on the simulator runs the periodic experiment"},
+    {"security", hdrive::tool::security, "init: the lab's DDS Security CAs, identities and signed documents"},
 };
 
 int usage(std::FILE* out) {

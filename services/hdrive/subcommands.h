@@ -16,6 +16,7 @@ int status(int argc, const char* const* argv);
 int echo(int argc, const char* const* argv);
 int cmd(int argc, const char* const* argv);
 int demo(int argc, const char* const* argv);
+int security(int argc, const char* const* argv);
 
 /// The amplifier limit [A] the run's servo applied, from the log's meta (log_tool.cpp).
 [[nodiscard]] double logged_current_limit(const log::LogReader& reader);

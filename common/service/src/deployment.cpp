@@ -99,6 +99,23 @@ void check_placement(const DeploymentConfig& d, ConfigSection& services) {
   }
 }
 
+/// DDS Security does not interoperate between the vendors: a secured deployment names one, which
+/// every participant started from it must use (SecurityConfig::single_vendor, checked by validate()).
+void check_secured_vendor(DeploymentConfig& d) {
+  if (!d.transport.security.enabled()) return;
+  std::string cyclone, fast;
+  for (const auto& name : d.services) {
+    const auto& v = d.settings.at(name).vendor;
+    std::string& list = v.value_or(d.transport.vendor) == transport::Vendor::fastdds ? fast : cyclone;
+    list += (list.empty() ? "" : ", ") + name;
+  }
+  if (!cyclone.empty() && !fast.empty()) {
+    throw ConfigError(d.path + ": transport.security: mixed vendors (cyclonedds: " + cyclone + "; fastdds: " + fast + "): " +
+                      std::string(transport::kSecurityVendorReason));
+  }
+  d.transport.security.single_vendor = fast.empty() ? transport::Vendor::cyclonedds : transport::Vendor::fastdds;
+}
+
 }  // namespace
 
 const HostSettings* find_host(const DeploymentConfig& d, const std::string& name) {
@@ -135,6 +152,7 @@ transport::TransportConfig transport_for(const DeploymentConfig& d, const std::s
   const auto s = d.settings.find(service);
   if (s == d.settings.end()) return t;
   if (s->second.vendor) t.vendor = *s->second.vendor;
+  if (t.security.enabled() && t.security.identity.empty()) t.security.identity = service;
   if (const HostSettings* h = find_host(d, s->second.host)) {
     if (!h->network_interface.empty()) t.network_interface = h->network_interface;
     t.shm = shm_on_host(d, h->name);
@@ -258,6 +276,7 @@ DeploymentConfig load_deployment(const std::string& path) {
   telemetry.finish();
 
   check_placement(d, services);
+  check_secured_vendor(d);
   top.finish();
   return d;
 }

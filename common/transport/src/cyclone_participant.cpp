@@ -2,6 +2,7 @@
 // this process on it), publisher and subscriber in the partition, topics on demand.
 
 #include <map>
+#include <string>
 #include <mutex>
 
 #include "cyclone_detail.h"
@@ -18,7 +19,12 @@ namespace {
 struct DomainRef {
   dds_entity_t domain = 0;
   int users = 0;
+  std::string security;  // "dir/identity" of its DDS Security identity, "" = none
 };
+
+std::string security_key(const TransportConfig& c) {
+  return c.security.enabled() ? c.security.dir + "/" + c.security.identity : std::string();
+}
 std::mutex g_domains_mutex;
 std::map<std::uint32_t, DomainRef> g_domains;
 
@@ -26,13 +32,18 @@ void acquire_domain(const TransportConfig& c) {
   std::lock_guard<std::mutex> lock(g_domains_mutex);
   auto it = g_domains.find(c.domain);
   if (it != g_domains.end()) {
+    // One Cyclone domain has one security identity: a second one would silently be the first.
+    if (it->second.security != security_key(c))
+      throw TransportError("a second participant on domain " + std::to_string(c.domain) + " in this process with another DDS "
+                           "Security identity ('" + security_key(c) + "' vs '" + it->second.security + "'): Cyclone DDS "
+                           "shares one configuration per domain and process");
     ++it->second.users;
     return;
   }
   const std::string xml = cyclone_config_xml(c, false);
   const dds_entity_t d = dds_create_domain(c.domain, xml.c_str());
   if (d < 0) throw TransportError(dds_error(("creating DDS domain " + std::to_string(c.domain) + " from configuration " + xml).c_str(), d));
-  g_domains[c.domain] = DomainRef{d, 1};
+  g_domains[c.domain] = DomainRef{d, 1, security_key(c)};
 }
 
 void release_domain(std::uint32_t domain) {
@@ -60,7 +71,12 @@ CycloneParticipant::CycloneParticipant(const TransportConfig& config, const std:
   if (participant_ < 0) {
     monitor_.reset();
     release_domain(config_.domain);
-    throw TransportError(dds_error("creating DDS participant", participant_));
+    throw TransportError(dds_error(config_.security.enabled()
+                                       ? ("creating DDS participant with DDS Security identity " + security_key(config_) +
+                                          " (its files passed hdrive's checks; is the permissions' subject_name the certificate's?)")
+                                             .c_str()
+                                       : "creating DDS participant",
+                                   participant_));
   }
   dds_qos_t* q = dds_create_qos();
   if (!config_.partition.empty()) {

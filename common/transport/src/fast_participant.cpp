@@ -21,6 +21,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include "fast_detail.h"
+#include "hdrive/transport/security.h"
 
 namespace hdrive::transport::detail::fast {
 
@@ -113,6 +114,22 @@ dds::DomainParticipantQos participant_qos(const TransportConfig& c, bool shm) {
     builtin.discovery_config.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
     builtin.discovery_config.m_DiscoveryServers.push_back(server);
   }
+  if (c.security.enabled()) {
+    // The builtin plugins (docs/security.md); file:// URIs (Fast DDS refuses file:PATH) of the identity's files.
+    const SecurityFiles f = security_files(c.security);
+    auto& props = q.properties().properties();
+    const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+    const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+    props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+    props.emplace_back(auth + "identity_ca", "file://" + f.identity_ca);
+    props.emplace_back(auth + "identity_certificate", "file://" + f.certificate);
+    props.emplace_back(auth + "private_key", "file://" + f.private_key);
+    props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+    props.emplace_back(access + "permissions_ca", "file://" + f.permissions_ca);
+    props.emplace_back(access + "governance", "file://" + f.governance);
+    props.emplace_back(access + "permissions", "file://" + f.permissions);
+    props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  }
   return q;
 }
 
@@ -152,14 +169,20 @@ std::vector<eprosima::fastrtps::rtps::octet> token_octets(const std::string& tok
 
 std::unique_ptr<State> create_state(const TransportConfig& c, const std::string& iox_token) {
   auto s = std::make_unique<State>();
-  s->shm = c.shm != ShmMode::off;  // Fast DDS SHM and data-sharing need no daemon
+  // Fast DDS SHM and data-sharing need no daemon; a secured participant uses UDP only, as with
+  // Cyclone (data-sharing delivery would bypass the security plugins).
+  s->shm = c.shm != ShmMode::off && !c.security.enabled();
   s->iox_token = iox_token;
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos pq0 = participant_qos(c, s->shm);
   if (!iox_token.empty()) pq0.user_data().data_vec(token_octets(iox_token));
   s->participant = factory->create_participant(static_cast<dds::DomainId_t>(c.domain), pq0, &s->discovery,
                                                dds::StatusMask::none());
-  if (s->participant == nullptr) throw TransportError("Fast DDS: creating the participant on domain " + std::to_string(c.domain) + " failed");
+  if (s->participant == nullptr)
+    throw TransportError("Fast DDS: creating the participant on domain " + std::to_string(c.domain) + " failed" +
+                         (c.security.enabled() ? " with DDS Security identity " + c.security.dir + "/" + c.security.identity +
+                                                     " (its files passed hdrive's checks; is the permissions' subject_name the certificate's?)"
+                                               : std::string()));
   if (!iox_token.empty()) s->local_peers.add(s->participant->guid().guidPrefix);  // our own endpoints
   dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
   dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;

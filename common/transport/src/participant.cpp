@@ -7,6 +7,7 @@
 
 #include "backend.h"
 #include "hdrive/transport/roudi.h"
+#include "hdrive/transport/security.h"
 #include "iox_path.h"
 
 namespace hdrive::transport {
@@ -36,7 +37,14 @@ Participant::Participant(const TransportConfig& config) : config_(config) {
     backend_ = detail::make_memory_participant(config_);
     return;
   }
-  shm_enabled_ = decide_shm(config_);
+  if (config_.security.enabled()) {
+    // Raw iceoryx carries no DDS Security: a secured participant runs UDP only (validate()
+    // refuses shm: on with security), so every sample passes authentication and access control.
+    check_security_files(security_files(config_.security));
+    shm_enabled_ = false;
+  } else {
+    shm_enabled_ = decide_shm(config_);
+  }
   if (shm_enabled_) {
     detail::iox_path::ensure_runtime(config_.shm_log_level);
     iox_token_ = detail::iox_path::local_token(config_.roudi_socket);

@@ -4,7 +4,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cstdlib>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -123,6 +125,47 @@ bool safe_xml_text(const std::string& s) {
   return s.find_first_of("<>&\"'") == std::string::npos;
 }
 
+// A relative security.dir is relative to the file's folder when it exists there, else to the
+// current folder (as the deployment file's other paths).
+std::string beside_file(const std::string& file, const std::string& p) {
+  if (p.empty() || std::filesystem::path(p).is_absolute()) return p;
+  const auto beside = std::filesystem::path(file).parent_path() / p;
+  return std::filesystem::exists(beside) ? beside.string() : p;
+}
+
+void parse_security(const YAML::Node& n, const std::string& source, SecurityConfig& s) {
+  if (!n.IsMap()) throw ConfigError(source, "transport.security", "expected a map {dir: DIR, identity: NAME}, got " + scalar_text(n) + at_line(n));
+  check_keys(n, {"dir", "identity"}, source, "transport.security.");
+  if (!n["dir"]) throw ConfigError(source, "transport.security.dir", "missing: the folder `hdrive security init` wrote" + at_line(n));
+  s.dir = beside_file(source, read_as<std::string>(n["dir"], source, "transport.security.dir", "a path"));
+  if (n["identity"]) s.identity = read_as<std::string>(n["identity"], source, "transport.security.identity", "a name");
+}
+
+void validate_security(const TransportConfig& c, const std::string& source) {
+  const SecurityConfig& s = c.security;
+  for (const char ch : s.identity) {
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
+      throw ConfigError(source, "transport.security.identity", "expected a name of letters, digits, '_' and '-', got '" + s.identity + "'");
+  }
+  if (!s.enabled()) return;
+  if (!safe_xml_text(s.dir)) throw ConfigError(source, "transport.security.dir", "must not contain <>&\"'");
+  if (c.domain > kMaxSecureDomain)
+    throw ConfigError(source, "transport.domain", "must be 0.." + std::to_string(kMaxSecureDomain) +
+                                                      " with transport.security (the DDS Security documents cover 0.." +
+                                                      std::to_string(kMaxSecureDomain) + ")");
+  if (c.vendor == Vendor::memory)
+    throw ConfigError(source, "transport.security", "is set but dds is memory (no middleware, nothing to secure); use cyclonedds or fastdds");
+  // Raw iceoryx (the local fast path) and the vendors' own shared memory carry no DDS Security:
+  // a secured participant runs UDP only, so `shm: on` contradicts it.
+  if (c.shm == ShmMode::on)
+    throw ConfigError(source, "transport.shm", "is on but transport.security is set: shared memory (the raw iceoryx fast path) "
+                                               "bypasses DDS Security; use shm: auto or off (a secured participant uses UDP only)");
+  if (s.single_vendor && *s.single_vendor != c.vendor)
+    throw ConfigError(source, "transport.dds",
+                      std::string(vendor_name(c.vendor)) + " in a secured deployment of " + std::string(vendor_name(*s.single_vendor)) +
+                          ": " + std::string(kSecurityVendorReason));
+}
+
 }  // namespace
 
 void validate(const TransportConfig& c, const std::string& source) {
@@ -161,12 +204,13 @@ void validate(const TransportConfig& c, const std::string& source) {
     if (colon == 0 || port.empty() || *end != '\0' || v == 0 || v > 65535)
       throw ConfigError(source, "transport.discovery_server", "expected ADDR:PORT (e.g. 127.0.0.1:11811), got '" + c.discovery_server + "'");
   }
+  validate_security(c, source);
 }
 
 TransportConfig parse_transport_section(const YAML::Node& t, const std::string& source, TransportConfig c) {
   if (!t.IsMap()) throw ConfigError(source, "transport", "expected a map, got " + scalar_text(t) + at_line(t));
   check_keys(t, {"domain", "partition", "interface", "multicast", "peers", "shm", "shm_log_level", "roudi", "qos", "dds",
-                  "discovery_server"}, source,
+                  "discovery_server", "security"}, source,
              "transport.");
   if (t["domain"]) c.domain = parse_domain_text(read_as<std::string>(t["domain"], source, "transport.domain", "a domain id"), source, "transport.domain");
   if (t["partition"]) c.partition = read_as<std::string>(t["partition"], source, "transport.partition", "a string");
@@ -188,6 +232,7 @@ TransportConfig parse_transport_section(const YAML::Node& t, const std::string& 
     if (r["config"]) c.roudi_config = read_as<std::string>(r["config"], source, "transport.roudi.config", "a path");
   }
   if (t["qos"]) parse_qos(t["qos"], source, c.qos);
+  if (t["security"]) parse_security(t["security"], source, c.security);
   validate(c, source);
   return c;
 }
@@ -216,6 +261,8 @@ void apply_transport_environment(TransportConfig& c) {
   if (const char* v = env("HDRIVE_ROUDI_SOCKET")) c.roudi_socket = v;
   if (const char* v = env("HDRIVE_DDS")) c.vendor = parse_vendor(v, "environment", "HDRIVE_DDS");
   if (const char* v = env("HDRIVE_DISCOVERY_SERVER")) c.discovery_server = v;
+  if (const char* v = env("HDRIVE_SECURITY_DIR")) c.security.dir = v;
+  if (const char* v = env("HDRIVE_SECURITY_IDENTITY")) c.security.identity = v;
   validate(c, "environment");
 }
 
@@ -236,6 +283,8 @@ std::vector<std::string> apply_transport_flags(TransportConfig& c, const std::ve
     else if (a == "--roudi-socket") c.roudi_socket = value();
     else if (a == "--dds") c.vendor = parse_vendor(value(), "command line", a);
     else if (a == "--discovery-server") c.discovery_server = value();
+    else if (a == "--security-dir") c.security.dir = value();
+    else if (a == "--identity") c.security.identity = value();
     else if (a == "--peer") {
       if (!peers_from_flags) c.peers.clear();  // flags replace the configured list
       peers_from_flags = true;

@@ -9,7 +9,8 @@
 namespace hdrive::transport {
 
 /// XML for one domain: interface, multicast, unicast peers (with automatic participant indices),
-/// and the SharedMemory element (enabled only when `shm_enabled`).
+/// the SharedMemory element (enabled only when `shm_enabled`), and with transport.security the
+/// Security element (builtin plugins, file: URIs of the identity's files, security.h).
 std::string cyclone_config_xml(const TransportConfig& config, bool shm_enabled);
 
 }  // namespace hdrive::transport

@@ -35,28 +35,31 @@ struct hdrive_msg_LoggerProgress;
 namespace hdrive::transport {
 
 /// One topic: DDS topic name, registered type name (IDL scoped name, identical for Cyclone and
-/// Fast DDS) and QoS profile.
+/// Fast DDS), QoS profile, and who may publish it: identities (service or tool names) separated
+/// by spaces, "services" meaning every service. The DDS Security permissions documents are
+/// generated from `writers` (security.h, docs/security.md).
 struct TopicInfo {
   std::string_view name;
   std::string_view type_name;
   QosProfile profile;
+  std::string_view writers;
 };
 
 inline constexpr std::array<TopicInfo, 14> kTopics{{
-    {"hdrive/measured_state", "hdrive::msg::MeasuredState", QosProfile::fast_path},
-    {"hdrive/current_command", "hdrive::msg::CurrentCommand", QosProfile::fast_path},
-    {"hdrive/servo_setpoint", "hdrive::msg::ServoSetpoint", QosProfile::fast_path},
-    {"hdrive/servo_telemetry", "hdrive::msg::ServoTelemetry", QosProfile::fast_path},
-    {"hdrive/supervisor_telemetry", "hdrive::msg::SupervisorTelemetry", QosProfile::fast_path},
-    {"hdrive/plant_truth", "hdrive::msg::PlantTruth", QosProfile::fast_path},
-    {"hdrive/status", "hdrive::msg::ServiceStatus", QosProfile::supervision},
-    {"hdrive/operator_command", "hdrive::msg::OperatorCommand", QosProfile::command},
-    {"hdrive/command_ack", "hdrive::msg::CommandAck", QosProfile::command},
-    {"hdrive/parameter_update", "hdrive::msg::ParameterUpdate", QosProfile::command},
-    {"hdrive/event", "hdrive::msg::Event", QosProfile::command},
-    {"hdrive/telemetry", "hdrive::msg::Telemetry", QosProfile::telemetry},
-    {"hdrive/plant_selection", "hdrive::msg::PlantSelection", QosProfile::supervision},
-    {"hdrive/logger_progress", "hdrive::msg::LoggerProgress", QosProfile::supervision},
+    {"hdrive/measured_state", "hdrive::msg::MeasuredState", QosProfile::fast_path, "sim bridge"},
+    {"hdrive/current_command", "hdrive::msg::CurrentCommand", QosProfile::fast_path, "servo"},
+    {"hdrive/servo_setpoint", "hdrive::msg::ServoSetpoint", QosProfile::fast_path, "supervisor"},
+    {"hdrive/servo_telemetry", "hdrive::msg::ServoTelemetry", QosProfile::fast_path, "servo"},
+    {"hdrive/supervisor_telemetry", "hdrive::msg::SupervisorTelemetry", QosProfile::fast_path, "supervisor"},
+    {"hdrive/plant_truth", "hdrive::msg::PlantTruth", QosProfile::fast_path, "sim"},
+    {"hdrive/status", "hdrive::msg::ServiceStatus", QosProfile::supervision, "services"},
+    {"hdrive/operator_command", "hdrive::msg::OperatorCommand", QosProfile::command, "operator"},
+    {"hdrive/command_ack", "hdrive::msg::CommandAck", QosProfile::command, "supervisor"},
+    {"hdrive/parameter_update", "hdrive::msg::ParameterUpdate", QosProfile::command, "operator"},
+    {"hdrive/event", "hdrive::msg::Event", QosProfile::command, "services"},
+    {"hdrive/telemetry", "hdrive::msg::Telemetry", QosProfile::telemetry, "telemetry"},
+    {"hdrive/plant_selection", "hdrive::msg::PlantSelection", QosProfile::supervision, "supervisor"},
+    {"hdrive/logger_progress", "hdrive::msg::LoggerProgress", QosProfile::supervision, "logger"},
 }};
 
 /// Topic<T>::index is the row of message type T in kTopics; undefined for non-topic types.

@@ -6,6 +6,7 @@
 // start-up only.
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -46,6 +47,26 @@ enum class Vendor : std::uint8_t { cyclonedds, fastdds, memory };
 /// "cyclonedds", "fastdds" or "memory" (the spelling of the `dds:` key, HDRIVE_DDS and --dds).
 std::string_view vendor_name(Vendor v) noexcept;
 
+/// `transport.security`: DDS Security from the files `hdrive security init` writes (docs/security.md).
+/// Off while `dir` is empty.
+struct SecurityConfig {
+  std::string dir;       ///< the folder `hdrive security init` wrote
+  std::string identity;  ///< the identity's subfolder of `dir`; services default to their name
+  /// Set by a deployment file: its one vendor. DDS Security does not interoperate between Cyclone
+  /// DDS and Fast DDS, so a participant of the other vendor is refused (validate()).
+  std::optional<Vendor> single_vendor;
+  [[nodiscard]] bool enabled() const noexcept { return !dir.empty(); }
+};
+
+/// The highest domain id of a secured participant: Cyclone DDS's access-control parser refuses
+/// governance and permissions documents naming a larger one.
+inline constexpr std::uint32_t kMaxSecureDomain = 230;
+
+/// Why a secured deployment must be single-vendor (in the errors refusing a mixed one).
+inline constexpr std::string_view kSecurityVendorReason =
+    "DDS Security between Cyclone DDS and Fast DDS does not interoperate (authentication fails both ways: "
+    "cyclonedds#1547, Fast-DDS#3802): a secured deployment uses one DDS vendor for every service and tool";
+
 struct TransportConfig {
   std::uint32_t domain = 0;             ///< DDS domain id, 0..232 (UDP port range)
   std::string partition;                ///< DDS partition of every reader/writer; "" = default
@@ -61,6 +82,7 @@ struct TransportConfig {
   /// Fast DDS only: "ADDR:PORT" of a Fast DDS Discovery Server this participant is a client of
   /// ("" = none; simple discovery through multicast/peers). Cyclone cannot be such a client.
   std::string discovery_server;
+  SecurityConfig security;              ///< `security: {dir, identity}`; off by default
 };
 
 /// Reads the `transport:` section of YAML file `path`. Throws ConfigError on a missing or
@@ -73,12 +95,14 @@ TransportConfig parse_transport_section(const YAML::Node& transport, const std::
 
 /// Applies HDRIVE_DOMAIN, HDRIVE_PARTITION, HDRIVE_INTERFACE, HDRIVE_PEERS (comma list),
 /// HDRIVE_MULTICAST (on|off), HDRIVE_SHM (on|off|auto), HDRIVE_ROUDI_SOCKET, HDRIVE_DDS
-/// (cyclonedds|fastdds|memory), HDRIVE_DISCOVERY_SERVER (ADDR:PORT) when set.
+/// (cyclonedds|fastdds|memory), HDRIVE_DISCOVERY_SERVER (ADDR:PORT), HDRIVE_SECURITY_DIR,
+/// HDRIVE_SECURITY_IDENTITY when set.
 void apply_transport_environment(TransportConfig& config);
 
 /// Consumes transport flags from args (--domain N, --partition P, --interface I, --peer A
 /// (repeatable), --multicast on|off, --shm on|off|auto, --roudi-socket PATH, --dds
-/// cyclonedds|fastdds|memory, --discovery-server ADDR:PORT) and returns the
+/// cyclonedds|fastdds|memory, --discovery-server ADDR:PORT, --security-dir DIR, --identity NAME)
+/// and returns the
 /// remaining arguments in order. --transport-config is not handled here (see below).
 std::vector<std::string> apply_transport_flags(TransportConfig& config,
                                                const std::vector<std::string>& args);
