@@ -304,9 +304,9 @@ int Launcher::supervise() {
       continue;
     }
     if (lockstep && ended->name == "sim" && WIFEXITED(ended->status) && WEXITSTATUS(ended->status) == 0) {
+      // At once: servo and supervisor would time out on the samples that stopped (a fault row
+      // the run did not have); the logger, stopped after them, still takes what is in flight.
       std::fprintf(stderr, "hdrive launch: lockstep run complete; stopping the graph\n");
-      // Let the logger take the last samples in flight before it is stopped.
-      for (int i = 0; i < 10; ++i) pump_output(100);
     } else {
       std::fprintf(stderr, "hdrive launch: %s stopped unexpectedly (%s); stopping the graph\n",
                    ended->name.c_str(), describe_status(ended->status).c_str());

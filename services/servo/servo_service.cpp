@@ -111,6 +111,7 @@ int run_servo(service::ServiceContext& ctx) {
     }
     if (!got) {
       if (!seen_sample) continue;  // nothing to guard before the plant source starts
+      if (ctx.stop_requested()) break;  // stopped while waiting: not a missing sample
       const auto out = node.on_missing_sample();
       last_command_seq = out.command.seq;
       io.commands.publish(out.command);

@@ -161,6 +161,7 @@ int run_supervisor(service::ServiceContext& ctx) {
     }
     if (timed_out) {
       if (!seen_sample) continue;
+      if (ctx.stop_requested()) break;  // stopped while waiting: not a missing sample
       const auto out = node.on_missing_sample();
       io.setpoints.publish(out.setpoint);
       io.telemetry.publish(out.telemetry);
