@@ -128,6 +128,8 @@ int run_commands(transport::Participant& p, std::ofstream& out, double timeout) 
     }
     std::this_thread::sleep_for(milliseconds(10));
   }
+  // Matched here is not yet matched on each reader's side (discovery is asymmetric).
+  std::this_thread::sleep_for(milliseconds(500));
   struct Case {
     const char* name;
     std::int32_t kind;

@@ -392,9 +392,10 @@ def bad_setpoints(g, c):
 def bad_commands_and_config(g, c):
     # Cyclone DDS refuses an enum value out of range when it serializes and when it deserializes,
     # so an unknown command kind could never reach the supervisor's own check. Fast DDS does
-    # neither: the injector and the supervisor run on Fast DDS (the rest on Cyclone), and the
-    # supervisor must refuse the unknown kinds itself.
-    rt = Realtime(g, args={"supervisor": ("--dds", "fastdds")})
+    # neither: the injector, the supervisor and the logger run on Fast DDS (the rest on Cyclone),
+    # and the supervisor must refuse the unknown kinds itself. (A Cyclone logger would drop them,
+    # and its discovery of a Fast DDS writer can lag the writer's by seconds: commands lost to it.)
+    rt = Realtime(g, args={"supervisor": ("--dds", "fastdds"), "logger": ("--dds", "fastdds")})
     cases_path = os.path.join(g.work, "command-cases.txt")
     rt.cmd("start", "bogus", expect=1)  # before enable: refused
     inj = g.start("injector", [g.injector, "--role", "commands", "--cases", cases_path, "--domain", str(g.domain), "--dds", "fastdds"])
@@ -408,7 +409,6 @@ def bad_commands_and_config(g, c):
               "negative_kind": "unknown command kind -1", "unknown_experiment": "unknown experiment 'bogus'",
               "empty_experiment": "unknown experiment ''", "long_experiment": "unknown experiment",
               "select_plant_bogus": "refused", "reset_without_fault": "no fault to reset"}
-    unknown_kinds = ("unknown_kind_99", "negative_kind")
     for name, cid, how in read_cases(cases_path):
         ack = acks.get(int(cid))
         if how == "rejected_by_dds":
@@ -418,11 +418,9 @@ def bad_commands_and_config(g, c):
                     "%s refused with reason containing %r: %s" % (name, expect[name], ack))
         else:
             c.check(ack is not None and ack[0] == 1, "%s accepted: %s" % (name, ack))
-    # The logger (Cyclone) drops the two out-of-range kinds when it deserializes; their acks above are logged.
     logged = {r[0] for r in log.rows("SELECT command_id FROM operator_command WHERE client_id = 4242")}
-    sent = {int(cid): name for name, cid, _ in read_cases(cases_path)}
-    c.check(logged == {cid for cid, name in sent.items() if name not in unknown_kinds},
-            "every command sent was logged but the out-of-range kinds (%d of %d)" % (len(logged), len(sent)))
+    sent = {int(cid) for _, cid, _ in read_cases(cases_path)}
+    c.check(logged == sent and len(sent) == 10, "every command sent was logged, the unknown kinds too (%d of %d)" % (len(logged), len(sent)))
     # In real time the servo uses the set-point for its sample (sent with the sample before, two
     # hops per cycle) if it has arrived, else the newest one for an earlier sample, so it may follow
     # a disable one sample late: a command is wrong only when the set-points for its sample and for
