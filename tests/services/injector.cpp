@@ -119,9 +119,9 @@ int run_commands(transport::Participant& p, std::ofstream& out, double timeout) 
   service::Publisher<signals::OperatorCommand> commands(p);
   service::Subscriber<signals::CommandAck> acks(p);
   const auto deadline = steady_clock::now() + duration<double>(timeout);
-  // Both readers of the commands (supervisor and logger) must be matched, or the logger may miss
-  // the first ones (volatile durability).
-  while (commands.writer().status().matched_readers < 2 || acks.reader().status().matched_writers < 1) {
+  // Every reader of the commands (supervisor, logger, and the sim, which takes `reset` for its
+  // command gate) must be matched, or the logger may miss the first ones (volatile durability).
+  while (commands.writer().status().matched_readers < 3 || acks.reader().status().matched_writers < 1) {
     if (steady_clock::now() > deadline) {
       std::fprintf(stderr, "injector: no supervisor within %.0f s\n", timeout);
       return 1;
