@@ -239,8 +239,10 @@ def kill_supervisor_and_restart(g, c):
     window = log.rows("SELECT m.x, m.y1, m.y2, c.enable, s.status FROM measured_state m JOIN current_command c "
                       "ON c.measured_seq = m.seq JOIN servo_telemetry s ON s.measured_seq = m.seq "
                       "WHERE m.seq >= ? AND m.seq < ? + 3000 ORDER BY m.seq", first_hold or 0, first_hold or 0)
-    c.check(len(window) > 2500 and all(r[3] == 1 and r[4] & HOLDING for r in window),
-            "for 1.5 s after the kill every command enables and holds (%d rows)" % len(window))
+    bad = [(i, r[3], r[4]) for i, r in enumerate(window) if not (r[3] == 1 and r[4] & HOLDING)]
+    c.check(len(window) > 2500 and not bad,
+            "for 1.5 s after the kill every command enables and holds (%d rows; %d not, first (row, enable, status): %s)"
+            % (len(window), len(bad), bad[:3]))
     at_kill = log.rows("SELECT x, y1, y2 FROM measured_state WHERE seq = ?", last_sp)[0]
     # Braking from the circle's speed R w = 0.31 m/s at 5 A (372 N on >= 10 kg) takes < 5 mm.
     dev = max(max(abs(r[i] - at_kill[i]) for i in range(3)) for r in window)
