@@ -90,7 +90,7 @@ int run_servo(service::ServiceContext& ctx) {
   nodes::SetpointRing setpoints;
   const double timeout_s = duration<double>(sample_timeout).count();
   service::MeasuredIntake measured(timeout_s, *ctx.status, 4);
-  SetpointIntake setpoint_intake{nodes::WriterLock({timeout_s, 0.05, 0.25}), {}};
+  SetpointIntake setpoint_intake{nodes::WriterLock({.lapse = timeout_s}), {}};
   bool seen_sample = false, faulted = false, refusing = false;
   double last_good = 0.0;  // [s] when the last sample of the followed writer arrived
   std::uint64_t last_command_seq = 0;

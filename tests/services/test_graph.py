@@ -310,15 +310,21 @@ def kill_sim(g, c):
     c.check(sup[:1] == [(3,)], "the supervisor faults on the missing samples too (%s)" % sup[:1])
 
 
-def kill_logger(g, c):
-    """A witness logger on the same domain records the run while the first logger is SIGKILLed:
-    control goes on undisturbed (every sample answered, no stale servo, supervisor running)."""
-    rt = Realtime(g)
+def start_witness(g):
+    """A second logger on a normal disk ("witness"), recording the run whatever the first one does."""
     witness_db = os.path.join(g.work, "witness.db")
     witness_cfg = write_config(os.path.join(g.work, "witness.yaml"), g.domain, "realtime", "periodic", 600.0, witness_db,
                                extra=REALTIME)
     g.service("logger", witness_cfg, label="witness")
     wait_until("the witness logger", lambda: os.path.exists(witness_db), 20)
+    return witness_db
+
+
+def kill_logger(g, c):
+    """A witness logger on the same domain records the run while the first logger is SIGKILLed:
+    control goes on undisturbed (every sample answered, no stale servo, supervisor running)."""
+    rt = Realtime(g)
+    witness_db = start_witness(g)
     rt.start_experiment()
     time.sleep(3.0)  # past the experiment's transient, so the window below is steady tracking
     g.kill("logger")
@@ -633,11 +639,7 @@ def logger_disk_full(g, c):
         full_db = os.path.join(full, "run.db")
         full_cfg = write_config(os.path.join(g.work, "full.yaml"), g.domain, "realtime", "periodic", 600.0, full_db, extra=REALTIME)
         g.service("logger", full_cfg)
-        witness_db = os.path.join(g.work, "witness.db")
-        witness_cfg = write_config(os.path.join(g.work, "witness.yaml"), g.domain, "realtime", "periodic", 600.0, witness_db,
-                                   extra=REALTIME)
-        g.service("logger", witness_cfg, label="witness")
-        wait_until("the witness logger", lambda: os.path.exists(witness_db), 20)
+        witness_db = start_witness(g)
         rt.start_experiment()
         # About 2 MB/s of rows at 2 kHz: the tmpfs is full within seconds.
         wait_until("the full logger's disk to fill", lambda: "disk full" in g.output("witness") or

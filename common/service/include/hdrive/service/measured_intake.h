@@ -22,7 +22,7 @@ class MeasuredIntake {
   /// `lapse` [s]: the locked writer silent this long frees the lock (the loop's sample timeout,
   /// after which it has made its outputs safe). `event_code`: the service's code for the event.
   MeasuredIntake(double lapse, StatusReporter& status, std::uint32_t event_code)
-      : lock_({lapse, 0.05, 0.25}), status_(status), code_(event_code) {}
+      : lock_({.lapse = lapse}), status_(status), code_(event_code) {}
 
   /// Takes every pending sample; f(const MeasuredState&, const nodes::SenderId&) for each one
   /// not refused, oldest first. Returns how many were passed on.
