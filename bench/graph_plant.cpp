@@ -12,8 +12,10 @@
 //                with the next deadline as limit, instead of sleeping)
 // loop latency = command_k - published_k (plant -> servo/supervisor -> servo -> plant);
 // servo period jitter = |(command_k - command_{k-1}) - T|, the servo's output period seen here;
-// a missed deadline = no command for k before deadline_{k+1} (a late command still gets its
-// arrival stamped on cycle k, so the latency percentiles include late answers). Lockstep: no timer, the next
+// a missed deadline = a grid deadline whose sample got no command before the next sample was due
+// (the next grid point after its publication: runtime::PeriodicTimer skips deadlines that passed
+// while the plant slept, as hdrive-sim's does), or one the plant woke too late for (skipped). A late
+// command still gets its arrival stamped on cycle k, so the latency percentiles include late answers. Lockstep: no timer, the next
 // sample goes out as soon as the command arrived (or lockstep_timeout passed).
 //
 // Recording starts `--warmup` cycles after SIGUSR1 (realtime: the script sends it once the
@@ -55,6 +57,8 @@ void on_usr1(int) { g_record.store(true); }
 
 struct Cycle {
   double deadline = 0, wake = 0, published = 0, command = 0;  ///< [s]; command 0: none in time
+  double next_due = 0;                                         ///< [s] when sample k+1 is due (realtime)
+  std::uint64_t skipped = 0;  ///< grid deadlines passed before this cycle's (the plant woke too late for them)
   bool enabled = false;                                        ///< the command enabled the amplifiers
 };
 
@@ -119,20 +123,21 @@ bool wait_for_graph(PlantIo& io, const service::DeploymentConfig& d, double time
   return true;
 }
 
-std::string results_json(const std::vector<Cycle>& rec, double period, bool lockstep, std::uint64_t timer_missed,
-                         std::uint64_t late, double cpu_s) {
+std::string results_json(const std::vector<Cycle>& rec, double period, bool lockstep, std::uint64_t late, double cpu_s) {
   std::vector<double> latency, wake, jitter;
   latency.reserve(rec.size());
   wake.reserve(rec.size());
   jitter.reserve(rec.size());
-  std::size_t missed = 0, never = 0, enabled = 0;
+  std::size_t unanswered = 0, never = 0, enabled = 0;
+  std::uint64_t skipped = 0;
   for (std::size_t k = 0; k < rec.size(); ++k) {
     const Cycle& c = rec[k];
     if (!lockstep) wake.push_back(1e6 * (c.wake - c.deadline));
+    if (k > 0) skipped += c.skipped;
     enabled += c.enabled ? 1 : 0;
-    // Missed: no answer before the next sample was due (lockstep: none within the timeout).
+    // Unanswered: no answer before the next sample was due (lockstep: none within the timeout).
     // A late answer still counts in the latency; one that never came does not.
-    if (c.command <= 0 || (!lockstep && c.command > c.deadline + period)) ++missed;
+    if (c.command <= 0 || (!lockstep && c.command > c.next_due)) ++unanswered;
     if (c.command <= 0) {
       ++never;
       continue;
@@ -140,15 +145,19 @@ std::string results_json(const std::vector<Cycle>& rec, double period, bool lock
     latency.push_back(1e6 * (c.command - c.published));
     if (k > 0 && rec[k - 1].command > 0) jitter.push_back(1e6 * std::fabs(c.command - rec[k - 1].command - period));
   }
+  // Every grid deadline counts: a skipped one (the plant woke after it) had no sample at all.
+  const std::uint64_t deadlines = rec.size() + skipped, missed = unanswered + skipped;
   const double wall = rec.back().wake - rec.front().wake;
   const double n = static_cast<double>(rec.size());
-  char buf[512];
+  char buf[640];
   std::snprintf(buf, sizeof buf,
-                "\"timing\": \"%s\", \"rate_hz\": %.1f, \"cycles\": %zu, \"missed\": %zu, \"never_answered\": %zu, \"missed_per_million\": %.1f, "
-                "\"timer_missed\": %llu, \"late_commands\": %llu, \"enabled_fraction\": %.4f, \"wall_s\": %.3f, "
+                "\"timing\": \"%s\", \"rate_hz\": %.1f, \"cycles\": %zu, \"deadlines\": %llu, \"missed\": %llu, "
+                "\"unanswered\": %zu, \"skipped_deadlines\": %llu, \"never_answered\": %zu, \"missed_per_million\": %.1f, "
+                "\"late_commands\": %llu, \"enabled_fraction\": %.4f, \"wall_s\": %.3f, "
                 "\"sim_s_per_wall_s\": %.3f, \"plant_cpu_percent\": %.2f",
-                lockstep ? "lockstep" : "realtime", 1.0 / period, rec.size(), missed, never, 1e6 * static_cast<double>(missed) / n,
-                static_cast<unsigned long long>(timer_missed), static_cast<unsigned long long>(late),
+                lockstep ? "lockstep" : "realtime", 1.0 / period, rec.size(), static_cast<unsigned long long>(deadlines),
+                static_cast<unsigned long long>(missed), unanswered, static_cast<unsigned long long>(skipped), never,
+                1e6 * static_cast<double>(missed) / static_cast<double>(deadlines), static_cast<unsigned long long>(late),
                 static_cast<double>(enabled) / n, wall, wall > 0 ? n * period / wall : 0.0,
                 wall > 0 ? 100.0 * cpu_s / wall : 0.0);
   std::string out = std::string("{") + buf + ", \"loop_latency_us\": " + bench::to_json(bench::summarize(latency)) +
@@ -203,6 +212,11 @@ int run(int argc, char** argv) {
   const auto experiment = experiment_by_name(d.simulation.experiment, period);
   if (!experiment) throw std::runtime_error("unknown experiment " + d.simulation.experiment);
   node.reset(link_state_of(experiment->x0));
+  // As the services do (service_main.cpp): the middleware's threads off the loop CPU.
+  if (rt_cpu >= 0) {
+    if (const std::string problem = runtime::keep_off_loop_cpus({rt_cpu}); !problem.empty())
+      std::fprintf(stderr, "hdrive-bench-plant: warning: %s\n", problem.c_str());
+  }
   transport::Participant participant(d.transport);
   PlantIo io(participant);
   if (!wait_for_graph(io, d, start_timeout)) {
@@ -223,34 +237,31 @@ int run(int argc, char** argv) {
   std::vector<Cycle> rec(static_cast<std::size_t>(cycles));  // allocated before the loop
   std::size_t n = 0;
   long skip = -1;  // cycles left before recording; -1: recording not triggered yet
-  std::uint64_t timer_missed = 0;
   LateBook book;
   book.rec = &rec;
   double cpu0 = 0;
   const double give_up = runtime::monotonic_now() + start_timeout;
   double first_sample = 0;  // [s] monotonic time of the first sample published
   runtime::PeriodicTimer timer(period);
-  double deadline = runtime::monotonic_now();
+  std::uint64_t skipped_before = 0;
   while (!log::stop_requested() && n < rec.size()) {
     Cycle c;
     if (lockstep) {
       c.wake = c.deadline = runtime::monotonic_now();
     } else {
-      deadline += period;
-      const bool on_time = timer.wait_next();
+      (void)timer.wait_next();
       c.wake = runtime::monotonic_now();
-      c.deadline = deadline;
-      if (!on_time) {
-        ++timer_missed;
-        deadline = c.wake;  // the timer re-based its deadline on now
-      }
+      c.deadline = timer.deadline();
+      c.skipped = timer.missed() - skipped_before;
+      skipped_before = timer.missed();
     }
     const signals::MeasuredState m = node.measure();
     c.published = runtime::monotonic_now();
+    if (!lockstep) c.next_due = timer.upcoming();  // the next grid point: late samples keep the rest of their period
     if (first_sample == 0) first_sample = c.published;
     io.measured.publish(m);
     signals::CurrentCommand cmd;
-    const double limit = lockstep ? c.published + d.lockstep_timeout : c.deadline + period;
+    const double limit = lockstep ? c.published + d.lockstep_timeout : c.next_due;
     c.command = wait_command(io, node.seq(), limit, cmd, book);
     if (c.command > 0) {
       c.enabled = cmd.enable;
@@ -263,7 +274,6 @@ int run(int argc, char** argv) {
     if (skip == 0) {
       if (n == 0) {
         cpu0 = process_cpu_s();
-        timer_missed = 0;
         book.first = m.seq;
         book.late = 0;
       }
@@ -278,7 +288,7 @@ int run(int argc, char** argv) {
   }
   if (n < 2) return 1;
   rec.resize(n);
-  std::string json = results_json(rec, period, lockstep, timer_missed, book.late, process_cpu_s() - cpu0);
+  std::string json = results_json(rec, period, lockstep, book.late, process_cpu_s() - cpu0);
   json.insert(json.size() - 1, ", \"startup_s\": " + std::to_string(first_sample - started));
   std::printf("%s\n", json.c_str());
   std::fflush(stdout);

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include <thread>
 
 #include "hdrive/log/stop_signal.h"
+#include "hdrive/runtime/realtime.h"
 #include "hdrive/transport/roudi.h"
 
 namespace hdrive::tool {
@@ -47,21 +49,41 @@ Launcher::~Launcher() { stop_all(); }
 
 namespace {
 
-/// RouDi's scheduling (docs/deployment.md "Real-time settings"): SCHED_FIFO kRoudiPriority on CPU 0
-/// of a machine with more than one CPU (the loop threads use the last one); unchanged where refused.
+void pin_process(const std::vector<int>& cpus) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (int cpu : cpus) CPU_SET(cpu, &set);
+  (void)sched_setaffinity(0, sizeof set, &set);
+}
+
+/// RouDi's scheduling (docs/deployment.md "Real-time settings"): SCHED_FIFO kRoudiPriority off the
+/// loop CPUs (CPU 0 when no loop CPU is configured, on a machine with more than one); unchanged
+/// where refused.
 constexpr int kRoudiPriority = 85;
-void set_roudi_policy() {
+void set_roudi_policy(const std::vector<int>& housekeeping) {
   const sched_param fifo{kRoudiPriority};
   if (sched_setscheduler(0, SCHED_FIFO, &fifo) != 0) {
     const sched_param normal{};
     (void)sched_setscheduler(0, SCHED_OTHER, &normal);
   }
-  if (sysconf(_SC_NPROCESSORS_ONLN) > 1) {
-    cpu_set_t cpus;
-    CPU_ZERO(&cpus);
-    CPU_SET(0, &cpus);
-    (void)sched_setaffinity(0, sizeof cpus, &cpus);
+  if (!housekeeping.empty()) {
+    pin_process(housekeeping);
+  } else if (sysconf(_SC_NPROCESSORS_ONLN) > 1) {
+    pin_process({0});
   }
+}
+
+/// Every loop CPU a service on `host` is pinned to.
+std::vector<int> loop_cpus(const service::DeploymentConfig& d, const std::string& host) {
+  std::vector<int> cpus;
+  for (const auto& name : service::services_on(d, host)) {
+    const auto it = d.settings.find(name);
+    if (it == d.settings.end()) continue;
+    for (int cpu : it->second.realtime.cpus) {
+      if (std::find(cpus.begin(), cpus.end(), cpu) == cpus.end()) cpus.push_back(cpu);
+    }
+  }
+  return cpus;
 }
 
 }  // namespace
@@ -81,11 +103,13 @@ void Launcher::spawn(Child& c, const std::vector<std::string>& argv) {
     // loop thread only. RouDi gets FIFO above the loops, off the loop CPU, where permitted:
     // iceoryx 2.0's discovery locks each publisher port's (non-PI) mutex that publish() takes
     // too, so a RouDi preempted while holding it stalls a loop (docs/deployment.md).
+    // Every other thread of the graph (middleware, logger, tools) stays off the loop CPUs.
     if (c.name == "roudi") {
-      set_roudi_policy();
+      set_roudi_policy(housekeeping_);
     } else {
       const sched_param normal{};
       (void)sched_setscheduler(0, SCHED_OTHER, &normal);
+      if (!housekeeping_.empty()) pin_process(housekeeping_);
     }
     std::vector<char*> args;
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -164,6 +188,9 @@ std::string restart_log_path(const std::string& log_path, int n) {
 void Launcher::start() {
   if (service::services_on(deployment_, options_.host).empty())
     throw std::runtime_error("host '" + options_.host + "' runs no service in " + deployment_.path);
+  housekeeping_ = runtime::housekeeping_cpus(loop_cpus(deployment_, options_.host),
+                                             static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
+  if (!housekeeping_.empty()) pin_process(housekeeping_);  // the launcher's own threads too
   ensure_roudi();
   start_services();
 }

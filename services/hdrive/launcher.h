@@ -64,6 +64,7 @@ class Launcher {
   pid_t roudi_ = -1;
   int roudi_restarts_ = 0;
   std::string restart_note_;  // for the restarted logger's _meta launch_note
+  std::vector<int> housekeeping_;  // CPUs of every child but the loop threads (runtime/realtime.h)
 };
 
 /// The log file of the graph restarted for the n-th time: run.db -> run.restart-n.db.

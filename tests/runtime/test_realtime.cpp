@@ -5,6 +5,7 @@
 #include <sched.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <cstdint>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace {
 
@@ -108,6 +110,30 @@ TEST(Realtime, AffinityToAnAllowedCpuTakesEffect) {
     ASSERT_EQ(pthread_getaffinity_np(pthread_self(), sizeof(set), &set), 0);
     EXPECT_TRUE(CPU_ISSET(cpu, &set));
     EXPECT_EQ(CPU_COUNT(&set), 1);
+  });
+}
+
+TEST(Realtime, HousekeepingCpusAreEveryOnlineCpuButTheLoops) {
+  EXPECT_EQ(housekeeping_cpus({1}, 2), (std::vector<int>{0}));
+  EXPECT_EQ(housekeeping_cpus({2, 3}, 4), (std::vector<int>{0, 1}));
+  EXPECT_TRUE(housekeeping_cpus({}, 4).empty());      // no loop CPU: nothing to keep apart
+  EXPECT_TRUE(housekeeping_cpus({0}, 1).empty());     // one CPU: nothing left for the others
+  EXPECT_EQ(housekeeping_cpus({5}, 2), (std::vector<int>{0, 1}));  // a loop CPU that is not online
+}
+
+TEST(Realtime, KeepingOffTheLoopCpuIsInheritedByThreadsStartedAfterwards) {
+  // Needs a second CPU to keep apart; on one CPU there is nothing to test.
+  if (sysconf(_SC_NPROCESSORS_ONLN) < 2) GTEST_SKIP() << "one CPU online";
+  const int loop = static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)) - 1;
+  on_own_thread([&] {
+    ASSERT_EQ(keep_off_loop_cpus({loop}), "");
+    cpu_set_t child{};
+    std::thread([&] { ASSERT_EQ(pthread_getaffinity_np(pthread_self(), sizeof(child), &child), 0); }).join();
+    EXPECT_FALSE(CPU_ISSET(loop, &child));  // a middleware thread started now stays off the loop CPU
+    EXPECT_TRUE(CPU_ISSET(0, &child));
+    // The loop thread itself may still take the loop CPU.
+    const auto problems = apply_realtime({SchedPolicy::other, 0, {loop}, false});
+    EXPECT_TRUE(problems.empty()) << joined(problems);
   });
 }
 

@@ -3,6 +3,9 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <unistd.h>
+
+#include <algorithm>
 
 #include <cerrno>
 #include <cstring>
@@ -69,6 +72,27 @@ std::vector<std::string> apply_realtime(const RealtimeConfig& config) {
                        " (raise the memlock limit or run with CAP_IPC_LOCK)");
   }
   return warnings;
+}
+
+std::vector<int> housekeeping_cpus(const std::vector<int>& loop_cpus, int online_cpus) {
+  if (loop_cpus.empty()) return {};
+  std::vector<int> rest;
+  for (int cpu = 0; cpu < online_cpus; ++cpu) {
+    if (std::find(loop_cpus.begin(), loop_cpus.end(), cpu) == loop_cpus.end()) rest.push_back(cpu);
+  }
+  return rest;
+}
+
+std::string keep_off_loop_cpus(const std::vector<int>& loop_cpus) {
+  const std::vector<int> rest = housekeeping_cpus(loop_cpus, static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
+  if (rest.empty()) return "";
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (int cpu : rest) CPU_SET(cpu, &set);
+  if (const int err = pthread_setaffinity_np(pthread_self(), sizeof(set), &set); err != 0) {
+    return std::string("could not keep the middleware's threads off the loop CPUs: ") + std::strerror(err);
+  }
+  return "";
 }
 
 std::string describe(const RealtimeConfig& config) {

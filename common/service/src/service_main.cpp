@@ -75,6 +75,9 @@ int run_service(const std::string& name, const std::string& summary, int argc, c
   // Started under chrt or by a SCHED_FIFO parent, the middleware's threads would inherit FIFO:
   // they start with SCHED_OTHER; only the loop thread gets ctx.realtime (stop_requested()).
   runtime::reset_to_normal_scheduling();
+  if (const std::string problem = runtime::keep_off_loop_cpus(ctx.realtime.cpus); !problem.empty()) {
+    std::cerr << program << ": warning: " << problem << "\n";
+  }
   try {
     ctx.participant = std::make_unique<transport::Participant>(ctx.deployment.transport);
     ctx.status = std::make_unique<StatusReporter>(*ctx.participant, name);

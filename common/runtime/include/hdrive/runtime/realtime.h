@@ -30,6 +30,18 @@ void validate(const RealtimeConfig& config);
 /// Returns one problem per setting the OS refused; empty when everything took effect.
 [[nodiscard]] std::vector<std::string> apply_realtime(const RealtimeConfig& config);
 
+/// The CPUs for a process's other threads (middleware receive and timer threads, the status
+/// reporter, the logger) when loop threads are pinned to `loop_cpus`: every one of `online_cpus`
+/// but those. Empty (no change) when no loop CPU is given or nothing would be left.
+[[nodiscard]] std::vector<int> housekeeping_cpus(const std::vector<int>& loop_cpus, int online_cpus);
+
+/// Pins the calling thread to housekeeping_cpus(loop_cpus) of this machine; threads it creates
+/// afterwards inherit that, so call it before the middleware starts its threads. The loop thread
+/// then takes its own CPUs with apply_realtime. Why: under the kernel's non-preemptive model a
+/// normal thread inside a system call delays a real-time wake-up on its CPU until it leaves the
+/// kernel (docs/performance.md). Returns the problem, or "" when applied or nothing to do.
+[[nodiscard]] std::string keep_off_loop_cpus(const std::vector<int>& loop_cpus);
+
 /// "fifo 80, cpus 1, mlockall" (what the configuration asks for); "other" for the defaults.
 [[nodiscard]] std::string describe(const RealtimeConfig& config);
 
