@@ -77,7 +77,8 @@ int run_servo(service::ServiceContext& ctx) {
   const nodes::SupervisorNodeConfig limits = sim::supervisor_node_config(d.simulation);
   ServoIo io(*ctx.participant);
   const bool with_supervisor = service::lists(d, "supervisor");
-  // Two hops per cycle (docs/control.md): no wait in real time under the virtual model; then the
+  // Two hops per cycle (docs/control.md): in real time under the virtual model the set-point was
+  // sent with the sample before, so the wait ends at once unless the supervisor is late; then the
   // newest set-point for the sample or an earlier one (SetpointRing).
   const auto setpoint_wait = duration_cast<nanoseconds>(duration<double>(
       nodes::setpoint_wait(lockstep, limits.controller.feedback, period, d.lockstep_timeout)));
@@ -94,36 +95,9 @@ int run_servo(service::ServiceContext& ctx) {
   bool seen_sample = false, faulted = false, refusing = false;
   double last_good = 0.0;  // [s] when the last sample of the followed writer arrived
   std::uint64_t last_command_seq = 0;
-  while (!ctx.stop_requested()) {
-    bool got = false;
-    nodes::SenderId from{};
-    double start = 0.0;
-    if (io.measured.wait(seen_sample ? sample_timeout : nanoseconds(milliseconds(100)))) {
-      start = runtime::monotonic_now();
-      // Newest sample only: in real time a late servo skips stale samples instead of queueing.
-      (void)measured.take(io.measured, start, [&](const signals::MeasuredState& s, const nodes::SenderId& f) {
-        m = s;
-        from = f;
-        got = true;
-      });
-      // Refused samples alone (an impostor flooding the topic) do not hide a missing one.
-      if (!got && (!seen_sample || start - last_good <= timeout_s)) continue;
-    }
-    if (!got) {
-      if (!seen_sample) continue;  // nothing to guard before the plant source starts
-      if (ctx.stop_requested()) break;  // stopped while waiting: not a missing sample
-      const auto out = node.on_missing_sample();
-      last_command_seq = out.command.seq;
-      io.commands.publish(out.command);
-      io.telemetry.publish(out.telemetry);
-      if (!faulted) {
-        ctx.status->set_fault(1, "measured state missing: currents zero, amplifiers disabled");
-        ctx.status->post_event(signals::Severity::error, 1, "measured state missing: commanding zero current", out.telemetry.t);
-        ctx.status->set_lifecycle(signals::Lifecycle::fault);
-        faulted = true;
-      }
-      continue;
-    }
+  // One sample: its set-point, the servo node, the command and telemetry out.
+  auto serve = [&](const signals::MeasuredState& s, const nodes::SenderId& from, double start) {
+    m = s;
     seen_sample = true;
     last_good = start;
     if (with_supervisor) collect_setpoints(io, setpoint_intake, *ctx.status, m.seq, setpoint_wait, setpoints);
@@ -149,6 +123,36 @@ int run_servo(service::ServiceContext& ctx) {
       ctx.status->post_event(signals::Severity::error, 2, "invalid measured sample (non-finite or out of order)", m.t);
       ctx.status->set_lifecycle(signals::Lifecycle::fault);
       faulted = true;
+    }
+  };
+  while (!ctx.stop_requested()) {
+    bool got = false;
+    double start = 0.0;
+    if (io.measured.wait(seen_sample ? sample_timeout : nanoseconds(milliseconds(100)))) {
+      start = runtime::monotonic_now();
+      // Every pending sample in order, as in lockstep: the PI lead/lag filters advance one period
+      // per sample, like the plant. A late servo answers stale samples too; the plant source
+      // applies the newest answer it holds (nodes/command_gate.h).
+      got = measured.take(io.measured, start, [&](const signals::MeasuredState& s, const nodes::SenderId& f) {
+              serve(s, f, start);
+            }) > 0;
+      // Refused samples alone (an impostor flooding the topic) do not hide a missing one.
+      if (!got && (!seen_sample || start - last_good <= timeout_s)) continue;
+    }
+    if (!got) {
+      if (!seen_sample) continue;  // nothing to guard before the plant source starts
+      if (ctx.stop_requested()) break;  // stopped while waiting: not a missing sample
+      const auto out = node.on_missing_sample();
+      last_command_seq = out.command.seq;
+      io.commands.publish(out.command);
+      io.telemetry.publish(out.telemetry);
+      if (!faulted) {
+        ctx.status->set_fault(1, "measured state missing: currents zero, amplifiers disabled");
+        ctx.status->post_event(signals::Severity::error, 1, "measured state missing: commanding zero current", out.telemetry.t);
+        ctx.status->set_lifecycle(signals::Lifecycle::fault);
+        faulted = true;
+      }
+      continue;
     }
     stats.record(start, runtime::monotonic_now());
     ctx.status->publish_stats(stats.snapshot());

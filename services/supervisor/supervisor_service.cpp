@@ -145,16 +145,16 @@ int run_supervisor(service::ServiceContext& ctx) {
       io.telemetry.publish(out.telemetry);
     };
     if (!timed_out) {
-      // Only the selected source's samples, from the writer followed, reach the node. Real time:
-      // the newest (a late supervisor skips stale samples). Lockstep: every one in order, as
-      // `hdrive simulate`; with two hops per cycle the servo does not wait for the set-point of
-      // a sample, so the plant can publish the next sample before this one was served.
+      // Only the selected source's samples, from the writer followed, reach the node: every one,
+      // in order, in real time as in lockstep (`hdrive simulate`). The high-level law's virtual
+      // model advances one period per sample, so a late supervisor that skipped samples would
+      // fall behind its reference and kick the servo (docs/control.md "Two hops per cycle").
       (void)measured.take(io.measured, start, [&](const signals::MeasuredState& s, const nodes::SenderId& from) {
         if (!node.accepts(s)) return;
         m = s;
         got = true;
         measured.accepted(s, from, start);
-        if (lockstep) serve();
+        serve();
       });
       // Refused samples alone (an impostor flooding the topic) do not hide a missing one.
       timed_out = !got && seen_sample && start - last_good > timeout_s;
@@ -170,7 +170,6 @@ int run_supervisor(service::ServiceContext& ctx) {
       if (!got) continue;
       seen_sample = true;
       last_good = start;
-      if (!lockstep) serve();
       stats.record(start, runtime::monotonic_now());
       ctx.status->publish_stats(stats.snapshot());
     }

@@ -83,8 +83,8 @@ TEST(SetpointRing, KeepsOnlyTheNewestArrivals) {
   EXPECT_EQ(r.select(2)->measured_seq, 2u);
 }
 
-TEST(SetpointWait, NeverInRealTimeUnderTheVirtualModelHalfAPeriodWithMeasuredFeedback) {
-  EXPECT_EQ(setpoint_wait(false, FeedbackSource::virtual_model, 5e-4, 2.0), 0.0);
+TEST(SetpointWait, AQuarterPeriodInRealTimeUnderTheVirtualModelHalfAPeriodWithMeasuredFeedback) {
+  EXPECT_EQ(setpoint_wait(false, FeedbackSource::virtual_model, 5e-4, 2.0), 1.25e-4);
   EXPECT_EQ(setpoint_wait(false, FeedbackSource::measured, 5e-4, 2.0), 2.5e-4);
   EXPECT_EQ(setpoint_wait(true, FeedbackSource::virtual_model, 5e-4, 2.0), 2.0);
   EXPECT_EQ(setpoint_wait(true, FeedbackSource::measured, 5e-4, 2.0), 2.0);

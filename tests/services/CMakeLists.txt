@@ -15,6 +15,9 @@ hdrive_gtest(test_graph_wiring SOURCES test_graph_wiring.cpp LIBS hdrive_service
 hdrive_gtest(test_servo_loop_memory SOURCES test_servo_loop_memory.cpp ${PROJECT_SOURCE_DIR}/services/servo/servo_service.cpp
              LIBS hdrive_service LABELS "nodes;memory")
 target_include_directories(test_servo_loop_memory PRIVATE ${PROJECT_SOURCE_DIR}/services/servo)
+hdrive_gtest(test_supervisor_loop_memory SOURCES test_supervisor_loop_memory.cpp
+             ${PROJECT_SOURCE_DIR}/services/supervisor/supervisor_service.cpp LIBS hdrive_service LABELS "nodes;memory")
+target_include_directories(test_supervisor_loop_memory PRIVATE ${PROJECT_SOURCE_DIR}/services/supervisor)
 
 find_program(HDRIVE_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 set(_script ${CMAKE_CURRENT_SOURCE_DIR}/test_graph.py)

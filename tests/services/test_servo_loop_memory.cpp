@@ -20,6 +20,7 @@
 #include "hdrive/sim/closed_loop.h"
 #include "hdrive/transport/reader.h"
 #include "hdrive/transport/writer.h"
+#include "service_loop_harness.h"
 #include "servo_service.h"
 
 namespace hdrive {
@@ -41,36 +42,14 @@ service::DeploymentConfig servo_graph() {
   return d;
 }
 
-/// Waits for the next command on `r`; empty after `limit` (bounds a hang, asserts no timing).
 std::optional<signals::CurrentCommand> next_command(transport::Reader<Wire<signals::CurrentCommand>>& r,
                                                     std::chrono::nanoseconds limit = 10s) {
-  std::array<Wire<signals::CurrentCommand>, 1> buf{};
-  const auto end = std::chrono::steady_clock::now() + limit;
-  for (;;) {
-    if (r.take(buf) == 1) {
-      signals::CurrentCommand c;
-      service::from_wire(buf[0], c);
-      return c;
-    }
-    if (std::chrono::steady_clock::now() >= end) return std::nullopt;
-    (void)r.wait_for_data(100ms);
-  }
-}
-
-template <typename T>
-void send(transport::Writer<Wire<T>>& w, const T& msg) {
-  Wire<T> wire{};
-  service::to_wire(msg, wire);
-  ASSERT_EQ(w.write(wire), transport::WriteResult::ok);
+  return test::next<signals::CurrentCommand>(r, limit);
 }
 
 TEST(ServoLoopMemory, AnswersLikeTheSimulationThenFaultsToZeroCurrent) {
-  log::clear_stop_request();
   service::ServiceContext ctx;
-  ctx.name = "servo";
-  ctx.deployment = servo_graph();
-  ctx.participant = std::make_unique<transport::Participant>(ctx.deployment.transport);
-  ctx.status = std::make_unique<service::StatusReporter>(*ctx.participant, "servo");
+  test::init_context(ctx, "servo", servo_graph());
 
   // The test's side of the graph: its own participant on the same domain, raw endpoints (not
   // in the service EndpointRegistry, so they do not count as the servo's process wiring).
@@ -80,8 +59,7 @@ TEST(ServoLoopMemory, AnswersLikeTheSimulationThenFaultsToZeroCurrent) {
   transport::Reader<Wire<signals::CurrentCommand>> commands(plant);
   transport::Reader<Wire<signals::ServiceStatus>> status(plant);
 
-  int exit_code = -1;
-  std::thread loop([&] { exit_code = services::run_servo(ctx); });
+  test::LoopThread loop(ctx, services::run_servo);
   ASSERT_TRUE(measured.wait_for_match(1, 10s));
   ASSERT_TRUE(commands.wait_for_match(1, 10s));
 
@@ -95,8 +73,8 @@ TEST(ServoLoopMemory, AnswersLikeTheSimulationThenFaultsToZeroCurrent) {
   bool drove = false;
   for (int i = 0; i < kSamples; ++i) {
     ASSERT_TRUE(reference.step(rec));
-    send(setpoints, rec.setpoint);
-    send(measured, rec.measured);
+    test::send(setpoints, rec.setpoint);
+    test::send(measured, rec.measured);
     const auto c = next_command(commands);
     ASSERT_TRUE(c) << "no command for sample " << i;
     EXPECT_EQ(c->measured_seq, rec.measured.seq) << i;
@@ -132,15 +110,55 @@ TEST(ServoLoopMemory, AnswersLikeTheSimulationThenFaultsToZeroCurrent) {
   EXPECT_TRUE(fault_reported);
 
   // Stopped, the loop returns 0 and its last command leaves the amplifiers off.
-  log::request_stop();
-  loop.join();
-  log::clear_stop_request();
-  EXPECT_EQ(exit_code, 0);
+  EXPECT_EQ(loop.stop(), 0);
   std::optional<signals::CurrentCommand> last;
   while (auto c = next_command(commands, 0ns)) last = c;
   ASSERT_TRUE(last);
   EXPECT_FALSE(last->enable);
   EXPECT_EQ(last->i_x, 0.0);
+  ctx.status->stop();
+}
+
+/// A real-time servo woken once for two samples (a late wake-up) answers both, in order, each with
+/// the simulation's command: its PI lead/lag filters advance one period per sample as the plant
+/// does (docs/control.md "Every sample, in order"). The test writes the samples in pairs back to
+/// back; a servo that served only the newest of a pair would leave the first unanswered.
+TEST(ServoLoopMemory, InRealTimeEveryPendingSampleIsAnsweredInOrder) {
+  service::DeploymentConfig d = servo_graph();
+  d.timing = service::Timing::realtime;
+  // A sample timeout of 1 s (2000 periods at 2 kHz) stays far above any scheduling delay of this
+  // test thread, so the servo never declares a sample missing between two pairs.
+  d.sample_timeout_periods = 2000;
+  service::ServiceContext ctx;
+  test::init_context(ctx, "servo", d);
+  transport::Participant plant(ctx.deployment.transport);
+  transport::Writer<Wire<signals::MeasuredState>> measured(plant);
+  transport::Writer<Wire<signals::ServoSetpoint>> setpoints(plant);
+  transport::Reader<Wire<signals::CurrentCommand>> commands(plant);
+
+  test::LoopThread loop(ctx, services::run_servo);
+  ASSERT_TRUE(measured.wait_for_match(1, 10s));
+  ASSERT_TRUE(commands.wait_for_match(1, 10s));
+
+  sim::ClosedLoop reference(ctx.deployment.simulation);
+  constexpr int kPairs = 150;
+  for (int i = 0; i < kPairs; ++i) {
+    std::array<sim::SampleRecord, 2> rec;
+    ASSERT_TRUE(reference.step(rec[0]));
+    ASSERT_TRUE(reference.step(rec[1]));
+    for (const auto& r : rec) test::send(setpoints, r.setpoint);
+    for (const auto& r : rec) test::send(measured, r.measured);
+    for (const auto& r : rec) {
+      const auto c = next_command(commands);
+      ASSERT_TRUE(c) << "no command for sample " << r.measured.seq;
+      ASSERT_EQ(c->measured_seq, r.measured.seq) << "pair " << i;
+      EXPECT_EQ(c->seq, r.command.seq) << r.measured.seq;
+      EXPECT_EQ(c->i_x, r.command.i_x) << r.measured.seq;
+      EXPECT_EQ(c->i_y1, r.command.i_y1) << r.measured.seq;
+      EXPECT_EQ(c->i_y2, r.command.i_y2) << r.measured.seq;
+    }
+  }
+  EXPECT_EQ(loop.stop(), 0);
   ctx.status->stop();
 }
 
