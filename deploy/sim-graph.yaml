@@ -22,7 +22,9 @@ services:
     params: ../sim/params/rigid3-table-4-1.yaml
     realtime: {policy: fifo, priority: 81, cpus: [1], lock_memory: true}   # the sample clock
   supervisor:
-    realtime: {policy: fifo, priority: 70, cpus: [1], lock_memory: true}
+    # lockstep_cpus: in lockstep (hdrive demo --lockstep) the supervisor works a sample ahead on
+    # CPU 0, overlapping with the sim and servo on CPU 1 (docs/deployment.md "Real-time settings").
+    realtime: {policy: fifo, priority: 70, cpus: [1], lockstep_cpus: [0], lock_memory: true}
   servo:
     controller: vimfc    # vimfc: servo loops with IO-law feed-forward; ideal: IO-law currents only
     current_limit: 5     # [A] per amplifier

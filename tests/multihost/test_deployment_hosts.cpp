@@ -65,6 +65,10 @@ TEST(DeploymentHosts, OldFilesWithoutHostsStillLoad) {
   EXPECT_TRUE(d.hosts.empty());
   EXPECT_EQ(services_on(d, "").size(), d.services.size());
   EXPECT_EQ(transport_for(d, "servo").peers, d.transport.peers);
+  // The shipped real-time settings: the loop chain on CPU 1; in lockstep the supervisor on CPU 0.
+  EXPECT_EQ(d.settings.at("supervisor").realtime.cpus, (std::vector<int>{1}));
+  EXPECT_EQ(d.settings.at("supervisor").realtime.lockstep_cpus, (std::vector<int>{0}));
+  EXPECT_TRUE(d.settings.at("servo").realtime.lockstep_cpus.empty());
 }
 
 TEST(DeploymentHosts, ClearErrors) {

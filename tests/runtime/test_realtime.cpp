@@ -49,13 +49,13 @@ std::string joined(const std::vector<std::string>& v) {
 }
 
 TEST(Realtime, ValidationNamesTheProblem) {
-  EXPECT_THROW(validate({SchedPolicy::fifo, 0, {}, false}), std::invalid_argument);
-  EXPECT_THROW(validate({SchedPolicy::rr, 100, {}, false}), std::invalid_argument);
-  EXPECT_THROW(validate({SchedPolicy::other, 5, {}, false}), std::invalid_argument);
-  EXPECT_THROW(validate({SchedPolicy::other, 0, {-1}, false}), std::invalid_argument);
-  EXPECT_NO_THROW(validate({SchedPolicy::fifo, 80, {0}, true}));
+  EXPECT_THROW(validate({SchedPolicy::fifo, 0, {}, false, {}}), std::invalid_argument);
+  EXPECT_THROW(validate({SchedPolicy::rr, 100, {}, false, {}}), std::invalid_argument);
+  EXPECT_THROW(validate({SchedPolicy::other, 5, {}, false, {}}), std::invalid_argument);
+  EXPECT_THROW(validate({SchedPolicy::other, 0, {-1}, false, {}}), std::invalid_argument);
+  EXPECT_NO_THROW(validate({SchedPolicy::fifo, 80, {0}, true, {}}));
   try {
-    validate({SchedPolicy::fifo, 0, {}, false});
+    validate({SchedPolicy::fifo, 0, {}, false, {}});
     ADD_FAILURE() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("1..99"), std::string::npos) << e.what();
@@ -76,7 +76,7 @@ TEST(Realtime, DefaultSettingsApplyWithoutWarnings) {
 TEST(Realtime, FifoTakesEffectWhereItIsPermittedAndIsRefusedInWordsWhereNot) {
   const bool permitted = fifo_permitted(10);
   on_own_thread([&] {
-    const auto problems = apply_realtime({SchedPolicy::fifo, 10, {}, false});
+    const auto problems = apply_realtime({SchedPolicy::fifo, 10, {}, false, {}});
     int policy = -1;
     sched_param param{};
     ASSERT_EQ(pthread_getschedparam(pthread_self(), &policy, &param), 0);
@@ -104,13 +104,25 @@ TEST(Realtime, AffinityToAnAllowedCpuTakesEffect) {
   int cpu = 0;
   while (!CPU_ISSET(cpu, &allowed)) ++cpu;
   on_own_thread([&] {
-    const auto problems = apply_realtime({SchedPolicy::other, 0, {cpu}, false});
+    const auto problems = apply_realtime({SchedPolicy::other, 0, {cpu}, false, {}});
     EXPECT_TRUE(problems.empty()) << joined(problems);
     cpu_set_t set;
     ASSERT_EQ(pthread_getaffinity_np(pthread_self(), sizeof(set), &set), 0);
     EXPECT_TRUE(CPU_ISSET(cpu, &set));
     EXPECT_EQ(CPU_COUNT(&set), 1);
   });
+}
+
+TEST(Realtime, LockstepCpusReplaceTheCpusInLockstepOnly) {
+  RealtimeConfig rt{SchedPolicy::fifo, 70, {1}, true, {0}};
+  const RealtimeConfig ls = for_lockstep(rt);
+  EXPECT_EQ(ls.cpus, (std::vector<int>{0}));
+  EXPECT_EQ(ls.priority, 70);
+  EXPECT_TRUE(ls.lock_memory);
+  rt.lockstep_cpus.clear();
+  EXPECT_EQ(for_lockstep(rt).cpus, (std::vector<int>{1}));  // none given: the same CPUs
+  rt.lockstep_cpus = {-1};
+  EXPECT_THROW(validate(rt), std::invalid_argument);
 }
 
 TEST(Realtime, HousekeepingCpusAreEveryOnlineCpuButTheLoops) {
@@ -132,7 +144,7 @@ TEST(Realtime, KeepingOffTheLoopCpuIsInheritedByThreadsStartedAfterwards) {
     EXPECT_FALSE(CPU_ISSET(loop, &child));  // a middleware thread started now stays off the loop CPU
     EXPECT_TRUE(CPU_ISSET(0, &child));
     // The loop thread itself may still take the loop CPU.
-    const auto problems = apply_realtime({SchedPolicy::other, 0, {loop}, false});
+    const auto problems = apply_realtime({SchedPolicy::other, 0, {loop}, false, {}});
     EXPECT_TRUE(problems.empty()) << joined(problems);
   });
 }
@@ -142,7 +154,7 @@ TEST(Realtime, AffinityToACpuThatDoesNotExistIsRefusedInWords) {
   on_own_thread([&] {
     cpu_set_t before;
     ASSERT_EQ(pthread_getaffinity_np(pthread_self(), sizeof(before), &before), 0);
-    const auto problems = apply_realtime({SchedPolicy::other, 0, {absent}, false});
+    const auto problems = apply_realtime({SchedPolicy::other, 0, {absent}, false, {}});
     ASSERT_EQ(problems.size(), 1u) << joined(problems);
     EXPECT_NE(problems[0].find("could not set CPU affinity"), std::string::npos) << problems[0];
     cpu_set_t after;
@@ -152,7 +164,7 @@ TEST(Realtime, AffinityToACpuThatDoesNotExistIsRefusedInWords) {
 }
 
 TEST(Realtime, LockMemoryTakesEffectWithCapIpcLockOrIsRefusedInWords) {
-  const auto problems = apply_realtime({SchedPolicy::other, 0, {}, true});
+  const auto problems = apply_realtime({SchedPolicy::other, 0, {}, true, {}});
   std::ifstream status("/proc/self/status");
   std::string line;
   long locked_kb = -1;
@@ -172,7 +184,7 @@ TEST(Realtime, LockMemoryTakesEffectWithCapIpcLockOrIsRefusedInWords) {
 }
 
 TEST(Realtime, RefusalIsOneLineSayingWhatWasAskedAndWhy) {
-  const RealtimeConfig config{SchedPolicy::fifo, 80, {1}, true};
+  const RealtimeConfig config{SchedPolicy::fifo, 80, {1}, true, {}};
   EXPECT_EQ(describe(config), "fifo 80, cpus 1, mlockall");
   EXPECT_EQ(describe(RealtimeConfig{}), "other");
   EXPECT_EQ(refusal_line(config, {}), "");

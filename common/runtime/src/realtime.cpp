@@ -39,11 +39,18 @@ void validate(const RealtimeConfig& config) {
                                 std::string(to_string(config.policy)) + "', got " +
                                 std::to_string(config.priority));
   }
-  for (int cpu : config.cpus) {
-    if (cpu < 0 || cpu >= CPU_SETSIZE) {
-      throw std::invalid_argument("cpu index " + std::to_string(cpu) + " is out of range");
+  for (const auto* list : {&config.cpus, &config.lockstep_cpus}) {
+    for (int cpu : *list) {
+      if (cpu < 0 || cpu >= CPU_SETSIZE) {
+        throw std::invalid_argument("cpu index " + std::to_string(cpu) + " is out of range");
+      }
     }
   }
+}
+
+RealtimeConfig for_lockstep(RealtimeConfig config) {
+  if (!config.lockstep_cpus.empty()) config.cpus = config.lockstep_cpus;
+  return config;
 }
 
 std::vector<std::string> apply_realtime(const RealtimeConfig& config) {

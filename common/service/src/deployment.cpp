@@ -14,6 +14,7 @@ runtime::RealtimeConfig parse_realtime(ConfigSection s) {
   rt.policy = runtime::parse_policy(policy);
   rt.priority = s.integer("priority", rt.policy == runtime::SchedPolicy::other ? 0 : 80, 0, 99);
   rt.cpus = s.integers("cpus");
+  rt.lockstep_cpus = s.integers("lockstep_cpus");
   rt.lock_memory = s.boolean("lock_memory", false);
   s.finish();
   try {

@@ -13,7 +13,10 @@ namespace hdrive::service {
 bool ServiceContext::stop_requested() const {
   if (!realtime_applied_) {
     realtime_applied_ = true;  // once, before the loop's first cycle: it prints, and mlockall faults pages in
-    const std::string refused = runtime::refusal_line(realtime, runtime::apply_realtime(realtime));
+    // Lockstep may place the loop thread elsewhere (lockstep_cpus); the housekeeping CPUs of the
+    // middleware threads stay those of the real-time `cpus` (keep_off_loop_cpus in run_service).
+    const runtime::RealtimeConfig rt = deployment.timing == Timing::lockstep ? runtime::for_lockstep(realtime) : realtime;
+    const std::string refused = runtime::refusal_line(rt, runtime::apply_realtime(rt));
     if (!refused.empty()) std::cerr << "hdrive-" << name << ": " << refused << "\n";
   }
   if (heartbeat) heartbeat->beat();

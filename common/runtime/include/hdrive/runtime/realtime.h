@@ -17,7 +17,14 @@ struct RealtimeConfig {
   int priority = 0;           ///< 1..99 for fifo/rr, 0 for other
   std::vector<int> cpus;      ///< empty: no affinity change
   bool lock_memory = false;   ///< mlockall(MCL_CURRENT | MCL_FUTURE)
+  /// The loop thread's CPUs in lockstep (empty: `cpus`). A lockstep graph is a pipeline paced by
+  /// its messages, not by a clock: a loop that works a sample ahead (the supervisor) overlaps
+  /// with the others on a CPU of its own (docs/deployment.md "Real-time settings").
+  std::vector<int> lockstep_cpus;
 };
+
+/// The settings for the loop thread of a graph in lockstep: `lockstep_cpus` replace `cpus`.
+[[nodiscard]] RealtimeConfig for_lockstep(RealtimeConfig config);
 
 /// Throws std::invalid_argument naming the field when the configuration is inconsistent
 /// (priority out of range for the policy, negative CPU index).
