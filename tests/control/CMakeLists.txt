@@ -11,6 +11,8 @@ hdrive_gtest(hdrive_control_tests
     test_circle_trajectory.cpp
     test_experiments.cpp
     test_cascade.cpp
+    test_chained_form.cpp
+    test_chained_form_controller.cpp
   LIBS hdrive_control
   LABELS control)
 target_include_directories(hdrive_control_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -25,9 +25,37 @@ Experiment constant_experiment(double sample_period) {
   return e;
 }
 
+namespace {
+
+/// A reference holding one position at rest.
+class RestTrajectory final : public Trajectory {
+ public:
+  RestTrajectory(Vec2 position, double duration) : duration_(duration) { sample_.position = position; }
+  [[nodiscard]] TrajectorySample sample(double) const override { return sample_; }
+  [[nodiscard]] double duration() const override { return duration_; }
+
+ private:
+  TrajectorySample sample_;
+  double duration_;
+};
+
+}  // namespace
+
+Experiment stabilise_experiment(bool mirrored) {
+  Experiment e;
+  e.name = mirrored ? "stabilise-mirrored" : "stabilise";
+  const Vec3 q0 = mirrored ? mirrored_position(kStabiliseInitialPosition) : kStabiliseInitialPosition;
+  e.x0.head<3>() = q0;
+  e.reference = std::make_shared<RestTrajectory>(Vec2::Zero(), kStabiliseDuration);
+  e.duration = kStabiliseDuration;
+  return e;
+}
+
 std::optional<Experiment> experiment_by_name(std::string_view name, double sample_period) {
   if (name == "periodic") return periodic_experiment();
   if (name == "constant") return constant_experiment(sample_period);
+  if (name == "stabilise") return stabilise_experiment(false);
+  if (name == "stabilise-mirrored") return stabilise_experiment(true);
   return std::nullopt;
 }
 

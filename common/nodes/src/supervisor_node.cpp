@@ -140,7 +140,7 @@ signals::CommandAck SupervisorNode::handle(const signals::OperatorCommand& c) {
     case CommandKind::start: {
       if (state_ != SupervisorState::hold) return refuse("start needs state hold (enable first, or stop the running experiment)");
       auto exp = experiment_by_name(c.argument.view(), config_.controller.sample_period);
-      if (!exp) return refuse("unknown experiment '" + std::string(c.argument.view()) + "' (known: periodic, constant)");
+      if (!exp) return refuse("unknown experiment '" + std::string(c.argument.view()) + "' (known: " + kExperimentNames + ")");
       if (config_.experiment_duration > 0.0) exp->duration = config_.experiment_duration;
       experiment_ = std::move(exp);
       t_start_.reset();

@@ -10,7 +10,7 @@ namespace {
 
 Experiment find_experiment(const SimulationConfig& c) {
   auto e = experiment_by_name(c.experiment, 1.0 / c.rate);
-  if (!e) throw std::invalid_argument("unknown experiment '" + c.experiment + "' (known: periodic, constant)");
+  if (!e) throw std::invalid_argument("unknown experiment '" + c.experiment + "' (known: " + kExperimentNames + ")");
   return *e;
 }
 

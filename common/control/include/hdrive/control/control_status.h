@@ -8,11 +8,25 @@ enum class ControlStatus {
   ok = 0,             ///< normal output
   saturated = 1,      ///< output clipped at the configured current limit
   invalid_input = 2,  ///< a non-finite input: output is zero current, internal states untouched
+  outside_domain = 3,  ///< a finite state where the law is not defined (chained_form.h): zero output
 };
 
 /// The more severe of two statuses.
 [[nodiscard]] constexpr ControlStatus worst(ControlStatus a, ControlStatus b) {
   return static_cast<int>(a) >= static_cast<int>(b) ? a : b;
+}
+
+/// A one-line explanation of a status for fault reasons and error messages.
+[[nodiscard]] constexpr const char* describe(ControlStatus s) {
+  switch (s) {
+    case ControlStatus::ok: return "ok";
+    case ControlStatus::saturated: return "output clipped at the current limit";
+    case ControlStatus::invalid_input: return "non-finite input";
+    case ControlStatus::outside_domain:
+      return "state outside the chained form's domain (|theta - 2 pi n| > theta_max: x2 = tan theta and the "
+             "feedback's 1/cos theta are not defined or too large there)";
+  }
+  return "unknown status";
 }
 
 }  // namespace hdrive

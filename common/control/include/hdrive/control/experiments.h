@@ -14,6 +14,11 @@
 //   nu ~ (-369, -100) m/s^2 at t = 0, i.e. about -81 A on i_Y and +14 A on i_X of IO-law current
 //   for Table 4.1: far beyond the amplifiers, so the servos saturate for the first ~0.1 s (their
 //   anti-windup is meant for exactly this). The report does not discuss this transient.
+// "stabilise" and "stabilise-mirrored" (Appendix A, Figure A.2 (a) and (b)): the link at rest at
+//   kStabiliseInitialPosition, or mirrored in the machine's Y axis (the r_x axis: r_y and theta
+//   change sign), to be brought to the origin at rest with theta_d (the controller's target; the
+//   reference is the origin at rest). Figure A.2 gives no numbers: the initial position is ours,
+//   inside the chained form's domain and the travel. 40 s (the report: convergence within 25 s).
 // Rig travel assumed |r_x|, |r_y| <= 0.3 m (kTravelLimit); both references stay inside it.
 #pragma once
 
@@ -45,7 +50,16 @@ inline constexpr MotionBounds kConstantExperimentBounds{0.5, 5.0, 100.0};
 [[nodiscard]] Experiment periodic_experiment();
 /// Section 4.1; sample_period > 0 plans the discrete-time profile for that period [s].
 [[nodiscard]] Experiment constant_experiment(double sample_period = 0.0);
-/// "periodic" or "constant"; std::nullopt for any other name.
+/// Figure A.2 (a): (r_x, r_y, theta) at rest [m, m, rad] (ours; see the header comment).
+inline const Vec3 kStabiliseInitialPosition{0.1, 0.1, 0.5235987755982988};  // theta_0 = 30 deg
+inline constexpr double kStabiliseDuration = 40.0;
+/// Figure A.2's mirror in the machine's Y axis: (r_x, -r_y, -theta).
+[[nodiscard]] inline Vec3 mirrored_position(const Vec3& q) { return Vec3{q(0), -q(1), -q(2)}; }
+/// Appendix A; see the header comment.
+[[nodiscard]] Experiment stabilise_experiment(bool mirrored);
+/// Every name experiment_by_name knows, for messages.
+inline constexpr const char* kExperimentNames = "periodic, constant, stabilise, stabilise-mirrored";
+/// "periodic", "constant", "stabilise" or "stabilise-mirrored"; std::nullopt for any other name.
 [[nodiscard]] std::optional<Experiment> experiment_by_name(std::string_view name, double sample_period = 0.0);
 
 }  // namespace hdrive
