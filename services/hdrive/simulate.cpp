@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <numbers>
 
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/log/log_reader.h"
@@ -25,16 +26,23 @@ std::string command_line(int argc, const char* const* argv) {
 }  // namespace
 
 int simulate(int argc, const char* const* argv) {
-  std::string experiment = "periodic", controller = "vimfc", plant = "rigid3", params, out = "run.db";
-  double duration = 0.0, rate = 2000.0, current_limit = 0.0;
+  std::string experiment, controller = "vimfc", plant = "rigid3", params, out = "run.db", handover = "off";
+  double duration = 0.0, rate = 2000.0, current_limit = 0.0, theta_d_deg = 0.0;
+  double alpha = ChainedFormConfig{}.alpha;
   int substeps = 1;
-  bool overwrite = false, quiet = false;
+  bool overwrite = false, quiet = false, no_switch_off = false;
   cli::ArgParser p("hdrive simulate",
                    "Runs the report's experiment through the whole closed loop (supervisor, servo, plant)\n"
                    "in one process and writes the run log (SQLite, docs/log-format.md).");
-  p.choice("experiment", &experiment, {"periodic", "constant"}, "chapter 4 experiment (default periodic)");
-  p.choice("controller", &controller, {"ideal", "vimfc"},
-           "ideal: IO-law currents straight into the plant; vimfc: through the servo loops (default)");
+  p.choice("experiment", &experiment, {"periodic", "constant", "stabilise", "stabilise-mirrored"},
+           "chapter 4 experiment, or Appendix A's from Figure A.2 (a) / (b) (default periodic; stabilise for chained)");
+  p.choice("controller", &controller, {"ideal", "vimfc", "chained"},
+           "ideal: IO-law currents straight into the plant; vimfc: through the servo loops (default);\n"
+           "chained: Appendix A's chained-form stabilisation, its currents straight to the 5 A amplifiers");
+  p.option("theta-d", &theta_d_deg, "DEG", "chained: reference link angle (default 0)", -55.0, 55.0);
+  p.option("alpha", &alpha, "X", "chained: switch-off threshold (A.1) on every state error, SI units (default 0.005)", 1e-6, 1.0);
+  p.choice("handover", &handover, {"off", "hold"}, "chained: after the switch-off amplifiers off (default, the report) or hold the position");
+  p.flag("no-switch-off", &no_switch_off, "chained: never switch off (the report's A.5)");
   p.choice("plant", &plant, {"rigid3", "tilt4"}, "plant model (default rigid3)");
   p.option("duration", &duration, "S", "simulated seconds (default: the experiment's length)", 0.0, 86400.0);
   p.option("rate", &rate, "HZ", "control rate (default 2000)", 1.0, 100000.0);
@@ -48,8 +56,15 @@ int simulate(int argc, const char* const* argv) {
   if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
 
   sim::SimulationConfig c;
+  c.controller = controller == "ideal"     ? sim::ControllerKind::ideal
+                 : controller == "chained" ? sim::ControllerKind::chained
+                                           : sim::ControllerKind::vimfc;
+  if (experiment.empty()) experiment = c.controller == sim::ControllerKind::chained ? "stabilise" : "periodic";
   c.experiment = experiment;
-  c.controller = controller == "ideal" ? sim::ControllerKind::ideal : sim::ControllerKind::vimfc;
+  c.chained.target = Vec3{0.0, 0.0, theta_d_deg * std::numbers::pi / 180.0};
+  c.chained.alpha = alpha;
+  c.chained.switch_off = !no_switch_off;
+  c.chained.handover = handover == "hold" ? ChainedHandover::hold : ChainedHandover::amplifiers_off;
   c.plant = plant == "tilt4" ? sim::PlantKind::tilt4 : sim::PlantKind::rigid3;
   c.duration = duration;
   c.rate = rate;

@@ -83,8 +83,10 @@ const char* state_name(SupervisorState state) {
 SupervisorNode::SupervisorNode(const SupervisorNodeConfig& config)
     : config_(config),
       controller_(config.controller),
-      lead_(setpoint_lead(config.controller.feedback)),
-      source_(config.source) {}
+      lead_(config.law == HighLevelLaw::chained_form ? 0 : setpoint_lead(config.controller.feedback)),
+      source_(config.source) {
+  if (config.law == HighLevelLaw::chained_form) chained_.emplace(config.chained);
+}
 
 bool SupervisorNode::take_swap_completed() {
   const bool done = swap_completed_;
@@ -243,7 +245,46 @@ SupervisorNodeOutput SupervisorNode::on_sample(const signals::MeasuredState& m) 
   return output_for(m);
 }
 
+void SupervisorNode::plan_chained(const Rigid3State& x, double t, Plan& plan) {
+  if (!t_start_) {
+    t_start_ = t;
+    chained_->reset();
+  }
+  if (t - *t_start_ > experiment_->duration) {
+    enter_hold();
+    return;
+  }
+  const ChainedFormOutput o = chained_->step(x);
+  if (o.status == ControlStatus::invalid_input || o.status == ControlStatus::outside_domain) {
+    enter_fault(std::string("chained-form controller: ") + describe(o.status));
+    return;
+  }
+  auto& sp = plan.setpoint;
+  const MachinePosition here = machine_from_link(config_.controller.geometry, x.head<3>());
+  sp.valid = true;
+  sp.enable = o.enable;
+  sp.x_pos = here.x;
+  sp.y1_pos = here.y1;
+  sp.y2_pos = here.y2;
+  sp.x_acc = -o.nu(1);
+  sp.y1_acc = sp.y2_acc = o.nu(0);
+  const MachineCurrents ff = machine_currents(o.currents);
+  sp.x_i_ff = ff.i_x;
+  sp.y1_i_ff = ff.i_y1;
+  sp.y2_i_ff = ff.i_y2;
+  TrajectorySample target;
+  target.position = config_.chained.target.head<2>();
+  set_reference(plan.telemetry, target, o.nu, x.head<2>());
+  plan.telemetry.i_y_ff = o.currents(0);
+  plan.telemetry.i_x_ff = o.currents(1);
+  plan.tracking = true;
+}
+
 void SupervisorNode::plan_running(const Rigid3State& x, double t, Plan& plan) {
+  if (config_.law == HighLevelLaw::chained_form) {
+    plan_chained(x, t, plan);
+    return;
+  }
   const double T = config_.controller.sample_period;
   if (!t_start_) {
     t_start_ = t;

@@ -45,7 +45,7 @@ nodes::ServoNodeConfig servo_node_config(const SimulationConfig& c) {
   s.loop = default_servo_loop3_config(c.controller_model, 1.0 / c.rate);
   // The servo limits its commands to the amplifier's limit (ideal: one no IO-law current reaches).
   s.loop.current_limit = sim_node_config(c).current_limit;
-  s.mode = c.controller == ControllerKind::ideal ? nodes::ServoMode::ideal : nodes::ServoMode::vimfc;
+  s.mode = c.controller == ControllerKind::vimfc ? nodes::ServoMode::vimfc : nodes::ServoMode::ideal;
   return s;
 }
 
@@ -57,6 +57,12 @@ nodes::SupervisorNodeConfig supervisor_node_config(const SimulationConfig& c) {
   // Ideal: the IO law alone, so (3.11) must close on the measured outputs.
   s.controller.feedback = c.controller == ControllerKind::ideal ? FeedbackSource::measured
                                                                 : FeedbackSource::virtual_model;
+  if (c.controller == ControllerKind::chained) {
+    s.law = nodes::HighLevelLaw::chained_form;
+    s.chained = c.chained;
+    s.chained.model = c.controller_model;
+    s.chained.sample_period = 1.0 / c.rate;
+  }
   return s;
 }
 

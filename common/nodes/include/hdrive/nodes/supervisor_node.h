@@ -23,6 +23,14 @@
 // starts with and the model's seed, with zero currents, so every running row has the experiment's
 // reference at its sample.
 //
+// Law (HighLevelLaw): io_linearizing (default) runs the experiment's reference as above;
+// chained_form runs Appendix A's chained-form stabilisation (chained_form_controller.h) towards
+// its configured target from the state at the start, closed on the measured state (lead 0), its
+// IO-law currents as the servo's feed-forward (use the servo's ideal mode: the servo loops have no
+// reference to follow). After its switch-off (A.1) its set-points disable the amplifiers or
+// regulate the switch-off position (the hand-over); the experiment's duration still ends the
+// run (then hold, as for every experiment). A state outside the chained form's domain is a fault.
+//
 // Plant selection (issue 6, docs/bridge.md "Runtime swap"): the node holds the selected plant
 // source and accepts measured samples only from it (accepts()); the service drops the others
 // before on_sample. `select-plant sim|hardware` is carried out only in idle (amplifiers off):
@@ -38,14 +46,20 @@
 #include <string>
 #include <string_view>
 
+#include "hdrive/control/chained_form_controller.h"
 #include "hdrive/control/experiments.h"
 #include "hdrive/control/high_level_controller.h"
 #include "hdrive/signals/messages.h"
 
 namespace hdrive::nodes {
 
+/// What runs an experiment: (3.11) + IO law + virtual model, or Appendix A's chained form.
+enum class HighLevelLaw { io_linearizing, chained_form };
+
 struct SupervisorNodeConfig {
   HighLevelConfig controller{};
+  HighLevelLaw law = HighLevelLaw::io_linearizing;
+  ChainedFormConfig chained{};  ///< used when law = chained_form
   double travel_limit = 0.35;  ///< |r_x|, |r_y| beyond this while enabled is a fault [m]
   double experiment_duration = 0.0;  ///< [s]; 0: each experiment's own length
   signals::PlantSource source = signals::PlantSource::sim;  ///< selected plant source at start
@@ -96,6 +110,7 @@ class SupervisorNode {
   void enter_fault(const std::string& reason);
   void enter_hold();
   void plan_running(const Rigid3State& x, double t, Plan& plan);
+  void plan_chained(const Rigid3State& x, double t, Plan& plan);
   void plan_hold(const signals::MeasuredState& m, Plan& plan);
   [[nodiscard]] SupervisorNodeOutput output_for(const signals::MeasuredState& m);
   /// Amplifiers off from the sample after `measured_seq` (lead 1) or from it (lead 0).
@@ -103,6 +118,7 @@ class SupervisorNode {
 
   SupervisorNodeConfig config_;
   HighLevelController controller_;
+  std::optional<ChainedFormController> chained_;  // law = chained_form only
   std::uint64_t lead_;  // setpoint_lead(): the set-point from sample k is for sample k + lead_
   Plan pending_;        // the set-point for the sample after the last one (lead 1), for its telemetry row
   signals::SupervisorState state_ = signals::SupervisorState::idle;

@@ -21,7 +21,10 @@
 namespace hdrive::sim {
 
 enum class PlantKind { rigid3, tilt4 };
-enum class ControllerKind { ideal, vimfc };
+/// ideal and vimfc: (3.11) + IO law without / through the servo loops; chained: Appendix A's
+/// chained-form stabilisation, its IO-law currents straight to the amplifiers (servo ideal mode,
+/// the 5 A limit).
+enum class ControllerKind { ideal, vimfc, chained };
 
 struct SimulationConfig {
   std::string experiment = "periodic";   ///< periodic | constant (chapter 4)
@@ -33,7 +36,8 @@ struct SimulationConfig {
   Rigid3Params rigid3{};                 ///< plant parameters when plant = rigid3
   Tilt4Params tilt4{};                   ///< plant parameters when plant = tilt4
   Rigid3Params controller_model{};       ///< the IO law's model (Table 4.1)
-  double current_limit = 0.0;            ///< amplifier limit [A]; 0: servo default (vimfc), none (ideal)
+  double current_limit = 0.0;            ///< amplifier limit [A]; 0: servo default (vimfc, chained), none (ideal)
+  ChainedFormConfig chained{};           ///< chained: target, alpha, hand-over, gains (model and period from above)
 };
 
 /// Everything one sample produced, as the graph's topics carry it.
