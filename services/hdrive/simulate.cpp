@@ -37,8 +37,8 @@ int simulate(int argc, const char* const* argv) {
   p.choice("experiment", &experiment, {"periodic", "constant", "stabilise", "stabilise-mirrored"},
            "chapter 4 experiment, or Appendix A's from Figure A.2 (a) / (b) (default periodic; stabilise for chained)");
   p.choice("controller", &controller, {"ideal", "vimfc", "chained"},
-           "ideal: IO-law currents straight into the plant; vimfc: through the servo loops (default);\n"
-           "chained: Appendix A's chained-form stabilisation, its currents straight to the 5 A amplifiers");
+           "ideal: IO-law currents straight into the plant; vimfc: through the servo loops (default); "
+           "chained: Appendix A's chained-form stabilisation, currents straight to the 5 A amplifiers");
   p.option("theta-d", &theta_d_deg, "DEG", "chained: reference link angle (default 0)", -55.0, 55.0);
   p.option("alpha", &alpha, "X", "chained: switch-off threshold (A.1) on every state error, SI units (default 0.005)", 1e-6, 1.0);
   p.choice("handover", &handover, {"off", "hold"}, "chained: after the switch-off amplifiers off (default, the report) or hold the position");
@@ -110,6 +110,9 @@ int simulate(int argc, const char* const* argv) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     std::printf("hdrive simulate: %s, %s controller, %s plant, %.0f Hz: %.2f s simulated in %.2f s wall\n",
                 experiment.c_str(), controller.c_str(), plant.c_str(), rate, loop.duration(), wall);
+    if (loop.supervisor().state() == signals::SupervisorState::fault) {
+      std::printf("supervisor fault: %s\n", loop.supervisor().fault_reason().c_str());
+    }
   }
   const log::LogReader reader(out);
   std::printf("%s", sim::format_summary(sim::summarize(reader)).c_str());
