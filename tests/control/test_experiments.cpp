@@ -61,3 +61,26 @@ TEST(Experiments, ConstantExperimentCurrentsStayWellInsideAFewAmperes) {
 
 }  // namespace
 }  // namespace hdrive
+
+namespace hdrive {
+namespace {
+
+TEST(Experiments, StabiliseStatesAreMirroredInTheYAxisAndRestAtTheOrigin) {
+  const auto a = experiment_by_name("stabilise");
+  const auto b = experiment_by_name("stabilise-mirrored");
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(a->x0(0), b->x0(0));
+  EXPECT_EQ(a->x0(1), -b->x0(1));
+  EXPECT_EQ(a->x0(2), -b->x0(2));
+  EXPECT_GT(a->x0(2), 0.0);  // Figure A.2 (a): positive initial angle
+  EXPECT_EQ(a->x0.tail<3>(), Vec3::Zero());
+  for (const auto* e : {&*a, &*b}) {
+    EXPECT_LE(e->x0.head<2>().cwiseAbs().maxCoeff(), kTravelLimit);
+    const TrajectorySample s = e->reference->sample(e->duration);
+    EXPECT_EQ(s.position, Vec2::Zero());
+    EXPECT_EQ(s.velocity, Vec2::Zero());
+  }
+}
+
+}  // namespace
+}  // namespace hdrive
