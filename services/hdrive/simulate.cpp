@@ -36,7 +36,7 @@ int simulate(int argc, const char* const* argv) {
                    "in one process and writes the run log (SQLite, docs/log-format.md).");
   p.choice("experiment", &experiment, {"periodic", "constant", "stabilise", "stabilise-mirrored"},
            "chapter 4 experiment, or Appendix A's from Figure A.2 (a) / (b) (default periodic; stabilise for chained)");
-  p.choice("controller", &controller, {"ideal", "vimfc", "chained"},
+  p.choice("controller", &controller, {sim::kControllerNames.begin(), sim::kControllerNames.end()},
            "ideal: IO-law currents straight into the plant; vimfc: through the servo loops (default); "
            "chained: Appendix A's chained-form stabilisation, currents straight to the 5 A amplifiers");
   p.option("theta-d", &theta_d_deg, "DEG", "chained: reference link angle (default 0)", -55.0, 55.0);
@@ -56,9 +56,7 @@ int simulate(int argc, const char* const* argv) {
   if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
 
   sim::SimulationConfig c;
-  c.controller = controller == "ideal"     ? sim::ControllerKind::ideal
-                 : controller == "chained" ? sim::ControllerKind::chained
-                                           : sim::ControllerKind::vimfc;
+  c.controller = *sim::controller_by_name(controller);  // the parser allowed only known names
   if (experiment.empty()) experiment = c.controller == sim::ControllerKind::chained ? "stabilise" : "periodic";
   c.experiment = experiment;
   c.chained.target = Vec3{0.0, 0.0, theta_d_deg * std::numbers::pi / 180.0};

@@ -110,7 +110,7 @@ int run_logger(service::ServiceContext& ctx) {
   if (!d.launch_note.empty()) writer.set_meta("launch_note", d.launch_note);
   writer.set_meta("timing", service::timing_name(d.timing));
   writer.set_meta("experiment", d.simulation.experiment);
-  writer.set_meta("controller", d.simulation.controller == sim::ControllerKind::ideal ? "ideal" : "vimfc");
+  writer.set_meta("controller", sim::controller_name(d.simulation.controller));
   writer.set_meta("rate_hz", std::to_string(d.simulation.rate));
   writer.set_meta("plant_params", d.simulation.plant == sim::PlantKind::tilt4 ? to_yaml(d.simulation.tilt4)
                                                                               : to_yaml(d.simulation.rigid3));

@@ -81,7 +81,7 @@ int run_servo(service::ServiceContext& ctx) {
   // sent with the sample before, so the wait ends at once unless the supervisor is late; then the
   // newest set-point for the sample or an earlier one (SetpointRing).
   const auto setpoint_wait = duration_cast<nanoseconds>(duration<double>(
-      nodes::setpoint_wait(lockstep, limits.controller.feedback, period, d.lockstep_timeout)));
+      nodes::setpoint_wait(lockstep, nodes::supervisor_lead(limits), period, d.lockstep_timeout)));
   const auto sample_timeout = duration_cast<nanoseconds>(
       duration<double>(lockstep ? d.lockstep_timeout : d.sample_timeout_periods * period));
 

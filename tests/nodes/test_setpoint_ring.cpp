@@ -84,10 +84,11 @@ TEST(SetpointRing, KeepsOnlyTheNewestArrivals) {
 }
 
 TEST(SetpointWait, AQuarterPeriodInRealTimeUnderTheVirtualModelHalfAPeriodWithMeasuredFeedback) {
-  EXPECT_EQ(setpoint_wait(false, FeedbackSource::virtual_model, 5e-4, 2.0), 1.25e-4);
-  EXPECT_EQ(setpoint_wait(false, FeedbackSource::measured, 5e-4, 2.0), 2.5e-4);
-  EXPECT_EQ(setpoint_wait(true, FeedbackSource::virtual_model, 5e-4, 2.0), 2.0);
-  EXPECT_EQ(setpoint_wait(true, FeedbackSource::measured, 5e-4, 2.0), 2.0);
+  const auto lead = [](FeedbackSource f) { return setpoint_lead(f); };
+  EXPECT_EQ(setpoint_wait(false, lead(FeedbackSource::virtual_model), 5e-4, 2.0), 1.25e-4);
+  EXPECT_EQ(setpoint_wait(false, lead(FeedbackSource::measured), 5e-4, 2.0), 2.5e-4);
+  EXPECT_EQ(setpoint_wait(true, lead(FeedbackSource::virtual_model), 5e-4, 2.0), 2.0);
+  EXPECT_EQ(setpoint_wait(true, lead(FeedbackSource::measured), 5e-4, 2.0), 2.0);
 }
 
 }  // namespace

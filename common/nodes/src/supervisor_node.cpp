@@ -83,7 +83,7 @@ const char* state_name(SupervisorState state) {
 SupervisorNode::SupervisorNode(const SupervisorNodeConfig& config)
     : config_(config),
       controller_(config.controller),
-      lead_(config.law == HighLevelLaw::chained_form ? 0 : setpoint_lead(config.controller.feedback)),
+      lead_(supervisor_lead(config)),
       source_(config.source) {
   if (config.law == HighLevelLaw::chained_form) chained_.emplace(config.chained);
 }

@@ -190,7 +190,7 @@ DeploymentConfig load_deployment(const std::string& path) {
   c.rate = graph.number("rate", 2000.0, 1.0, 10000.0);
   d.timing = graph.choice("timing", "realtime", {"realtime", "lockstep"}) == "lockstep" ? Timing::lockstep
                                                                                         : Timing::realtime;
-  c.experiment = graph.choice("experiment", "periodic", {"periodic", "constant"});
+  c.experiment = graph.choice("experiment", "periodic", {"periodic", "constant", "stabilise", "stabilise-mirrored"});
   c.duration = graph.number("duration", 0.0, 0.0, 86400.0);
   d.lockstep_timeout = graph.number("lockstep_timeout", 2.0, 0.01, 60.0);
   d.fast_path_network = graph.choice("fast_path", "host", {"host", "network"}) == "network";
@@ -247,8 +247,8 @@ DeploymentConfig load_deployment(const std::string& path) {
   sim.finish();
 
   ConfigSection servo = services.section("servo");
-  c.controller = servo.choice("controller", "vimfc", {"vimfc", "ideal"}) == "ideal" ? sim::ControllerKind::ideal
-                                                                                     : sim::ControllerKind::vimfc;
+  c.controller = *sim::controller_by_name(
+      servo.choice("controller", "vimfc", {sim::kControllerNames.begin(), sim::kControllerNames.end()}));
   c.current_limit = servo.number("current_limit", 0.0, 0.0, 1000.0);
   d.sample_timeout_periods = servo.integer("sample_timeout", 20, 1, 100000);
   settings_of(servo, "servo");

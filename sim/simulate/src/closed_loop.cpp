@@ -6,6 +6,23 @@
 #include "hdrive/control/experiments.h"
 
 namespace hdrive::sim {
+
+const char* controller_name(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::ideal: return "ideal";
+    case ControllerKind::chained: return "chained";
+    case ControllerKind::vimfc: break;
+  }
+  return "vimfc";
+}
+
+std::optional<ControllerKind> controller_by_name(std::string_view name) {
+  for (const auto kind : {ControllerKind::vimfc, ControllerKind::ideal, ControllerKind::chained}) {
+    if (name == controller_name(kind)) return kind;
+  }
+  return std::nullopt;
+}
+
 namespace {
 
 Experiment find_experiment(const SimulationConfig& c) {

@@ -41,16 +41,16 @@ class SetpointRing {
 
 /// How long [s] the servo waits for a set-point covering its sample once it has the sample:
 /// lockstep: up to `lockstep_timeout` (the set-point of its sample, as `hdrive simulate` uses it);
-/// real time: half a period with measured feedback (same-sample set-points); a quarter period
-/// with virtual_model feedback, where the set-point was sent with the sample before and is
+/// real time: half a period with `lead` 0 (same-sample set-points: measured feedback, the chained
+/// form); a quarter period with lead 1 (the virtual model), where the set-point was sent with the sample before and is
 /// normally there already: a supervisor delayed past the sample (on the same CPU below the
 /// servo's priority, or across the network) still delivers, instead of the servo answering with
 /// the set-point one period old, a step of v T in the reference that kicks the servo loops. The
 /// answer still leaves within the period; without a supervisor it is a quarter period later.
-[[nodiscard]] constexpr double setpoint_wait(bool lockstep, FeedbackSource feedback, double period,
+[[nodiscard]] constexpr double setpoint_wait(bool lockstep, std::uint64_t lead, double period,
                                              double lockstep_timeout) {
   if (lockstep) return lockstep_timeout;
-  return setpoint_lead(feedback) == 0 ? 0.5 * period : 0.25 * period;
+  return lead == 0 ? 0.5 * period : 0.25 * period;
 }
 
 }  // namespace hdrive::nodes

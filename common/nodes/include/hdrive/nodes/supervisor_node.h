@@ -65,6 +65,13 @@ struct SupervisorNodeConfig {
   signals::PlantSource source = signals::PlantSource::sim;  ///< selected plant source at start
 };
 
+/// The sample a set-point computed from sample k is for: k + supervisor_lead(). 1 for (3.11) on the
+/// virtual model (docs/control.md "Two hops per cycle"); 0 when closing on the measurement, which
+/// the chained form always does.
+[[nodiscard]] constexpr std::uint64_t supervisor_lead(const SupervisorNodeConfig& c) {
+  return c.law == HighLevelLaw::chained_form ? 0 : setpoint_lead(c.controller.feedback);
+}
+
 struct SupervisorNodeOutput {
   signals::ServoSetpoint setpoint{};
   signals::SupervisorTelemetry telemetry{};

@@ -8,8 +8,11 @@
 //      lead 1, none at k = 0); plant holds command_k over [t_k, t_k+1).
 #pragma once
 
+#include <array>
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "hdrive/model/plant.h"
 #include "hdrive/model/tilt4.h"
@@ -25,6 +28,12 @@ enum class PlantKind { rigid3, tilt4 };
 /// chained-form stabilisation, its IO-law currents straight to the amplifiers (servo ideal mode,
 /// the 5 A limit).
 enum class ControllerKind { ideal, vimfc, chained };
+/// "ideal", "vimfc", "chained": the names the command line, the deployment file and the log use.
+[[nodiscard]] const char* controller_name(ControllerKind kind);
+/// The kind named `name`; std::nullopt for any other name.
+[[nodiscard]] std::optional<ControllerKind> controller_by_name(std::string_view name);
+/// Every controller name, for messages and choices.
+inline constexpr std::array<const char*, 3> kControllerNames{"vimfc", "ideal", "chained"};
 
 struct SimulationConfig {
   std::string experiment = "periodic";   ///< periodic | constant (chapter 4)
