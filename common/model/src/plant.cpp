@@ -51,6 +51,11 @@ struct PlantModel<Rigid3Params> {
   static Rigid3State derivative(const Rigid3Params& p, const Rigid3State& x, const Vec2& u) {
     return rigid3_derivative(p, x, u);
   }
+  static Rigid3State derivative(const Rigid3Params& p, const Rigid3State& x, const Vec2& u, const LinkTorques& t) {
+    return rigid3_derivative(p, x, u, t.relative + t.absolute);
+  }
+  static double tilt(const Rigid3State&) { return 0.0; }
+  static double tilt_rate(const Rigid3State&) { return 0.0; }
   static Vec2 input(const MachineCurrents& u) { return rigid3_input(u); }
   static MachinePosition position(const Rigid3Params&, const MachineGeometry& g, const Rigid3State& x) {
     return machine_from_link(g, x.head<3>());
@@ -78,6 +83,11 @@ struct PlantModel<Tilt4Params> {
   static Tilt4State derivative(const Tilt4Params& p, const Tilt4State& x, const Vec3& u) {
     return tilt4_derivative(p, x, u);
   }
+  static Tilt4State derivative(const Tilt4Params& p, const Tilt4State& x, const Vec3& u, const LinkTorques& t) {
+    return tilt4_derivative(p, x, u, tilt4_link_torques(t));
+  }
+  static double tilt(const Tilt4State& x) { return x(1); }
+  static double tilt_rate(const Tilt4State& x) { return x(5); }
   static Vec3 input(const MachineCurrents& u) { return tilt4_input(u); }
   static MachinePosition position(const Tilt4Params& p, const MachineGeometry& g, const Tilt4State& x) {
     return tilt4_machine_position(p, g, x);
@@ -159,11 +169,24 @@ ModelPlant<Params, State>::ModelPlant(const Params& p, const MachineGeometry& g,
 
 template <typename Params, typename State>
 PlantStatus ModelPlant<Params, State>::step(const MachineCurrents& u, double dt) {
+  return advance([this](const State& x, const auto& v) { return PlantModel<Params>::derivative(p_, x, v); }, u, dt);
+}
+
+template <typename Params, typename State>
+PlantStatus ModelPlant<Params, State>::step(const MachineCurrents& u, double dt, const LinkTorques& extra) {
+  if (!std::isfinite(extra.relative) || !std::isfinite(extra.absolute)) return PlantStatus::bad_input;
+  return advance(
+      [this, &extra](const State& x, const auto& v) { return PlantModel<Params>::derivative(p_, x, v, extra); }, u,
+      dt);
+}
+
+template <typename Params, typename State>
+template <typename F>
+PlantStatus ModelPlant<Params, State>::advance(const F& f, const MachineCurrents& u, double dt) {
   using Model = PlantModel<Params>;
   if (!valid_step_input(u, dt)) {
     return PlantStatus::bad_input;
   }
-  const auto f = [this](const State& x, const auto& v) { return Model::derivative(p_, x, v); };
   std::uint32_t touched = 0;
   const auto stops = [this, &touched](State& x) { touched |= Model::stop(p_, g_, travel_, x); };
   const State next = rk4_steps(f, x_, Model::input(u), dt, substeps_, stops);
@@ -188,6 +211,16 @@ MachinePosition ModelPlant<Params, State>::machine_velocity() const {
 template <typename Params, typename State>
 LinkState ModelPlant<Params, State>::link_state() const {
   return PlantModel<Params>::link(p_, x_);
+}
+
+template <typename Params, typename State>
+double ModelPlant<Params, State>::beam_tilt() const {
+  return PlantModel<Params>::tilt(x_);
+}
+
+template <typename Params, typename State>
+double ModelPlant<Params, State>::beam_tilt_rate() const {
+  return PlantModel<Params>::tilt_rate(x_);
 }
 
 template <typename Params, typename State>

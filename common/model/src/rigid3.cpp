@@ -37,4 +37,13 @@ Rigid3State rigid3_derivative(const Rigid3Params& p, const Rigid3State& x, const
   return dx;
 }
 
+Rigid3State rigid3_derivative(const Rigid3Params& p, const Rigid3State& x, const Vec2& u, double tau) {
+  Vec3 rhs = rigid3_rhs(p, x(2), x(5), u);
+  rhs(2) += tau;
+  Rigid3State dx;
+  dx.head<3>() = x.tail<3>();
+  dx.tail<3>() = rigid3_mass_matrix(p, x(2)).partialPivLu().solve(rhs);
+  return dx;
+}
+
 }  // namespace hdrive

@@ -115,6 +115,16 @@ Tilt4State tilt4_derivative(const Tilt4Params& p, const Tilt4State& x, const Vec
   return dx;
 }
 
+Tilt4State tilt4_derivative(const Tilt4Params& p, const Tilt4State& x, const Vec3& u, const Vec4& q_e) {
+  const Vec4 q = x.head<4>();
+  const Vec4 qd = x.tail<4>();
+  const Vec4 rhs = tilt4_input_matrix(p, q) * u + tilt4_friction_force(p, qd) - tilt4_bias(p, q, qd) + q_e;
+  Tilt4State dx;
+  dx.head<4>() = qd;
+  dx.tail<4>() = tilt4_mass_matrix(p, q).llt().solve(rhs);
+  return dx;
+}
+
 Rigid3Params rigid3_equivalent(const Tilt4Params& p) {
   Rigid3Params r;
   r.k_m = p.k_m;

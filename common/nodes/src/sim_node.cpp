@@ -8,7 +8,6 @@ namespace hdrive::nodes {
 SimNode::SimNode(std::unique_ptr<Plant> plant, const SimNodeConfig& config)
     : plant_(std::move(plant)), config_(config) {
   if (!plant_) throw std::invalid_argument("SimNode: no plant");
-  tilt4_ = dynamic_cast<const Tilt4Plant*>(plant_.get());
   if (!(config.period > 0.0) || !std::isfinite(config.period)) {
     throw std::invalid_argument("SimNode: period must be a positive number of seconds");
   }
@@ -59,8 +58,8 @@ signals::PlantTruth SimNode::truth() const {
   t.r_x_dot = s.q_dot(0);
   t.r_y_dot = s.q_dot(1);
   t.theta_dot = s.q_dot(2);
-  t.phi = tilt4_ ? tilt4_->state()(1) : 0.0;
-  t.phi_dot = tilt4_ ? tilt4_->state()(5) : 0.0;
+  t.phi = plant_->beam_tilt();
+  t.phi_dot = plant_->beam_tilt_rate();
   t.i_x = held_.i_x;
   t.i_y1 = held_.i_y1;
   t.i_y2 = held_.i_y2;

@@ -64,6 +64,9 @@ class Plant {
   /// The end stops (end_stop bits) an axis was pushed beyond in any sub-step of the last
   /// successful step, i.e. that carried a contact force; 0 after reset().
   [[nodiscard]] virtual std::uint32_t end_stops() const = 0;
+  /// Beam tilt phi [rad] and its rate [rad/s] (Appendix B); 0 for a plant whose beam cannot tilt.
+  [[nodiscard]] virtual double beam_tilt() const { return 0.0; }
+  [[nodiscard]] virtual double beam_tilt_rate() const { return 0.0; }
 };
 
 /// The model functions a ModelPlant uses (specialised for each model in plant.cpp).
@@ -77,12 +80,16 @@ class ModelPlant final : public Plant {
   explicit ModelPlant(const Params& p, const MachineGeometry& g = {}, int substeps = 1,
                       const MachineTravel& travel = {});
   PlantStatus step(const MachineCurrents& u, double dt) override;
+  /// As step() with extra torques on the link held over the period (the twin, common/twin).
+  PlantStatus step(const MachineCurrents& u, double dt, const LinkTorques& extra);
   [[nodiscard]] MachinePosition machine_position() const override;
   [[nodiscard]] MachinePosition machine_velocity() const override;
   [[nodiscard]] LinkState link_state() const override;
   void reset(const LinkState& s) override;
   [[nodiscard]] int substeps() const override { return substeps_; }
   [[nodiscard]] std::uint32_t end_stops() const override { return end_stops_; }
+  [[nodiscard]] double beam_tilt() const override;
+  [[nodiscard]] double beam_tilt_rate() const override;
 
   /// Set the model's own state ((3.4) for rigid3, (B.8) for tilt4).
   void reset_state(const State& x) {
@@ -94,6 +101,9 @@ class ModelPlant final : public Plant {
   [[nodiscard]] const MachineTravel& travel() const { return travel_; }
 
  private:
+  template <typename F>
+  PlantStatus advance(const F& f, const MachineCurrents& u, double dt);
+
   Params p_;
   MachineGeometry g_;
   int substeps_;

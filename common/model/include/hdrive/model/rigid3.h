@@ -42,5 +42,8 @@ using Rigid3State = Vec6;
 
 /// State derivative x' = (q', q'').
 [[nodiscard]] Rigid3State rigid3_derivative(const Rigid3Params& p, const Rigid3State& x, const Vec2& u);
+/// As above with an extra torque tau on the link added to the third row of (3.2) [N m] (the
+/// twin's effects, LinkTorques in types.h). A separate overload, so the nominal path is untouched.
+[[nodiscard]] Rigid3State rigid3_derivative(const Rigid3Params& p, const Rigid3State& x, const Vec2& u, double tau);
 
 }  // namespace hdrive

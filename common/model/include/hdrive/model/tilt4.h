@@ -64,6 +64,14 @@ using Mat43 = Eigen::Matrix<double, 4, 3>;
 [[nodiscard]] Vec4 tilt4_accel(const Tilt4Params& p, const Tilt4State& x, const Vec3& u);
 /// State derivative x' = (q', q''), (B.10).
 [[nodiscard]] Tilt4State tilt4_derivative(const Tilt4Params& p, const Tilt4State& x, const Vec3& u);
+/// As above with extra generalized forces Q_e added to the right-hand side of (B.4) (the twin's
+/// link torques, tilt4_link_torques()). A separate overload, so the nominal path is untouched.
+[[nodiscard]] Tilt4State tilt4_derivative(const Tilt4Params& p, const Tilt4State& x, const Vec3& u, const Vec4& q_e);
+/// Generalized forces of LinkTorques (types.h, rigid3 sign: theta_r = -theta): a torque T on the
+/// link is -T on tilt4's theta; a relative one's reaction, +T_rel, turns the beam (phi), as Q_f does.
+[[nodiscard]] inline Vec4 tilt4_link_torques(const LinkTorques& t) {
+  return Vec4{0.0, t.relative, 0.0, -(t.relative + t.absolute)};
+}
 
 /// tilt4 inputs (i_Y1, i_Y2, i_X) from the amplifier currents.
 [[nodiscard]] inline Vec3 tilt4_input(const MachineCurrents& i) { return Vec3{i.i_y1, i.i_y2, i.i_x}; }

@@ -23,4 +23,13 @@ struct MachineCurrents {
   double i_y2 = 0.0;
 };
 
+/// Torques on the link that the rigid-body models leave out (the digital twin's bearing friction
+/// and gravity, common/twin), both positive in rigid3's theta direction (3.2) [N m].
+///   relative: acts between link and X carriage (a bearing torque; its reaction turns the beam in tilt4)
+///   absolute: acts on the link alone (gravity in a tilted plane; its pivot force is neglected)
+struct LinkTorques {
+  double relative = 0.0;
+  double absolute = 0.0;
+};
+
 }  // namespace hdrive

@@ -55,7 +55,6 @@ class SimNode {
 
  private:
   std::unique_ptr<Plant> plant_;
-  const Tilt4Plant* tilt4_ = nullptr;  // set when the plant has a beam tilt to report
   SimNodeConfig config_;
   std::uint64_t seq_ = 0;
   std::uint64_t last_command_seq_ = 0;
