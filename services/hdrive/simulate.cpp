@@ -40,7 +40,7 @@ int simulate(int argc, const char* const* argv) {
   p.option("rate", &rate, "HZ", "control rate (default 2000)", 1.0, 100000.0);
   p.option("substeps", &substeps, "N", "RK4 sub-steps per period (default 1)", 1, 1000);
   p.option("current-limit", &current_limit, "A", "amplifier limit (default: servo's 5 A for vimfc, none for ideal)", 0.0, 1000.0);
-  p.option("params", &params, "FILE", "plant parameter file (default: built-in Table 4.1 / Table B.2)");
+  p.option("params", &params, "FILE", "plant parameter file (default: built-in Table 4.1 / Table B.2; sim/params/rig.yaml: the digital twin)");
   p.option("out", &out, "FILE", "run log to write (default run.db)");
   p.flag("overwrite", &overwrite, "replace an existing log file");
   p.flag("quiet", &quiet, "no progress lines");
@@ -66,8 +66,9 @@ int simulate(int argc, const char* const* argv) {
     }
     c.rigid3 = loaded.rigid3;
     c.tilt4 = loaded.tilt4;
+    c.twin = loaded.effects;
   }
-  params_yaml = c.plant == sim::PlantKind::tilt4 ? to_yaml(c.tilt4) : to_yaml(c.rigid3);
+  params_yaml = (c.plant == sim::PlantKind::tilt4 ? to_yaml(c.tilt4) : to_yaml(c.rigid3)) + effects_yaml(c.twin);
 
   if (overwrite) std::filesystem::remove(out);
   sim::ClosedLoop loop(c);

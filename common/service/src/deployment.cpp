@@ -240,6 +240,7 @@ DeploymentConfig load_deployment(const std::string& path) {
     }
     c.rigid3 = p.rigid3;
     c.tilt4 = p.tilt4;
+    c.twin = p.effects;
   }
   c.substeps = sim.integer("substeps", 1, 1, 1000);
   settings_of(sim, "sim");

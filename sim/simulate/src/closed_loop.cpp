@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "hdrive/control/experiments.h"
+#include "hdrive/twin/twin_plant.h"
 
 namespace hdrive::sim {
 namespace {
@@ -25,6 +26,10 @@ void validate(const SimulationConfig& c) {
 
 std::unique_ptr<Plant> make_plant(const SimulationConfig& c) {
   validate(c);
+  if (c.twin.any()) {
+    if (c.plant == PlantKind::tilt4) return std::make_unique<twin::Tilt4Twin>(c.tilt4, c.twin, 1.0 / c.rate, MachineGeometry{}, c.substeps);
+    return std::make_unique<twin::Rigid3Twin>(c.rigid3, c.twin, 1.0 / c.rate, MachineGeometry{}, c.substeps);
+  }
   if (c.plant == PlantKind::tilt4) return std::make_unique<Tilt4Plant>(c.tilt4, MachineGeometry{}, c.substeps);
   return std::make_unique<Rigid3Plant>(c.rigid3, MachineGeometry{}, c.substeps);
 }

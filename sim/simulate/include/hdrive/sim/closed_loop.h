@@ -17,6 +17,7 @@
 #include "hdrive/nodes/setpoint_ring.h"
 #include "hdrive/nodes/sim_node.h"
 #include "hdrive/nodes/supervisor_node.h"
+#include "hdrive/twin/twin_effects.h"
 
 namespace hdrive::sim {
 
@@ -32,6 +33,7 @@ struct SimulationConfig {
   int substeps = 1;                      ///< RK4 sub-steps per period
   Rigid3Params rigid3{};                 ///< plant parameters when plant = rigid3
   Tilt4Params tilt4{};                   ///< plant parameters when plant = tilt4
+  twin::TwinEffects twin{};              ///< the digital twin's effects (docs/twin.md); all off: the nominal plant
   Rigid3Params controller_model{};       ///< the IO law's model (Table 4.1)
   double current_limit = 0.0;            ///< amplifier limit [A]; 0: servo default (vimfc), none (ideal)
 };
@@ -46,7 +48,8 @@ struct SampleRecord {
   signals::PlantTruth truth;
 };
 
-/// Builds the plant named by the configuration (throws std::invalid_argument when invalid).
+/// Builds the plant named by the configuration (throws std::invalid_argument when invalid): the
+/// nominal model, or, when any twin effect is on, a twin::TwinPlant around it.
 [[nodiscard]] std::unique_ptr<Plant> make_plant(const SimulationConfig& config);
 /// Node configurations derived from a simulation configuration; the services use the same.
 [[nodiscard]] nodes::SimNodeConfig sim_node_config(const SimulationConfig& config);
