@@ -194,3 +194,61 @@ TEST_F(PlantParamsErrors, WrongModelForTypedLoader) {
 
 }  // namespace
 }  // namespace hdrive
+
+namespace hdrive {
+namespace {
+
+TEST(TwinParams, RigYamlSwitchesEveryEffectOn) {
+  const PlantParams p = load_plant_params(params_file("rig.yaml"));
+  ASSERT_EQ(p.model, ModelKind::tilt4);
+  const twin::TwinEffects& e = p.effects;
+  EXPECT_TRUE(e.any_axis_friction());
+  EXPECT_TRUE(e.bearing.active());
+  EXPECT_TRUE(e.cogging.active());
+  EXPECT_TRUE(e.gravity.active());
+  EXPECT_TRUE(e.modes[0].active() && e.modes[1].active());
+  EXPECT_EQ(e.modes[0].frequency, 85.0);
+  EXPECT_EQ(e.modes[1].frequency, 155.0);
+  EXPECT_GT(e.sensors.resolution[3], 0.0);
+  EXPECT_EQ(e.sensors.seed, 17u);
+  EXPECT_EQ(e.amplifier.delay_samples, 1);
+  EXPECT_EQ(e.substeps, 8);
+}
+
+TEST(TwinParams, TheNominalFilesHaveNoEffectAndWriteNoEffectKey) {
+  for (const char* f : {"tilt4-rig.yaml", "tilt4-appendix-b.yaml", "rigid3-table-4-1.yaml"}) {
+    const PlantParams p = load_plant_params(params_file(f));
+    EXPECT_FALSE(p.effects.any()) << f;
+    EXPECT_EQ(effects_yaml(p.effects), "") << f;
+  }
+}
+
+TEST(TwinParams, EffectsRoundTripThroughYaml) {
+  const PlantParams p = load_plant_params(params_file("rig.yaml"));
+  const PlantParams back = parse_plant_params(to_yaml(p.tilt4) + effects_yaml(p.effects), "log");
+  EXPECT_EQ(effects_yaml(back.effects), effects_yaml(p.effects));
+  EXPECT_EQ(back.effects.bearing.stiction, p.effects.bearing.stiction);
+  EXPECT_EQ(back.effects.sensors.resolution[3], p.effects.sensors.resolution[3]);
+}
+
+TEST(TwinParams, BadEffectKeysAreErrors) {
+  const std::string base = to_yaml(Tilt4Params{});
+  const auto error = [&](const std::string& extra) {
+    try {
+      (void)parse_plant_params(base + extra, "t.yaml");
+    } catch (const ParamsError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("friction_x_colomb: 1.0\n").find("unknown key 'friction_x_colomb'"), std::string::npos);
+  EXPECT_NE(error("friction_x_coulomb: -1.0\n").find("must be >= 0"), std::string::npos);
+  EXPECT_NE(error("delay_samples: 9\n").find("must be in 0..4"), std::string::npos);
+  EXPECT_NE(error("delay_samples: 0.5\n").find("expected an integer"), std::string::npos);
+  EXPECT_NE(error("friction_y1_coulomb: 5.0\nfriction_y1_stiction: 4.0\n").find("stiction must be >="), std::string::npos);
+  EXPECT_NE(error("cogging_amplitude: 4.0\n").find("pitch"), std::string::npos);
+  EXPECT_EQ(error("gravity_angle: -0.5\ngravity_torque: 1e-3\n"), "");
+}
+
+}  // namespace
+}  // namespace hdrive
