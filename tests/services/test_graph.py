@@ -36,10 +36,10 @@ REALTIME["servo"]["sample_timeout"] = 100
 
 # --- lockstep through hdrive launch ------------------------------------------------------------
 
-def launch_lockstep(g, name, experiment, duration):
+def launch_lockstep(g, name, experiment, duration, extra=None):
     """hdrive launch of the five-process graph in lockstep; returns the Log."""
     db = os.path.join(g.work, name + ".db")
-    cfg = write_config(os.path.join(g.work, name + ".yaml"), g.domain, "lockstep", experiment, duration, db)
+    cfg = write_config(os.path.join(g.work, name + ".yaml"), g.domain, "lockstep", experiment, duration, db, extra=extra)
     p = g.start("launch-" + name, [os.path.join(g.bin, "hdrive"), "launch", cfg, "--domain", str(g.domain)])
     code = p.wait(timeout=600)
     if code != 0:
@@ -48,10 +48,10 @@ def launch_lockstep(g, name, experiment, duration):
     return Log(db)
 
 
-def simulate(g, name, experiment, duration):
+def simulate(g, name, experiment, duration, args=()):
     db = os.path.join(g.work, name + ".db")
     subprocess.run([os.path.join(g.bin, "hdrive"), "simulate", "--experiment", experiment, "--duration",
-                    str(duration), "--params", PARAMS, "--out", db, "--overwrite", "--quiet"],
+                    str(duration), "--params", PARAMS, "--out", db, "--overwrite", "--quiet", *args],
                    check=True, timeout=300, stdout=subprocess.DEVNULL)
     return Log(db)
 
@@ -123,6 +123,27 @@ def periodic_lockstep(g, c):
     c.check(rms_late < 0.8 * rms_early, "libration decays: RMS(theta' + w) %.3f (30..40 s) < 0.8 * %.3f (10..20 s)"
             % (rms_late, rms_early))
     same_tables(c, log, simulate(g, "periodic-simulate", "periodic", duration), "graph vs hdrive simulate")
+
+
+def chained_lockstep(g, c):
+    """Appendix A's chained form chosen in the deployment file (services.servo.controller: chained),
+    20 s lockstep from Figure A.2 (a): the graph logs the samples `hdrive simulate --controller
+    chained` computes, and the switch-off (A.1), about 14 s in, leaves the amplifiers off with zero
+    current to the end."""
+    duration = 20.0
+    log = launch_lockstep(g, "chained", "stabilise", duration, extra={"servo": {"controller": "chained"}})
+    n = int(round(duration * 2000))
+    c.check(log.one("SELECT COUNT(*) FROM measured_state") == n, "every sample of %.0f s logged once" % duration)
+    no_gaps(c, log, "graph")
+    c.check(log.meta("controller") == "chained", "the log names the controller (%s)" % log.meta("controller"))
+    on = log.one("SELECT MAX(t) FROM current_command WHERE enable = 1")
+    c.check(on is not None and 1.0 < on < duration - 1.0, "the amplifiers drove, then went off at %s s" % on)
+    live = log.one("SELECT COUNT(*) FROM current_command WHERE t > ? AND (enable != 0 OR i_x != 0 OR i_y1 != 0 "
+                   "OR i_y2 != 0)", on if on is not None else 0.0)
+    after = log.one("SELECT COUNT(*) FROM current_command WHERE t > ?", on if on is not None else 0.0)
+    c.check(after > 0 and live == 0, "after the switch-off every command (%d) is off with zero current" % after)
+    same_tables(c, log, simulate(g, "chained-simulate", "stabilise", duration, ("--controller", "chained")),
+                "graph vs hdrive simulate --controller chained")
 
 
 def constant_lockstep(g, c):
@@ -724,7 +745,7 @@ def roudi_killed(g, c):
     c.check(("enable done, state hold",) in acks, "the restarted graph logged the accepted enable (%s)" % acks)
 
 
-GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, constant_lockstep, repeatable_under_load, kill_supervisor_and_restart,
+GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, constant_lockstep, chained_lockstep, repeatable_under_load, kill_supervisor_and_restart,
                                   kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs, logger_disk_full, roudi_killed,
                                   realtime_2min_no_gaps)}
 
