@@ -1,16 +1,17 @@
 // hdrive simulate: the closed loop in one process, as fast as the CPU allows.
-#include <chrono>
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/log/log_reader.h"
-#include "hdrive/log/log_writer.h"
 #include "hdrive/params/plant_params.h"
 #include "hdrive/sim/closed_loop.h"
-#include "hdrive/sim/run_log.h"
+#include "hdrive/sim/logged_run.h"
 #include "hdrive/sim/run_summary.h"
 #include "subcommands.h"
 
@@ -23,13 +24,25 @@ std::string command_line(int argc, const char* const* argv) {
   return s;
 }
 
+std::vector<std::string> split_list(const std::string& list) {
+  std::vector<std::string> items;
+  std::size_t start = 0;
+  while (start <= list.size() && !list.empty()) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    if (comma > start) items.push_back(list.substr(start, comma - start));
+    start = comma + 1;
+  }
+  return items;
+}
+
 }  // namespace
 
 int simulate(int argc, const char* const* argv) {
   std::string experiment, controller = "vimfc", plant = "rigid3", params, out = "run.db", handover = "off";
   double duration = 0.0, rate = 2000.0, current_limit = 0.0, theta_d_deg = 0.0;
   double alpha = ChainedFormConfig{}.alpha;
-  int substeps = 1;
+  std::string log_tables;
+  int substeps = 1, log_every = 1;
   bool overwrite = false, quiet = false, no_switch_off = false;
   cli::ArgParser p("hdrive simulate",
                    "Runs the report's experiment through the whole closed loop (supervisor, servo, plant)\n"
@@ -50,6 +63,10 @@ int simulate(int argc, const char* const* argv) {
   p.option("current-limit", &current_limit, "A", "amplifier limit (default: servo's 5 A for vimfc, none for ideal)", 0.0, 1000.0);
   p.option("params", &params, "FILE", "plant parameter file (default: built-in Table 4.1 / Table B.2)");
   p.option("out", &out, "FILE", "run log to write (default run.db)");
+  p.option("log-tables", &log_tables, "LIST",
+           "reduced log: only these comma-separated tables (of measured_state, servo_setpoint, "
+           "supervisor_telemetry, servo_telemetry, current_command, plant_truth); no summary");
+  p.option("log-every", &log_every, "N", "reduced log: only samples with seq % N == 0, and the last (default 1)", 1, 1000000);
   p.flag("overwrite", &overwrite, "replace an existing log file");
   p.flag("quiet", &quiet, "no progress lines");
   p.epilog("Example: hdrive simulate --experiment periodic --controller ideal --out /tmp/ideal.db");
@@ -84,35 +101,27 @@ int simulate(int argc, const char* const* argv) {
   }
   params_yaml = c.plant == sim::PlantKind::tilt4 ? to_yaml(c.tilt4) : to_yaml(c.rigid3);
 
-  if (overwrite) std::filesystem::remove(out);
-  sim::ClosedLoop loop(c);
-  {
-    log::LogWriter writer(out);
-    writer.set_meta("command_line", command_line(argc, argv));
-    writer.set_meta("plant_params", params_yaml);
-    writer.set_meta("controller_params", to_yaml(c.controller_model));
-    writer.set_meta("experiment", experiment);
-    writer.set_meta("controller", controller);
-    writer.set_meta("rate_hz", std::to_string(rate));
-    sim::RunLog runlog(writer);
-    sim::SampleRecord record;
-    const auto wall0 = std::chrono::steady_clock::now();
-    auto last_progress = wall0;
-    while (loop.step(record)) {
-      runlog.write(record);
-      const auto now = std::chrono::steady_clock::now();
-      if (!quiet && now - last_progress > std::chrono::seconds(2)) {
-        std::fprintf(stderr, "hdrive simulate: t = %.2f of %.2f s\n", record.measured.t, loop.duration());
-        last_progress = now;
-      }
-    }
-    writer.close();
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    std::printf("hdrive simulate: %s, %s controller, %s plant, %.0f Hz: %.2f s simulated in %.2f s wall\n",
-                experiment.c_str(), controller.c_str(), plant.c_str(), rate, loop.duration(), wall);
-    if (loop.supervisor().state() == signals::SupervisorState::fault) {
-      std::printf("supervisor fault: %s\n", loop.supervisor().fault_reason().c_str());
-    }
+  sim::LoggedRunOptions run;
+  run.overwrite = overwrite;
+  run.progress = !quiet;
+  run.log.tables = split_list(log_tables);
+  run.log.every = static_cast<std::uint64_t>(log_every);
+  run.meta = {{"command_line", command_line(argc, argv)},
+              {"plant_params", params_yaml},
+              {"controller_params", to_yaml(c.controller_model)},
+              {"experiment", experiment},
+              {"controller", controller},
+              {"rate_hz", std::to_string(rate)}};
+  // Only a reduced log says so: a full log's _meta stays as it was.
+  if (!log_tables.empty()) run.meta.emplace_back("log_tables", log_tables);
+  if (log_every > 1) run.meta.emplace_back("log_every", std::to_string(log_every));
+  const sim::LoggedRun r = sim::run_logged(c, out, run);
+  std::printf("hdrive simulate: %s, %s controller, %s plant, %.0f Hz: %.2f s simulated in %.3f s wall\n",
+              experiment.c_str(), controller.c_str(), plant.c_str(), rate, r.simulated, r.wall);
+  if (r.fault) std::printf("supervisor fault: %s\n", r.fault_reason.c_str());
+  if (!log_tables.empty() || log_every > 1) {  // the summary needs three full tables
+    std::printf("log: %s (reduced)\n", out.c_str());
+    return 0;
   }
   const log::LogReader reader(out);
   std::printf("%s", sim::format_summary(sim::summarize(reader)).c_str());

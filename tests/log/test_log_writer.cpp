@@ -62,6 +62,57 @@ std::string query_one(const std::string& path, const std::string& sql) {
   return result;
 }
 
+// batch_rows changes how rows reach the file, not what the file holds: the same random rows
+// (NaN payloads, signed zeros, both append overloads) give the same cells, types included, and
+// counts say every row is committed once.
+TEST(LogWriter, BatchedInsertsStoreTheSameCells) {
+  TempDir dir;
+  std::string paths[2];
+  for (const std::size_t batch : {std::size_t{1}, std::size_t{16}}) {
+    const std::string path = dir.file("batch-" + std::to_string(batch) + ".db");
+    paths[batch == 1 ? 0 : 1] = path;
+    std::mt19937_64 rng(7);
+    LogWriter writer(path, {.commit_rows = 97, .batch_rows = batch});
+    const TableHandle a = writer.add_table(numeric_spec());
+    TableSpec other = numeric_spec();
+    other.name = "measured_state";
+    const TableHandle b = writer.add_table(other);
+    for (int r = 0; r < 1001; ++r) {  // 1001 = 62 batches of 16 and 9 rows
+      double reals[5];
+      for (double& x : reals) x = std::bit_cast<double>(rng());
+      if (r == 3) reals[2] = -0.0;
+      const Value row[] = {reals[0], static_cast<std::int64_t>(rng()), reals[1], reals[2], reals[3]};
+      writer.append(a, row);
+      const double doubles[] = {reals[4], static_cast<double>(r), reals[1], reals[2], reals[3]};
+      writer.append(b, doubles);
+    }
+    writer.flush();
+    EXPECT_EQ(writer.counts(a).committed, 1001U);
+    EXPECT_EQ(writer.counts(b).committed, 1001U);
+    EXPECT_EQ(writer.counts(a).pending + writer.counts(b).pending, 0U);
+    writer.close();
+  }
+  for (const char* table : {"plant_truth", "measured_state"}) {
+    // Storage classes (and values as quote() prints them); the bits are compared below.
+    const std::string sql = std::string("SELECT group_concat(typeof(t)||typeof(seq)||typeof(r_x)||typeof(r_y)||typeof(theta)||"
+                                        "quote(t)||quote(seq)||quote(r_x)||quote(r_y)||quote(theta), ';') FROM ") + table;
+    const std::string one = query_one(paths[0], sql), batched = query_one(paths[1], sql);
+    EXPECT_FALSE(one.empty());
+    EXPECT_EQ(one, batched) << table;
+  }
+  for (const char* table : {"plant_truth", "measured_state"}) {
+    const LogReader ra(paths[0]), rb(paths[1]);
+    const TableData da = ra.read(table), db = rb.read(table);
+    ASSERT_EQ(da.rows(), 1001U);
+    ASSERT_EQ(db.rows(), da.rows());
+    for (std::size_t c = 0; c < da.columns.size(); ++c) {
+      for (std::size_t r = 0; r < da.rows(); ++r) {
+        expect_same_bits(da.columns[c].values[r], db.columns[c].values[r], std::string(table) + " row " + std::to_string(r));
+      }
+    }
+  }
+}
+
 TEST(LogWriter, RandomBitPatternsRoundTripUnderTheNanRule) {
   TempDir dir;
   const std::string path = dir.file("run.db");

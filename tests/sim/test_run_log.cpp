@@ -3,15 +3,19 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hdrive/log/log_reader.h"
 #include "hdrive/log/log_writer.h"
 #include "hdrive/signals/log_rows.h"
 #include "hdrive/sim/closed_loop.h"
+#include "hdrive/sim/logged_run.h"
 #include "hdrive/sim/run_log.h"
 #include "hdrive/sim/run_summary.h"
 
@@ -96,6 +100,74 @@ TEST(RunLog, EveryTopicEverySample) {
   expect_table_holds(reader, records, &SampleRecord::command);
   expect_table_holds(reader, records, &SampleRecord::truth);
   fs::remove_all(path.parent_path());
+}
+
+/// Row k of `table` as bit patterns (INTEGER cells as the double LogReader gives, NaN = NULL).
+std::vector<std::uint64_t> row_bits(const log::TableData& table, std::size_t k) {
+  std::vector<std::uint64_t> bits;
+  for (const auto& column : table.columns) bits.push_back(std::bit_cast<std::uint64_t>(column.values[k]));
+  return bits;
+}
+
+/// A chained-form run: 2.1 s at 2 kHz = 4200 samples, 25200 rows: two commits (10000 rows) in
+/// the middle of batches and a last batch of 4200 % 64 = 40 rows.
+SimulationConfig chained_run() {
+  SimulationConfig c;
+  c.controller = ControllerKind::chained;
+  c.experiment = "stabilise";
+  c.duration = 2.1;
+  return c;
+}
+
+// hdrive simulate's log (run_logged: batched multi-row INSERTs) holds the same rows as the
+// row-by-row writer it replaced: every table, every row, every cell's bits.
+TEST(RunLog, BatchedLogEqualsRowByRowLog) {
+  const SimulationConfig c = chained_run();
+  const fs::path reference = temp_log("row-by-row.db"), batched = temp_log("batched.db");
+  (void)run_and_log(c, reference);
+  (void)run_logged(c, batched.string());
+  const log::LogReader a(reference.string()), b(batched.string());
+  for (const char* topic : kRunLogTables) {
+    const auto ta = a.read(topic), tb = b.read(topic);
+    ASSERT_EQ(ta.rows(), 4200u) << topic;
+    ASSERT_EQ(tb.rows(), ta.rows()) << topic;
+    for (std::size_t k = 0; k < ta.rows(); ++k) ASSERT_EQ(row_bits(tb, k), row_bits(ta, k)) << topic << " row " << k;
+  }
+  fs::remove_all(reference.parent_path());
+}
+
+// A reduced log keeps the named tables only, the samples with seq % every == 0 and the last
+// one, each row equal to the full log's row of that sample.
+TEST(RunLog, ReducedLogRowsAreTheFullLogsRows) {
+  const SimulationConfig c = chained_run();
+  const fs::path full = temp_log("full.db"), reduced = temp_log("reduced.db");
+  (void)run_logged(c, full.string());
+  LoggedRunOptions options;
+  options.log.tables = {"plant_truth", "supervisor_telemetry"};
+  options.log.every = 64;
+  (void)run_logged(c, reduced.string(), options);
+  const log::LogReader a(full.string()), b(reduced.string());
+  auto topics = b.topics();
+  std::sort(topics.begin(), topics.end());
+  EXPECT_EQ(topics, (std::vector<std::string>{"plant_truth", "supervisor_telemetry"}));
+  for (const char* topic : {"plant_truth", "supervisor_telemetry"}) {
+    const auto ta = a.read(topic), tb = b.read(topic);
+    std::vector<std::size_t> kept;  // full-log rows (row k is sample seq k) the reduced log keeps
+    for (std::size_t k = 0; k < ta.rows(); k += 64) kept.push_back(k);
+    if (kept.back() != ta.rows() - 1) kept.push_back(ta.rows() - 1);
+    ASSERT_EQ(tb.rows(), kept.size()) << topic;
+    ASSERT_EQ(kept.size(), 4200u / 64 + 2);  // 0, 64, ..., 4160 and the last, 4199
+    for (std::size_t i = 0; i < kept.size(); ++i) {
+      // The sample's seq: plant_truth's own, the telemetry's measured_seq (its seq is its own count).
+      const char* sample_seq = std::string_view(topic) == "plant_truth" ? "seq" : "measured_seq";
+      EXPECT_EQ(tb.column(sample_seq).values[i], static_cast<double>(kept[i])) << topic;
+      ASSERT_EQ(row_bits(tb, i), row_bits(ta, kept[i])) << topic << " sample " << kept[i];
+    }
+  }
+  LoggedRunOptions unknown;
+  unknown.log.tables = {"plant"};
+  EXPECT_THROW((void)run_logged(c, temp_log("bad.db").string(), unknown), std::invalid_argument);
+  fs::remove_all(full.parent_path());
 }
 
 TEST(RunSummary, ReportsWhatTheSamplesSay) {

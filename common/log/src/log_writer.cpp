@@ -1,5 +1,7 @@
 #include "hdrive/log/log_writer.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <ctime>
 #include <filesystem>
@@ -72,7 +74,20 @@ struct LogWriter::Impl {
     detail::Statement insert;
     bool has_text = false;
     std::optional<std::size_t> seq_column;  // an INTEGER column named seq
+    detail::Statement insert_batch;          // batch_rows rows per statement (batch_rows > 1, no TEXT)
+    std::vector<Value> batched;              // cells of the rows waiting for insert_batch
   };
+
+  [[nodiscard]] bool batches(const Table& t) const { return options.batch_rows > 1 && !t.has_text; }
+
+  /// Binds cell as the single-row path does (NaN -> NULL), so batching stores the same values.
+  static void bind_cell(sqlite3_stmt* stmt, int index, const Value& v) noexcept {
+    if (const double* d = std::get_if<double>(&v)) {
+      bind_double(stmt, index, *d);
+    } else {
+      sqlite3_bind_int64(stmt, index, std::get<std::int64_t>(v));
+    }
+  }
 
   Impl(const std::string& path, WriterOptions opts)
       : options(opts), db(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, "cannot create log file") {}
@@ -130,6 +145,7 @@ struct LogWriter::Impl {
     // SQLite may already have rolled back (SQLITE_FULL, SQLITE_IOERR); a rollback needs no space.
     if (sqlite3_get_autocommit(db.get()) == 0) sqlite3_exec(db.get(), "ROLLBACK", nullptr, nullptr, nullptr);
     in_transaction = false;
+    for (Table& t : tables) t.batched.clear();
     for (Counter& c : counters) c.abandon();
     gaps.abandon();
   }
@@ -142,19 +158,27 @@ struct LogWriter::Impl {
     transaction_start = Clock::now();
   }
 
-  /// Steps the bound insert statement of table index and commits when the batch is full or old
-  /// enough. The row counts as pending before the step, so a storage failure counts it lost.
-  void insert(std::size_t index, const RowMark& mark) {
-    const Table& t = tables[index];
-    Counter& counter = counters[index];
-    counter.add_pending(mark);
-    sqlite3_stmt* stmt = t.insert.get();
+  /// Steps a bound insert statement of table index holding `count` rows. Those rows count as
+  /// pending before the step, so a storage failure counts them lost.
+  void step_insert(std::size_t index, sqlite3_stmt* stmt, std::size_t count) {
     const int rc = sqlite3_step(stmt);
-    sqlite3_reset(stmt);
-    sqlite3_clear_bindings(stmt);
+    sqlite3_reset(stmt);  // every parameter is bound again for the next row: no clear_bindings
     if (rc != SQLITE_DONE) {
-      if (detail::storage_failure(rc) == StorageFailure::none) --counter.counts.pending;  // not in the file, not lost
-      fail("appending to table '" + t.spec.name + "'");
+      if (detail::storage_failure(rc) == StorageFailure::none) counters[index].counts.pending -= count;  // not in the file, not lost
+      fail("appending to table '" + tables[index].spec.name + "'");
+    }
+  }
+
+  /// Inserts the row bound to table index's single-row statement, or queues `row` for its batch
+  /// statement; commits when the transaction is full or old enough.
+  void insert(std::size_t index, const RowMark& mark, std::span<const Value> row = {}) {
+    Table& t = tables[index];
+    counters[index].add_pending(mark);
+    if (batches(t)) {
+      t.batched.insert(t.batched.end(), row.begin(), row.end());
+      if (t.batched.size() == options.batch_rows * t.spec.columns.size()) insert_batched(index);
+    } else {
+      step_insert(index, t.insert.get(), 1);
     }
     ++rows;
     ++rows_in_transaction;
@@ -164,8 +188,42 @@ struct LogWriter::Impl {
     }
   }
 
+  /// Inserts the queued rows of table index: a full batch with its multi-row statement, fewer
+  /// (before a commit) one by one.
+  void insert_batched(std::size_t index) {
+    Table& t = tables[index];
+    const std::size_t columns = t.spec.columns.size();
+    const std::size_t count = t.batched.size() / columns;
+    if (count == 0) return;
+    if (count == options.batch_rows) {
+      if (!t.insert_batch.get()) t.insert_batch = db.prepare(batch_insert_sql(t.spec, count));
+      for (std::size_t i = 0; i < t.batched.size(); ++i) bind_cell(t.insert_batch.get(), static_cast<int>(i + 1), t.batched[i]);
+      t.batched.clear();
+      step_insert(index, t.insert_batch.get(), count);
+      return;
+    }
+    std::vector<Value> rest;  // out of the queue first: a failing step must not leave rows to insert twice
+    rest.swap(t.batched);
+    for (std::size_t r = 0; r < count; ++r) {
+      for (std::size_t i = 0; i < columns; ++i) bind_cell(t.insert.get(), static_cast<int>(i + 1), rest[r * columns + i]);
+      step_insert(index, t.insert.get(), count - r);
+    }
+    rest.clear();
+    t.batched.swap(rest);  // keep the capacity
+  }
+
+  static std::string batch_insert_sql(const TableSpec& spec, std::size_t count) {
+    std::string row = "(?";
+    for (std::size_t i = 1; i < spec.columns.size(); ++i) row += ", ?";
+    row += ")";
+    std::string sql = "INSERT INTO " + detail::quote(spec.name) + " VALUES" + row;
+    for (std::size_t r = 1; r < count; ++r) sql += "," + row;
+    return sql;
+  }
+
   void commit() {
     if (!in_transaction) return;
+    for (std::size_t i = 0; i < tables.size(); ++i) insert_batched(i);
     if (sqlite3_exec(db.get(), "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) fail("committing");
     in_transaction = false;
     for (Counter& c : counters) c.commit();
@@ -238,7 +296,8 @@ TableHandle LogWriter::add_table(const TableSpec& spec) {
     db.step(document);
     sqlite3_reset(stmt);
   }
-  impl_->tables.push_back({spec, db.prepare(insert + ")"), has_text, seq_column(spec)});
+  impl_->tables.push_back({spec, db.prepare(insert + ")"), has_text, seq_column(spec), {}, {}});
+  if (impl_->batches(impl_->tables.back())) impl_->tables.back().batched.reserve(impl_->options.batch_rows * spec.columns.size());
   impl_->counters.emplace_back();
   return TableHandle{impl_->tables.size() - 1};
 }
@@ -263,10 +322,17 @@ void LogWriter::append(TableHandle table, std::span<const double> row) {
                                 "' has TEXT columns: append a row of Value");
   }
   impl_->begin_if_needed();
+  const RowMark mark{row[0], t.seq_column ? integral(row[*t.seq_column]) : std::nullopt};
+  if (impl_->batches(t)) {
+    std::array<Value, kMaxColumns> cells;
+    std::copy(row.begin(), row.end(), cells.begin());
+    impl_->insert(table.index, mark, std::span<const Value>(cells.data(), row.size()));
+    return;
+  }
   for (std::size_t i = 0; i < row.size(); ++i) {
     bind_double(t.insert.get(), static_cast<int>(i + 1), row[i]);
   }
-  impl_->insert(table.index, {row[0], t.seq_column ? integral(row[*t.seq_column]) : std::nullopt});
+  impl_->insert(table.index, mark);
 }
 
 void LogWriter::append(TableHandle table, std::span<const Value> row) {
@@ -282,6 +348,10 @@ void LogWriter::append(TableHandle table, std::span<const Value> row) {
     }
   }
   impl_->begin_if_needed();
+  if (impl_->batches(t)) {
+    impl_->insert(table.index, row_mark(row, t.seq_column), row);
+    return;
+  }
   sqlite3_stmt* stmt = t.insert.get();
   for (std::size_t i = 0; i < row.size(); ++i) {
     const int index = static_cast<int>(i + 1);

@@ -16,7 +16,10 @@ Statement& Statement::operator=(Statement&& other) noexcept {
 }
 
 Db::Db(const std::string& path, int flags, std::string_view what) : path_(path) {
-  const int rc = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
+  // NOMUTEX: a connection is used by one thread at a time (AsyncLogWriter holds its mutex around
+  // its writer), so SQLite's per-call connection mutex is pure cost: a third of a logged row's
+  // instructions in hdrive simulate.
+  const int rc = sqlite3_open_v2(path.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr);
   if (rc != SQLITE_OK) {
     const std::string reason = db_ != nullptr ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
     sqlite3_close(db_);

@@ -74,7 +74,7 @@ ClosedLoop::ClosedLoop(const SimulationConfig& c)
       supervisor_(supervisor_node_config(c)),
       servo_(servo_node_config(c)) {
   const Experiment e = find_experiment(c);
-  plant_.reset(link_state_of(e.x0));
+  plant_.reset(link_state_of(c.initial_state.value_or(e.x0)));
   for (const auto& cmd : {nodes::operator_command(signals::CommandKind::enable),
                           nodes::operator_command(signals::CommandKind::start, c.experiment)}) {
     const auto ack = supervisor_.handle(cmd);

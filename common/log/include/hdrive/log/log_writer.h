@@ -26,6 +26,11 @@ struct WriterOptions {
   std::size_t commit_rows = 10000;
   std::chrono::duration<double> commit_interval{1.0};  // [s]
   bool overwrite = false;  // false: refuse to open an existing file
+  /// Rows of a table (without TEXT columns) inserted by one multi-row INSERT: appended rows wait
+  /// in memory (pending) until batch_rows of that table are there or the transaction commits.
+  /// The table's rows, their order and rowids are the same for every batch_rows; a batch costs
+  /// one statement execution instead of batch_rows (hdrive simulate: 64; 1: a statement per row).
+  std::size_t batch_rows = 1;
 };
 
 /// Why the file stopped growing: SQLite reported SQLITE_FULL (disk or quota full, or the journal

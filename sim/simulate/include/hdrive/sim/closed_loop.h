@@ -9,6 +9,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "hdrive/model/plant.h"
@@ -38,6 +39,7 @@ struct SimulationConfig {
   Rigid3Params controller_model{};       ///< the IO law's model (Table 4.1)
   double current_limit = 0.0;            ///< amplifier limit [A]; 0: servo default (vimfc, chained), none (ideal)
   ChainedFormConfig chained{};           ///< chained: target, alpha, hand-over, gains (model and period from above)
+  std::optional<Rigid3State> initial_state;  ///< replaces the experiment's x0 (studies perturb it)
 };
 
 /// Everything one sample produced, as the graph's topics carry it.

@@ -1,0 +1,41 @@
+#include "hdrive/sim/logged_run.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "hdrive/log/log_writer.h"
+
+namespace hdrive::sim {
+
+LoggedRun run_logged(const SimulationConfig& config, const std::string& path, const LoggedRunOptions& options) {
+  ClosedLoop loop(config);
+  log::WriterOptions writer_options;
+  writer_options.overwrite = options.overwrite;
+  writer_options.batch_rows = kSimulationBatchRows;
+  log::LogWriter writer(path, writer_options);
+  for (const auto& [key, value] : options.meta) writer.set_meta(key, value);
+  RunLog runlog(writer, options.log);
+  SampleRecord record;
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto last_progress = wall0;
+  while (loop.step(record)) {
+    runlog.write(record);
+    if (options.progress) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_progress > std::chrono::seconds(2)) {
+        std::fprintf(stderr, "hdrive simulate: t = %.2f of %.2f s\n", record.measured.t, loop.duration());
+        last_progress = now;
+      }
+    }
+  }
+  runlog.finish(record);
+  writer.close();
+  LoggedRun r;
+  r.simulated = loop.duration();
+  r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.fault = loop.supervisor().state() == signals::SupervisorState::fault;
+  if (r.fault) r.fault_reason = loop.supervisor().fault_reason();
+  return r;
+}
+
+}  // namespace hdrive::sim
