@@ -17,6 +17,7 @@ struct Subcommand {
 
 constexpr Subcommand kSubcommands[] = {
     {"simulate", hdrive::tool::simulate, "the whole closed loop in one process, writing a run log"},
+    {"study", hdrive::tool::study, "Appendix A's repeated runs: parallel, seeded, a table of remaining errors"},
     {"analyze", hdrive::tool::analyze, "controllability and tracking-dynamics analyses (JSON)"},
     {"log", hdrive::tool::log, "list, export (CSV, MAT), plot a run log, its loop quality (JSON)"},
     {"launch", hdrive::tool::launch, "start the services of a deployment file and supervise them"},

@@ -16,7 +16,6 @@
 #include "subcommands.h"
 
 namespace hdrive::tool {
-namespace {
 
 std::string command_line(int argc, const char* const* argv) {
   std::string s = "hdrive";
@@ -34,8 +33,6 @@ std::vector<std::string> split_list(const std::string& list) {
   }
   return items;
 }
-
-}  // namespace
 
 int simulate(int argc, const char* const* argv) {
   std::string experiment, controller = "vimfc", plant = "rigid3", params, out = "run.db", handover = "off";

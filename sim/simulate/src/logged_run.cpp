@@ -29,12 +29,13 @@ LoggedRun run_logged(const SimulationConfig& config, const std::string& path, co
     }
   }
   runlog.finish(record);
-  writer.close();
   LoggedRun r;
-  r.simulated = loop.duration();
-  r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   r.fault = loop.supervisor().state() == signals::SupervisorState::fault;
   if (r.fault) r.fault_reason = loop.supervisor().fault_reason();
+  if (options.record_fault) writer.set_meta("supervisor_fault", r.fault_reason);
+  writer.close();
+  r.simulated = loop.duration();
+  r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;
 }
 

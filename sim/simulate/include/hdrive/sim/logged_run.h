@@ -19,6 +19,7 @@ struct LoggedRunOptions {
   std::vector<std::pair<std::string, std::string>> meta;  ///< _meta rows written before the samples
   bool overwrite = false;   ///< replace an existing file
   bool progress = false;    ///< a line on stderr every 2 s of wall time
+  bool record_fault = false;  ///< _meta supervisor_fault: the fault reason at the end ("" for none)
 };
 
 struct LoggedRun {
