@@ -139,6 +139,11 @@ TEST(MemoryBackend, LoansComeFromAFixedPoolOfEight) {
   Loan<Measured> again = w.loan();
   ASSERT_TRUE(again);
   EXPECT_EQ(again->seq, 0u);  // zero-filled again
+  // The status counts what is lent out (the soak's leak check): the pool is full again.
+  EXPECT_EQ(w.status().loans_outstanding, static_cast<std::int32_t>(detail::WriterCore::kMaxLoans));
+  ASSERT_EQ(w.publish(std::move(again)), WriteResult::ok);
+  loans.clear();  // a Loan given back unpublished ends the loan too
+  EXPECT_EQ(w.status().loans_outstanding, 0);
 }
 
 TEST(MemoryBackend, SupervisionIsTransientLocal) {

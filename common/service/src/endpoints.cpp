@@ -19,9 +19,9 @@ std::string program() {
 }  // namespace
 
 void report_fast_path(std::string_view topic, const transport::WriterStatus& s) {
-  std::fprintf(stderr, "%s: fast path: %.*s writer: %llu samples over iceoryx, %llu over DDS\n", program().c_str(),
-               static_cast<int>(topic.size()), topic.data(), static_cast<unsigned long long>(s.iox_samples),
-               static_cast<unsigned long long>(s.dds_samples));
+  std::fprintf(stderr, "%s: fast path: %.*s writer: %llu samples over iceoryx, %llu over DDS, %d loans outstanding\n",
+               program().c_str(), static_cast<int>(topic.size()), topic.data(), static_cast<unsigned long long>(s.iox_samples),
+               static_cast<unsigned long long>(s.dds_samples), s.loans_outstanding);
 }
 
 void report_fast_path(std::string_view topic, const transport::ReaderStatus& s) {

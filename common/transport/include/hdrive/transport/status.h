@@ -48,6 +48,7 @@ struct WriterStatus {
   std::int32_t network_readers = 0;      ///< matched readers not on this host's iceoryx (get DDS)
   std::uint64_t iox_samples = 0;         ///< samples published over the iceoryx fast path
   std::uint64_t dds_samples = 0;         ///< samples written to DDS
+  std::int32_t loans_outstanding = 0;    ///< loans taken and neither published nor released
 };
 
 namespace detail {

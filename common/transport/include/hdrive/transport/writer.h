@@ -54,7 +54,11 @@ class WriterCore {
 
   bool shm_in_use() const noexcept;
   bool loans_in_use() const noexcept;
-  WriterStatus status() const noexcept { return counters_.snapshot(); }
+  WriterStatus status() const noexcept {
+    WriterStatus s = counters_.snapshot();
+    s.loans_outstanding = outstanding_;
+    return s;
+  }
   bool wait_for_match(std::int32_t readers, std::chrono::nanoseconds timeout) const noexcept;
 
  private:
