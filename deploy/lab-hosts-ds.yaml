@@ -54,3 +54,6 @@ services:
   supervisor:
     host: control
     realtime: {policy: fifo, priority: 70, cpus: [1], lock_memory: true}
+    # [periods] 100 ms at 2 kHz without a sample before it latches "plant source dead": it sits
+    # across the network; the servo beside the plant holds after its own 10 ms (setpoint_timeout).
+    sample_timeout: 200

@@ -46,4 +46,7 @@ services:
     realtime: {policy: fifo, priority: 80, cpus: [1], lock_memory: true}
   supervisor:
     host: control
-    realtime: {policy: fifo, priority: 70, cpus: [1], lock_memory: true}   # a 10 ms stall of its answers faults the graph
+    realtime: {policy: fifo, priority: 70, cpus: [1], lock_memory: true}   # a 10 ms stall of its set-points makes the servo hold
+    # [periods] 100 ms at 2 kHz without a sample before it latches "plant source dead": it sits
+    # across the network; the servo beside the plant holds after its own 10 ms (setpoint_timeout).
+    sample_timeout: 200

@@ -112,7 +112,10 @@ int run_supervisor(service::ServiceContext& ctx) {
     }
   }
   const auto sample_timeout = duration_cast<nanoseconds>(
-      duration<double>(lockstep ? d.lockstep_timeout : d.sample_timeout_periods * period));
+      duration<double>(lockstep ? d.lockstep_timeout
+                                 : (d.supervisor_sample_timeout_periods > 0 ? d.supervisor_sample_timeout_periods
+                                                                            : d.sample_timeout_periods) *
+                                       period));
 
   if (!service::await_wiring(ctx)) return 0;
   ctx.status->set_detail(nodes::state_name(node.state()));

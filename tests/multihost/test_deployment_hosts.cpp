@@ -50,6 +50,16 @@ TEST(DeploymentHosts, PlacementPeersAndHostSettings) {
   EXPECT_THROW((void)services_on(d, "lab"), ConfigError);
 }
 
+TEST(DeploymentHosts, TheRemoteSupervisorWaitsLongerForSamplesThanTheServo) {
+  for (const char* file : {"/deploy/lab-hosts.yaml", "/deploy/lab-hosts-ds.yaml"}) {
+    const auto d = load_deployment(std::string(HDRIVE_SOURCE_DIR) + file);
+    EXPECT_EQ(d.sample_timeout_periods, 20) << file;
+    EXPECT_EQ(d.supervisor_sample_timeout_periods, 200) << file;
+  }
+  const auto local = load_deployment(std::string(HDRIVE_SOURCE_DIR) + "/deploy/sim-graph.yaml");
+  EXPECT_EQ(local.supervisor_sample_timeout_periods, 0);  // the servo's
+}
+
 TEST(DeploymentHosts, DiscoveryServerClientsGetNoHostPeerList) {
   const auto d = load_deployment(std::string(HDRIVE_SOURCE_DIR) + "/deploy/lab-hosts-ds.yaml");
   for (const char* name : {"sim", "servo", "supervisor", "logger"}) {

@@ -256,6 +256,7 @@ DeploymentConfig load_deployment(const std::string& path) {
   servo.finish();
 
   ConfigSection sup = services.section("supervisor");
+  d.supervisor_sample_timeout_periods = sup.integer("sample_timeout", 0, 0, 100000);
   settings_of(sup, "supervisor");
   sup.finish();
 

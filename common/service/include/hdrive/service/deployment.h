@@ -8,7 +8,7 @@
 //   services:
 //     sim:        {plant, params, substeps, watchdog_periods, realtime}
 //     servo:      {controller, current_limit, setpoint_timeout, sample_timeout, realtime}
-//     supervisor: {feedback, k0, k1, travel_limit, realtime}
+//     supervisor: {feedback, k0, k1, travel_limit, sample_timeout, realtime}
 //     logger:     {out, overwrite, realtime}
 //     bridge:     {config, realtime}               # hardware bridge (docs/bridge.md)
 //     telemetry:  {rate, realtime}                 # decimated stream for remote viewers
@@ -69,7 +69,11 @@ struct DeploymentConfig {
   std::vector<HostSettings> hosts;          ///< hosts:, in file order; empty = one machine
   bool fast_path_network = false;           ///< graph.fast_path: network
   // Service-specific values not part of the control behaviour.
-  int sample_timeout_periods = 20;          ///< servo/supervisor: samples missing this long = fault
+  int sample_timeout_periods = 20;          ///< servo (and supervisor): samples missing this long = fault
+  /// The supervisor's own (services.supervisor.sample_timeout); 0: sample_timeout_periods. A
+  /// supervisor on another host may wait longer: the servo beside the plant makes the currents
+  /// safe within its own timeout, so a short network stall is not yet a dead plant source.
+  int supervisor_sample_timeout_periods = 0;
   double lockstep_timeout = 2.0;            ///< [s] longest wait for a peer in lockstep before
                                             ///< treating it as missing
   std::string log_path = "run.db";          ///< logger output
