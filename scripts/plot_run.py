@@ -7,6 +7,9 @@ Writes, into --out DIR:
   errors_currents.png tracking errors e_r_x, e_r_y and the currents i_x, i_y1, i_y2
                       (like Figures 4.2 / 4.4)
   servo_errors.png    servo errors e_x, e_y1, e_y2, only if the log has servo_telemetry
+  spectrum.png        the residual motion's Welch spectrum (like Figure A.9), only with
+                      --spectrum CSV (written by `hdrive log spectrum --csv` or `hdrive log plot`):
+                      one curve per column, the marked frequencies as vertical lines
 
 Tables and columns read (IDL field names, SI units):
   plant_truth           t, r_x, r_y, theta, r_x_dot, r_y_dot, theta_dot, i_x, i_y1, i_y2
@@ -158,6 +161,58 @@ def plot_servo_errors(plt, servo, units, path):
     finish(plt, fig, axes, path, "Servo errors (set-point - measured)")
 
 
+def read_spectrum(path):
+    """(header text, [(label, Hz)], {column: [values]}) from a `hdrive log spectrum --csv` file."""
+    info, marks, names, data = "", [], None, None
+    try:
+        with open(path) as f:
+            for line in f:
+                line = line.strip()
+                if line.startswith("# mark,"):
+                    _, name, hz = line.split(",", 2)
+                    marks.append((name, float(hz)))
+                elif line.startswith("#"):
+                    info = line.lstrip("# ")
+                elif names is None:
+                    names = line.split(",")
+                    data = {n: [] for n in names}
+                elif line:
+                    for n, v in zip(names, line.split(",")):
+                        data[n].append(float(v))
+    except (OSError, ValueError) as error:
+        raise InputError("%s: not a spectrum CSV (%s)" % (path, error))
+    if not names or names[0] != "f" or len(names) < 2 or not data["f"]:
+        raise InputError("%s: no 'f,COLUMN...' header with rows" % path)
+    return info, marks, data
+
+
+def plot_spectrum(plt, spectrum, units, path):
+    info, marks, data = spectrum
+    columns = [n for n in data if n != "f"]
+    fig, grid = plt.subplots(len(columns), 1, figsize=(9, 2.4 * len(columns) + 1), sharex=True,
+                             squeeze=False)
+    axes = list(grid.flat)
+    # DC is the removed mean: left out so the log scales show the band (log f spreads the
+    # harmonics' marks as Figure A.9's do).
+    f = data["f"][1:]
+    for ax, name in zip(axes, columns):
+        ax.loglog(f, [max(p, 1e-300) for p in data[name][1:]], "-", label=name)
+        ax.set_ylabel("%s [%s^2/Hz]" % (name, units.get(name, "-")))
+        for k, (what, hz) in enumerate(marks):
+            mode = what.startswith("mode")
+            ax.axvline(hz, color="r" if mode else "0.6", linestyle="--" if mode else ":",
+                       linewidth=1.0 if mode else 0.7,
+                       label=("%s %.4g Hz" % (what, hz)) if mode or k == 0 else None)
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best", fontsize="small")
+    axes[-1].set_xlabel("f [Hz]")
+    fig.suptitle("Welch power spectrum: " + info, fontsize="small")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(
         description="Plot an hdrive run log (SQLite, docs/log-format.md) as PNG figures: "
@@ -168,6 +223,8 @@ def main(argv=None):
     parser.add_argument("file", metavar="FILE", help="run log written by hdrive (SQLite)")
     parser.add_argument("--out", metavar="DIR", required=True,
                         help="directory for the PNG files (created if missing)")
+    parser.add_argument("--spectrum", metavar="CSV",
+                        help="also draw spectrum.png from this `hdrive log spectrum --csv` file")
     args = parser.parse_args(argv)
 
     try:
@@ -175,6 +232,7 @@ def main(argv=None):
         plant = log.read(*PLANT)
         sup = log.read(*SUPERVISOR)
         servo = log.read(*SERVO) if log.has(SERVO[0]) else None
+        spectrum = read_spectrum(args.spectrum) if args.spectrum else None
     except InputError as error:
         sys.stderr.write("plot_run.py: %s\n" % error)
         return 2
@@ -188,7 +246,13 @@ def main(argv=None):
     plot_errors_currents(plt, plant, sup, units, written[1])
     if servo is not None:
         written.append(os.path.join(args.out, "servo_errors.png"))
-        plot_servo_errors(plt, servo, log.units(SERVO[0]), written[2])
+        plot_servo_errors(plt, servo, log.units(SERVO[0]), written[-1])
+    if spectrum is not None:
+        written.append(os.path.join(args.out, "spectrum.png"))
+        spectrum_units = dict(units)
+        for table in ("measured_state", "servo_telemetry"):
+            spectrum_units.update(log.units(table))
+        plot_spectrum(plt, spectrum, spectrum_units, written[-1])
     for path in written:
         print(path)
     return 0

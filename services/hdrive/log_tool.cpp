@@ -1,7 +1,9 @@
 // hdrive log: list, export, plot a run log and compute its loop-quality figures.
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <unistd.h>
@@ -45,12 +47,8 @@ int export_topic(int argc, const char* const* argv) {
   const log::LogReader reader(file);
   if (format == "mat") {
     log::export_mat(reader, topic, out.empty() ? topic + ".mat" : out);
-  } else if (out.empty()) {
-    log::export_csv(reader, topic, std::cout);
   } else {
-    std::ofstream f(out);
-    if (!f) throw std::runtime_error("cannot write " + out);
-    log::export_csv(reader, topic, f);
+    write_output(out, [&](std::ostream& o) { log::export_csv(reader, topic, o); });
   }
   return 0;
 }
@@ -64,18 +62,37 @@ int plot(int argc, const char* const* argv) {
   std::string file, out = ".";
   cli::ArgParser p("hdrive log plot",
                    "Draws the report's figures for a run as PNG files (states with references like\n"
-                   "Figures 4.1/4.3; tracking errors and currents like 4.2/4.4; servo errors).");
+                   "Figures 4.1/4.3; tracking errors and currents like 4.2/4.4; servo errors) and the residual\n"
+                   "motion's Welch spectrum like A.9 (spectrum.png, from spectrum.csv: see hdrive log spectrum).");
   p.positional("FILE", &file, "run log (SQLite)");
   p.option("out", &out, "DIR", "output directory (default .)");
   p.epilog("Uses python3 with matplotlib (Debian: python3-matplotlib); the script is scripts/plot_run.py\n"
            "(override with HDRIVE_PLOT_SCRIPT).");
   if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
   const std::string script = plot_script();
+  // The spectrum comes from the tested C++ Welch (no numpy); a log too short for one segment
+  // gets no spectrum.png, the other figures still.
+  std::string spectrum_csv;
+  try {
+    const log::LogReader reader(file);
+    const LogSpectrum s = log_spectrum(reader, default_spectrum_request(reader));
+    std::filesystem::create_directories(out);
+    spectrum_csv = out + "/spectrum.csv";
+    write_output(spectrum_csv, [&](std::ostream& o) { write_spectrum_csv(s, o); });
+  } catch (const std::exception& e) {  // the script reports an unreadable log itself
+    std::fprintf(stderr, "hdrive log plot: no spectrum.png: %s\n", e.what());
+    spectrum_csv.clear();
+  }
   const pid_t pid = fork();
   if (pid == 0) {
     // Debian's interpreter has python3-matplotlib; a python3 earlier on PATH (pyenv, venv) may not.
     const char* python = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
-    execlp(python, python, script.c_str(), file.c_str(), "--out", out.c_str(), static_cast<char*>(nullptr));
+    if (spectrum_csv.empty()) {
+      execlp(python, python, script.c_str(), file.c_str(), "--out", out.c_str(), static_cast<char*>(nullptr));
+    } else {
+      execlp(python, python, script.c_str(), file.c_str(), "--out", out.c_str(), "--spectrum",
+             spectrum_csv.c_str(), static_cast<char*>(nullptr));
+    }
     std::perror("hdrive log plot: cannot run python3");
     _exit(127);
   }
@@ -105,6 +122,16 @@ int quality(int argc, const char* const* argv) {
 
 }  // namespace
 
+void write_output(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  if (path.empty()) {
+    write(std::cout);
+    return;
+  }
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("cannot write " + path);
+  write(f);
+}
+
 double logged_current_limit(const log::LogReader& reader) {
   // The servo's limit as the services derive it (sim_node_config): services.servo of the
   // deployment file the logger stored, else the controller a `hdrive simulate` log names.
@@ -125,13 +152,15 @@ int log(int argc, const char* const* argv) {
   if (what == "export") return export_topic(argc - 1, argv + 1);
   if (what == "plot") return plot(argc - 1, argv + 1);
   if (what == "quality") return quality(argc - 1, argv + 1);
+  if (what == "spectrum") return log_spectrum_command(argc - 1, argv + 1);
   const bool help = what == "-h" || what == "--help";
   std::fprintf(help ? stdout : stderr,
-               "usage: hdrive log topics|export|plot|quality FILE [options]\n"
+               "usage: hdrive log topics|export|plot|quality|spectrum FILE [options]\n"
                "  topics   list the topic tables\n"
                "  export   one topic as CSV or MATLAB .mat\n"
                "  plot     the report's figures as PNG files\n"
-               "  quality  missing and late commands, limit cycles, tracking p99 (JSON)\n");
+               "  quality  missing and late commands, limit cycles, tracking p99 (JSON)\n"
+               "  spectrum Welch power spectrum of the residual motion (A.5, Figure A.9)\n");
   if (!help && !what.empty()) std::fprintf(stderr, "hdrive log: unknown action '%s'\n", what.c_str());
   return help ? 0 : 2;
 }

@@ -92,6 +92,11 @@ int simulate(int argc, const char* const* argv) {
     writer.set_meta("controller_params", to_yaml(c.controller_model));
     writer.set_meta("experiment", experiment);
     writer.set_meta("controller", controller);
+    if (c.controller == sim::ControllerKind::chained) {
+      char eps[32];  // the time-varying term's period: hdrive log spectrum marks 1/eps and harmonics
+      std::snprintf(eps, sizeof eps, "%.17g", c.chained.gains.eps);
+      writer.set_meta("chained_eps", eps);
+    }
     writer.set_meta("rate_hz", std::to_string(rate));
     sim::RunLog runlog(writer);
     sim::SampleRecord record;

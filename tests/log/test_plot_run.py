@@ -96,6 +96,24 @@ class PlotRun(unittest.TestCase):
         self.assertEqual(result.returncode, 2)
         self.assertIn("garbage.db", result.stderr)
 
+    def test_spectrum_csv_gives_spectrum_png(self):
+        csv_path = os.path.join(self.dir, "spectrum.csv")
+        with open(csv_path, "w") as f:
+            f.write("# welch: synthetic\n# mark,1/eps,4\n# mark,mode 1,85\nf,e_x,e_y1\n")
+            for j in range(513):
+                f.write("%r,%r,%r\n" % (j * 2000 / 1024, 1e-9 / (1 + j), 1e-10 if j else 0.0))
+        out = os.path.join(self.dir, "figures")
+        result = run(self.fixture(), "--out", out, "--spectrum", csv_path)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        width, height = png_size(os.path.join(out, "spectrum.png"))
+        self.assertGreater(width, 400)
+        self.assertGreater(height, 300)
+        with open(csv_path, "w") as f:
+            f.write("t,e_x\n0,1\n")
+        result = run(self.fixture(), "--out", out, "--spectrum", csv_path)
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("spectrum.csv", result.stderr)
+
     def test_help(self):
         result = run("--help")
         self.assertEqual(result.returncode, 0)

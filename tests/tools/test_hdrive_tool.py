@@ -376,12 +376,97 @@ class BadInput(unittest.TestCase):
             self.assertIn(mention, p.stderr)
 
 
+class Spectrum(unittest.TestCase):
+    """`hdrive log spectrum` / the spectrum.png of `hdrive log plot`: Welch (Hann, 1024, 512 overlap),
+    peaks where the signal's frequency is, marks from the log's meta."""
+
+    N = 1024  # A.5's segment
+
+    @staticmethod
+    def read_csv(text):
+        marks = [(l.split(",")[1], float(l.split(",")[2])) for l in text.splitlines() if l.startswith("# mark,")]
+        rows = [l for l in text.splitlines() if not l.startswith("#")]
+        table = list(csv.DictReader(io.StringIO("\n".join(rows))))
+        return marks, {k: [float(r[k]) for r in table] for k in table[0]}
+
+    def spectrum(self, db, *args):
+        return self.read_csv(run("log", "spectrum", db, "--csv", *args, check_exit=0).stdout)
+
+    def peak(self, data, column):
+        p = data[column]
+        return max(range(1, len(p)), key=lambda j: p[j])
+
+    def test_a_logged_sinusoid_peaks_at_its_nearest_bin(self):
+        d = workdir("spectrum-sine")
+        db = os.path.join(d, "sine.db")
+        run("simulate", "--duration", "3", "--out", db, "--quiet", check_exit=0)
+        # e_x replaced by a sine between bins: 85.3 Hz at fs = 2 kHz is bin 43.67 of 1024. The Hann
+        # main lobe falls off monotonically within 2 bins of f0, so the largest bin is the nearest.
+        f0, amplitude = 85.3, 1e-4
+        with sqlite3.connect(db) as c:
+            c.execute("UPDATE servo_telemetry SET e_x = ? * sin(2 * pi() * ? * t)", (amplitude, f0))
+        marks, data = self.spectrum(db, "--topic", "servo_telemetry", "--column", "e_x", "--from", "0")
+        df = data["f"][1] - data["f"][0]
+        self.assertAlmostEqual(df, 2000.0 / self.N, delta=1e-9)
+        self.assertEqual(self.peak(data, "e_x"), round(f0 / df))
+        self.assertEqual(len(data["f"]), self.N // 2 + 1)
+        self.assertEqual(marks, [])  # nominal vimfc run: nothing configured to mark
+
+    def test_chained_orbit_peaks_at_one_over_eps_and_its_harmonics_are_marked(self):
+        d = workdir("spectrum-chained")
+        db = os.path.join(d, "chained.db")
+        run("simulate", "--controller", "chained", "--no-switch-off", "--out", db, "--quiet", check_exit=0)
+        marks, data = self.spectrum(db)
+        # Without the switch-off the motion ends on x1 = x1d + rho_min sin(omega t), omega = 2 pi / eps
+        # (chained_form_controller.h), eps = 0.25 s (Table A.1, logged as chained_eps): 4 Hz.
+        with sqlite3.connect(db) as c:
+            eps = float(c.execute("SELECT value FROM _meta WHERE key = 'chained_eps'").fetchone()[0])
+        self.assertEqual(eps, 0.25)
+        self.assertEqual(marks[0], ("1/eps", 1 / eps))
+        self.assertEqual([f for _, f in marks], [k / eps for k in range(1, len(marks) + 1)])
+        df = data["f"][1] - data["f"][0]
+        self.assertEqual(self.peak(data, "y1"), round(1 / eps / df))
+        self.assertIn("theta", data)
+
+    def test_twin_run_marks_the_configured_resonances_and_plot_draws_it(self):
+        d = workdir("spectrum-twin")
+        db = os.path.join(d, "twin.db")
+        run("simulate", "--plant", "tilt4", "--params", os.path.join(PARAMS, "rig.yaml"), "--duration", "3",
+            "--out", db, "--quiet", check_exit=0)
+        configured = {}
+        with open(os.path.join(PARAMS, "rig.yaml")) as f:
+            for line in f:
+                key, _, rest = line.partition(":")
+                if key.strip() in ("mode1_frequency", "mode2_frequency"):
+                    configured[key.strip()[:5]] = float(rest.split("#")[0])
+        marks, data = self.spectrum(db)
+        self.assertEqual(marks, [("mode 1", configured["mode1"]), ("mode 2", configured["mode2"])])
+        self.assertEqual(sorted(data), ["e_x", "e_y1", "e_y2", "f"])
+        out = os.path.join(d, "plots")
+        run("log", "plot", db, "--out", out, check_exit=0)
+        with open(os.path.join(out, "spectrum.png"), "rb") as fh:
+            self.assertEqual(fh.read(8), b"\x89PNG\r\n\x1a\n")
+
+    def test_too_short_a_log_is_refused_and_plot_skips_the_spectrum(self):
+        d = workdir("spectrum-short")
+        db = os.path.join(d, "short.db")
+        run("simulate", "--duration", "0.4", "--out", db, "--quiet", check_exit=0)
+        p = run("log", "spectrum", db, "--from", "0", check_exit=1)
+        self.assertIn("fewer than one Welch segment", p.stderr)
+        p = run("log", "plot", db, "--out", os.path.join(d, "plots"), check_exit=0)
+        self.assertIn("no spectrum.png", p.stderr)
+        self.assertFalse(os.path.exists(os.path.join(d, "plots", "spectrum.png")))
+        p = run("log", "spectrum", db, "--column", "nope", "--from", "0", check_exit=1)
+        self.assertIn("nope", p.stderr)
+
+
 class Help(unittest.TestCase):
     def test_help_on_every_subcommand_exits_0(self):
         for args in (["--help"], ["help"], ["simulate", "--help"], ["analyze", "--help"],
                      ["analyze", "controllability", "--help"], ["analyze", "tracking-dynamics", "--help"],
                      ["log", "--help"], ["log", "topics", "--help"], ["log", "export", "--help"],
-                     ["log", "plot", "--help"], ["log", "quality", "--help"], ["simulate", "-h"]):
+                     ["log", "plot", "--help"], ["log", "quality", "--help"], ["log", "spectrum", "--help"],
+                     ["simulate", "-h"]):
             p = run(*args)
             self.assertEqual(p.returncode, 0, args)
             self.assertIn("usage", p.stdout.lower(), args)
