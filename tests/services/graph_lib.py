@@ -32,15 +32,19 @@ def _die_with_parent():
 
 
 def write_config(path, domain, timing, experiment="periodic", duration=20.0, log="run.db", rate=2000,
-                 services=("logger", "sim", "supervisor", "servo"), extra=None):
-    """deploy/sim-graph.yaml with the test's choices; `extra` is merged into services.*."""
-    with open(os.path.join(SRC, "deploy", "sim-graph.yaml")) as f:
+                 services=("logger", "sim", "supervisor", "servo"), extra=None, base="sim-graph.yaml",
+                 params=PARAMS):
+    """deploy/BASE with the test's choices; `extra` is merged into services.*. params=None keeps
+    the base file's services.sim.params, resolved from deploy/ as hdrive launch would."""
+    with open(os.path.join(SRC, "deploy", base)) as f:
         root = yaml.safe_load(f)
+    if params is None:
+        params = os.path.normpath(os.path.join(SRC, "deploy", root["services"]["sim"]["params"]))
     root["transport"]["domain"] = domain
     root["graph"].update({"timing": timing, "experiment": experiment, "duration": duration, "rate": rate})
     root["services"]["logger"]["out"] = os.path.abspath(log)
     root["services"]["logger"]["overwrite"] = True
-    root["services"]["sim"]["params"] = PARAMS
+    root["services"]["sim"]["params"] = params
     root["services"] = {k: v for k, v in root["services"].items() if k in services}
     for name, section in (extra or {}).items():
         root["services"].setdefault(name, {}).update(section)

@@ -36,10 +36,12 @@ REALTIME["servo"]["sample_timeout"] = 100
 
 # --- lockstep through hdrive launch ------------------------------------------------------------
 
-def launch_lockstep(g, name, experiment, duration, extra=None):
-    """hdrive launch of the five-process graph in lockstep; returns the Log."""
+def launch_lockstep(g, name, experiment, duration, extra=None, **config):
+    """hdrive launch of the five-process graph in lockstep; returns the Log. `config`: write_config's
+    base and params."""
     db = os.path.join(g.work, name + ".db")
-    cfg = write_config(os.path.join(g.work, name + ".yaml"), g.domain, "lockstep", experiment, duration, db, extra=extra)
+    cfg = write_config(os.path.join(g.work, name + ".yaml"), g.domain, "lockstep", experiment, duration, db, extra=extra,
+                       **config)
     p = g.start("launch-" + name, [os.path.join(g.bin, "hdrive"), "launch", cfg, "--domain", str(g.domain)])
     code = p.wait(timeout=600)
     if code != 0:
@@ -48,10 +50,10 @@ def launch_lockstep(g, name, experiment, duration, extra=None):
     return Log(db)
 
 
-def simulate(g, name, experiment, duration, args=()):
+def simulate(g, name, experiment, duration, args=(), params=PARAMS):
     db = os.path.join(g.work, name + ".db")
     subprocess.run([os.path.join(g.bin, "hdrive"), "simulate", "--experiment", experiment, "--duration",
-                    str(duration), "--params", PARAMS, "--out", db, "--overwrite", "--quiet", *args],
+                    str(duration), "--params", params, "--out", db, "--overwrite", "--quiet", *args],
                    check=True, timeout=300, stdout=subprocess.DEVNULL)
     return Log(db)
 
@@ -144,6 +146,23 @@ def chained_lockstep(g, c):
     c.check(after > 0 and live == 0, "after the switch-off every command (%d) is off with zero current" % after)
     same_tables(c, log, simulate(g, "chained-simulate", "stabilise", duration, ("--controller", "chained")),
                 "graph vs hdrive simulate --controller chained")
+
+
+def twin_lockstep(g, c):
+    """deploy/sim-twin.yaml: the simulator service runs the digital twin of sim/params/rig.yaml
+    (tilt4). 10 s of the periodic experiment in lockstep log exactly what `hdrive simulate --plant
+    tilt4 --params sim/params/rig.yaml` computes: the twin is deterministic given its noise_seed
+    (the noise is the only random input, drawn once per sample in the plant's step)."""
+    duration = 10.0
+    rig = os.path.join(os.path.dirname(PARAMS), "rig.yaml")
+    log = launch_lockstep(g, "twin", "periodic", duration, base="sim-twin.yaml", params=None)
+    common_lockstep_checks(c, log, duration)
+    # The twin is what ran: its encoders quantise the measured X to whole micrometres (rig.yaml's
+    # encoder_x = 1e-6 m); the nominal plant's measured X is not on that grid.
+    off_grid = log.one("SELECT MAX(ABS(x * 1e6 - ROUND(x * 1e6))) FROM measured_state")
+    c.check(off_grid < 1e-6, "measured x on the 1 um encoder grid (max %.2e counts off)" % off_grid)
+    same_tables(c, log, simulate(g, "twin-simulate", "periodic", duration, ("--plant", "tilt4"), params=rig),
+                "graph on sim-twin.yaml vs hdrive simulate --params sim/params/rig.yaml")
 
 
 def constant_lockstep(g, c):
@@ -745,7 +764,7 @@ def roudi_killed(g, c):
     c.check(("enable done, state hold",) in acks, "the restarted graph logged the accepted enable (%s)" % acks)
 
 
-GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, constant_lockstep, chained_lockstep, repeatable_under_load, kill_supervisor_and_restart,
+GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, constant_lockstep, chained_lockstep, twin_lockstep, repeatable_under_load, kill_supervisor_and_restart,
                                   kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs, logger_disk_full, roudi_killed,
                                   realtime_2min_no_gaps)}
 
