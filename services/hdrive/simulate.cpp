@@ -108,6 +108,11 @@ int simulate(int argc, const char* const* argv) {
               {"experiment", experiment},
               {"controller", controller},
               {"rate_hz", std::to_string(rate)}};
+  if (c.controller == sim::ControllerKind::chained) {
+    char eps[32];  // the time-varying term's period: hdrive log spectrum marks 1/eps and harmonics
+    std::snprintf(eps, sizeof eps, "%.17g", c.chained.gains.eps);
+    run.meta.emplace_back("chained_eps", eps);
+  }
   // Only a reduced log says so: a full log's _meta stays as it was.
   if (!log_tables.empty()) run.meta.emplace_back("log_tables", log_tables);
   if (log_every > 1) run.meta.emplace_back("log_every", std::to_string(log_every));
