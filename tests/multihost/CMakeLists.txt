@@ -9,7 +9,7 @@ set_tests_properties(multihost.sd_notify PROPERTIES LABELS multihost TIMEOUT 60)
 add_test(NAME multihost.three_hosts
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/three_hosts.sh $<TARGET_FILE_DIR:hdrive> ${CMAKE_CURRENT_BINARY_DIR}/work-three-hosts 81)
 # open: fails about 2 of 3 runs here on the calibrated 5 mm tracking bound (docs/status.md)
-set_tests_properties(multihost.three_hosts PROPERTIES LABELS "multihost;open" TIMEOUT 180 RUN_SERIAL TRUE)
+set_tests_properties(multihost.three_hosts PROPERTIES LABELS "multihost" TIMEOUT 180 RUN_SERIAL TRUE)
 # The same run with every service on Fast DDS, discovered through a Fast DDS Discovery Server on
 # the control host (fastdds-tools' fast-discovery-server) instead of peer lists.
 add_test(NAME multihost.three_hosts_discovery_server
