@@ -12,8 +12,8 @@
 //                with the next deadline as limit, instead of sleeping)
 // loop latency = command_k - published_k (plant -> servo/supervisor -> servo -> plant);
 // servo period jitter = |(command_k - command_{k-1}) - T|, the servo's output period seen here;
-// a missed deadline = a grid deadline whose sample got no command before the next sample was due
-// (the next grid point after its publication: runtime::PeriodicTimer skips deadlines that passed
+// a missed deadline = a grid deadline whose sample got no command by 5 % of a period before the
+// next sample was due (the next grid point after its publication: runtime::PeriodicTimer skips deadlines that passed
 // while the plant slept, as hdrive-sim's does), or one the plant woke too late for (skipped). A late
 // command still gets its arrival stamped on cycle k, so the latency percentiles include late answers. Lockstep: no timer, the next
 // sample goes out as soon as the command arrived (or lockstep_timeout passed).
@@ -54,6 +54,9 @@ namespace bench = hdrive::bench;
 
 std::atomic<bool> g_record{false};
 void on_usr1(int) { g_record.store(true); }
+
+/// The share of a period kept after the command wait for applying it and publishing the truth.
+constexpr double kApplyGuard = 0.05;
 
 struct Cycle {
   double deadline = 0, wake = 0, published = 0, command = 0;  ///< [s]; command 0: none in time
@@ -261,7 +264,10 @@ int run(int argc, char** argv) {
     if (first_sample == 0) first_sample = c.published;
     io.measured.publish(m);
     signals::CurrentCommand cmd;
-    const double limit = lockstep ? c.published + d.lockstep_timeout : c.next_due;
+    // Real time: stop waiting a little before the next sample is due, so that applying the
+    // command and publishing the truth do not push the plant past its next deadline (the timer
+    // would then skip it). A command later than that counts as missed: stricter, never kinder.
+    const double limit = lockstep ? c.published + d.lockstep_timeout : c.next_due - kApplyGuard * period;
     c.command = wait_command(io, node.seq(), limit, cmd, book);
     if (c.command > 0) {
       c.enabled = cmd.enable;
