@@ -31,7 +31,7 @@ set(_tests
     "kill_supervisor_and_restart 33 90"
     "kill_servo 34 90"
     "kill_sim 35 90"
-    "kill_logger 36 90"
+    "kill_logger 36 90 open"
     "bad_setpoints 37 90"
     "bad_commands_and_config 38 90"
     "intruder_commands 41 120"
