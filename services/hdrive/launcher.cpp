@@ -296,23 +296,37 @@ void Launcher::stop_all() {
   pump_output(0);
 }
 
-void Launcher::restart_after_roudi(const std::string& why) {
+bool Launcher::roudi_stuck_too_long(double now) {
+  if (roudi_ < 0 || now - roudi_checked_at_ < 0.5) return false;
+  roudi_checked_at_ = now;
+  // A live RouDi drains its socket within ms; the services' keep-alives fill a stuck one's.
+  if (!transport::roudi_stuck(deployment_.transport.roudi_socket, 0)) {
+    roudi_stuck_since_ = -1.0;
+    return false;
+  }
+  if (roudi_stuck_since_ < 0.0) roudi_stuck_since_ = now;
+  return now - roudi_stuck_since_ >= kRoudiStuckSeconds;
+}
+
+void Launcher::restart_after_roudi(const std::string& what) {
   ++roudi_restarts_;
+  roudi_stuck_since_ = -1.0;
   std::fprintf(stderr,
-               "hdrive launch: RouDi stopped unexpectedly (%s): stopping every service (amplifiers off), then "
+               "hdrive launch: RouDi %s: stopping every service (amplifiers off), then "
                "restarting RouDi and the graph (restart %d of %d); the logger writes %s\n",
-               why.c_str(), roudi_restarts_, kMaxRoudiRestarts,
+               what.c_str(), roudi_restarts_, kMaxRoudiRestarts,
                restart_log_path(deployment_.log_path, roudi_restarts_).c_str());
   // The services' iceoryx ports lived in the dead RouDi's segments: a new RouDi cannot reconnect
   // them, so every service starts afresh (the supervisor idle: enable again to run).
   stop_all();
   children_.clear();
   roudi_ = -1;
-  restart_note_ = "restarted by hdrive launch after RouDi stopped unexpectedly (" + why + "); the log before is " +
+  restart_note_ = "restarted by hdrive launch after RouDi " + what + "; the log before is " +
                   (roudi_restarts_ == 1 ? deployment_.log_path : restart_log_path(deployment_.log_path, roudi_restarts_ - 1));
   ensure_roudi();
   start_services();
-  std::fprintf(stderr, "hdrive launch: graph restarted after RouDi's death (restart %d)\n", roudi_restarts_);
+  std::fprintf(stderr, "hdrive launch: graph restarted after RouDi's %s (restart %d)\n",
+               what.rfind("stuck", 0) == 0 ? "wedge" : "death", roudi_restarts_);
 }
 
 int Launcher::supervise() {
@@ -320,6 +334,20 @@ int Launcher::supervise() {
   int code = 0;
   while (!log::stop_requested()) {
     pump_output(100);
+    if (!lockstep && roudi_restarts_ < kMaxRoudiRestarts && roudi_stuck_too_long(std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count())) {
+      for (auto& c : children_) {
+        if (c.running && c.pid == roudi_) {
+          kill(c.pid, SIGKILL);  // a wedged RouDi never answers SIGTERM's clean-up
+          waitpid(c.pid, &c.status, 0);
+          c.running = false;
+        }
+      }
+      char what[192];
+      std::snprintf(what, sizeof what, "stuck: it has not read %s for %.0f s (the iceoryx 2.0 wedge); killed it",
+                    deployment_.transport.roudi_socket.c_str(), kRoudiStuckSeconds);
+      restart_after_roudi(what);
+      continue;
+    }
     if (!reap()) continue;
     const Child* ended = nullptr;
     for (const auto& c : children_) {
@@ -327,7 +355,7 @@ int Launcher::supervise() {
     }
     if (ended == nullptr) continue;
     if (ended->pid == roudi_ && !lockstep && roudi_restarts_ < kMaxRoudiRestarts) {
-      restart_after_roudi(describe_status(ended->status));
+      restart_after_roudi("stopped unexpectedly (" + describe_status(ended->status) + ")");
       continue;
     }
     if (lockstep && ended->name == "sim" && WIFEXITED(ended->status) && WEXITSTATUS(ended->status) == 0) {

@@ -35,10 +35,13 @@ class Launcher {
   /// Supervises until a stop is requested (SIGINT/SIGTERM via hdrive/log/stop_signal.h), a
   /// service fails, or (lockstep) the plant source finished its run. Returns the exit code:
   /// 0 stopped or completed, 1 a service failed. Always stops every child before returning.
-  /// A RouDi this launcher started that dies is recovered up to kMaxRoudiRestarts times.
+  /// A RouDi this launcher started that dies, or stops reading its socket for kRoudiStuckSeconds
+  /// (iceoryx 2.0's wedge: it waits for good on a mutex a killed client held), is recovered up
+  /// to kMaxRoudiRestarts times: a stuck one is killed first.
   int supervise();
 
   static constexpr int kMaxRoudiRestarts = 3;
+  static constexpr double kRoudiStuckSeconds = 3.0;
 
  private:
   struct Child {
@@ -52,7 +55,8 @@ class Launcher {
   };
   void spawn(Child& c, const std::vector<std::string>& argv);
   void start_services();
-  void restart_after_roudi(const std::string& why);
+  void restart_after_roudi(const std::string& what);
+  bool roudi_stuck_too_long(double now);
   void pump_output(int timeout_ms);
   bool reap();  // true when some child exited
   void stop_all();
@@ -63,6 +67,8 @@ class Launcher {
   std::vector<Child> children_;
   pid_t roudi_ = -1;
   int roudi_restarts_ = 0;
+  double roudi_stuck_since_ = -1.0;  // [s] monotonic, while our RouDi's socket stays full
+  double roudi_checked_at_ = 0.0;
   std::string restart_note_;  // for the restarted logger's _meta launch_note
   std::vector<int> housekeeping_;  // CPUs of every child but the loop threads (runtime/realtime.h)
 };

@@ -38,6 +38,7 @@ set(_tests
     "impostor_inputs 42 90"
     "logger_disk_full 43 120"
     "roudi_killed 44 150"
+    "roudi_stuck 48 150"
     "lockstep_waits_for_logger 40 150"
     "realtime_2min_no_gaps 39 300 long open")
 foreach(t ${_tests})
@@ -59,7 +60,7 @@ foreach(t ${_tests})
                    --intruder $<TARGET_FILE:hdrive-interop-cyclone-intruder>
                    --work ${CMAKE_CURRENT_BINARY_DIR}/work-${name} --domain ${domain} ${name})
   set_tests_properties(services.${name} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout} FIXTURES_REQUIRED roudi)
-  if(name STREQUAL "roudi_killed")  # hdrive launch starts (and the test kills) its own RouDi
+  if(name MATCHES "^roudi_")  # hdrive launch starts (and the test kills or stops) its own RouDi
     set_tests_properties(services.${name} PROPERTIES ENVIRONMENT HDRIVE_PRIVATE_ROUDI_NONE=1 SKIP_RETURN_CODE 77)
   endif()
   # Real-time runs alone (lockstep results do not depend on load, so those may overlap).

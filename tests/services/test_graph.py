@@ -724,6 +724,19 @@ def roudi_killed(g, c):
     this test runs in a private /tmp and /dev/shm without one). The launcher stops every service
     (the servo's last command disables the amplifiers), starts RouDi again and restarts the
     graph with the logger in a new file saying why; the first log stays complete."""
+    roudi_lost(g, c, signal.SIGKILL, "RouDi stopped unexpectedly (killed by signal")
+
+
+def roudi_stuck(g, c):
+    """Issue 12: RouDi stuck under the running graph. iceoryx 2.0's wedge (RouDi waiting for good on
+    a port mutex a killed client held) cannot be made to order; what the launcher can see of it is
+    a RouDi that no longer reads its socket, and SIGSTOP makes exactly that. The launcher must
+    notice within kRoudiStuckSeconds (3 s) plus the services' keep-alives filling the socket,
+    kill it, and recover the graph as after its death."""
+    roudi_lost(g, c, signal.SIGSTOP, "RouDi stuck: it has not read")
+
+
+def roudi_lost(g, c, sig, said):
     db = os.path.join(g.work, "run.db")
     cfg = write_config(os.path.join(g.work, "launch.yaml"), g.domain, "realtime", "periodic", 600.0, db, extra=REALTIME)
     launch = g.start("launch", [os.path.join(g.bin, "hdrive"), "launch", cfg, "--domain", str(g.domain)])
@@ -737,7 +750,7 @@ def roudi_killed(g, c):
     c.check(len(pids) == 1, "hdrive launch started one RouDi (%s)" % pids)
     if len(pids) != 1:
         return
-    os.kill(int(pids[0]), signal.SIGKILL)
+    os.kill(int(pids[0]), sig)
     wait_until("the launcher to restart the graph", lambda: "graph restarted after RouDi" in g.output("launch"), 60, poll=0.2)
     restart_db = os.path.join(g.work, "run.restart-1.db")
     wait_until("the restarted graph's samples", lambda: logged_samples(restart_db) >= 2000, 60, poll=0.2)
@@ -748,7 +761,7 @@ def roudi_killed(g, c):
     code = launch.wait(timeout=60)
     out = g.output("launch")
     c.check(code == 0, "hdrive launch stops cleanly after the recovery (exit %s)" % code)
-    c.check("RouDi stopped unexpectedly (killed by signal" in out, "the launcher says RouDi was killed")
+    c.check(said in out, "the launcher says what happened to RouDi (%r)" % said)
     first = Log(db)
     n = first.one("SELECT COUNT(*) FROM measured_state")
     c.check(n >= 2000, "the first log kept its samples, not overwritten (%d)" % n)
@@ -758,14 +771,14 @@ def roudi_killed(g, c):
     c.check(last == [(0, 0.0, 0.0, 0.0)], "the first graph's last command disables the amplifiers (%s)" % last)
     second = Log(restart_db)
     note = second.meta("launch_note") or ""
-    c.check("RouDi stopped unexpectedly" in note and db in note, "the new log says why it exists: %r" % note)
+    c.check(said.replace("RouDi ", "", 1) in note and db in note, "the new log says why it exists: %r" % note)
     c.check(second.one("SELECT MIN(seq) FROM measured_state") == 0, "the restarted sim starts at sample 0")
     acks = second.rows("SELECT reason FROM command_ack WHERE accepted = 1")
     c.check(("enable done, state hold",) in acks, "the restarted graph logged the accepted enable (%s)" % acks)
 
 
 GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, constant_lockstep, chained_lockstep, twin_lockstep, repeatable_under_load, kill_supervisor_and_restart,
-                                  kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs, logger_disk_full, roudi_killed,
+                                  kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs, logger_disk_full, roudi_killed, roudi_stuck,
                                   realtime_2min_no_gaps)}
 
 
