@@ -2,7 +2,8 @@
 // sim::make_plant, hdrive/measured_state out, hdrive/current_command in) with a stopwatch on
 // every cycle, so the closed loop through the real hdrive-servo and hdrive-supervisor processes
 // can be timed from the one place that sees both ends of it.
-//   publishes  hdrive/measured_state, hdrive/plant_truth     subscribes hdrive/current_command
+//   publishes  hdrive/measured_state, hdrive/plant_truth
+//   subscribes hdrive/current_command, hdrive/logger_progress (lockstep)
 //
 // Per cycle k (all CLOCK_MONOTONIC):
 //   deadline_k   the absolute deadline runtime::PeriodicTimer woke the loop for (realtime)
@@ -16,7 +17,9 @@
 // next sample was due (the next grid point after its publication: runtime::PeriodicTimer skips deadlines that passed
 // while the plant slept, as hdrive-sim's does), or one the plant woke too late for (skipped). A late
 // command still gets its arrival stamped on cycle k, so the latency percentiles include late answers. Lockstep: no timer, the next
-// sample goes out as soon as the command arrived (or lockstep_timeout passed).
+// sample goes out as soon as the command arrived (or lockstep_timeout passed) and, when the graph
+// lists a logger, the logger has recorded all but the last lockstep_log_window samples: the
+// pacing hdrive-sim obeys, so the figure is that of a graph whose log keeps every row.
 //
 // Recording starts `--warmup` cycles after SIGUSR1 (realtime: the script sends it once the
 // supervisor accepted `start`) or after the first `--warmup` cycles (lockstep), lasts
@@ -25,11 +28,13 @@
 #include <signal.h>
 #include <time.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -44,6 +49,7 @@
 #include "hdrive/service/deployment.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/graph_wiring.h"
+#include "hdrive/service/logger_pacing.h"
 #include "pingpong.h"
 
 namespace {
@@ -66,10 +72,11 @@ struct Cycle {
 };
 
 struct PlantIo {
-  explicit PlantIo(transport::Participant& p) : measured(p), truth(p), commands(p) {}
+  explicit PlantIo(transport::Participant& p) : measured(p), truth(p), commands(p), progress(p) {}
   service::Publisher<signals::MeasuredState> measured;
   service::Publisher<signals::PlantTruth> truth;
   service::Subscriber<signals::CurrentCommand> commands;
+  service::Subscriber<signals::LoggerProgress> progress;  // lockstep: the logger paces the plant, as it paces hdrive-sim
 };
 
 double process_cpu_s() {
@@ -126,6 +133,20 @@ bool wait_for_graph(PlantIo& io, const service::DeploymentConfig& d, double time
   return true;
 }
 
+// Where a stall sits in the run: the five answered cycles with the longest sample -> command
+// time, as [cycle index, microseconds].
+std::string slowest_cycles_json(const std::vector<Cycle>& rec) {
+  std::vector<std::pair<double, std::size_t>> by_latency;
+  for (std::size_t k = 0; k < rec.size(); ++k)
+    if (rec[k].command > 0) by_latency.emplace_back(rec[k].command - rec[k].published, k);
+  const std::size_t n = std::min<std::size_t>(5, by_latency.size());
+  std::partial_sort(by_latency.begin(), by_latency.begin() + static_cast<std::ptrdiff_t>(n), by_latency.end(), std::greater<>());
+  std::string out = "[";
+  for (std::size_t i = 0; i < n; ++i)
+    out += (i ? ", [" : "[") + std::to_string(by_latency[i].second) + ", " + std::to_string(std::lround(1e6 * by_latency[i].first)) + "]";
+  return out + "]";
+}
+
 std::string results_json(const std::vector<Cycle>& rec, double period, bool lockstep, std::uint64_t late, double cpu_s) {
   std::vector<double> latency, wake, jitter;
   latency.reserve(rec.size());
@@ -166,7 +187,7 @@ std::string results_json(const std::vector<Cycle>& rec, double period, bool lock
   std::string out = std::string("{") + buf + ", \"loop_latency_us\": " + bench::to_json(bench::summarize(latency)) +
                     ", \"servo_jitter_us\": " + bench::to_json(bench::summarize(jitter));
   if (!lockstep) out += ", \"wake_latency_us\": " + bench::to_json(bench::summarize(wake));
-  return out + "}";
+  return out + ", \"slowest_cycles\": " + slowest_cycles_json(rec) + "}";
 }
 
 int run(int argc, char** argv) {
@@ -203,6 +224,7 @@ int run(int argc, char** argv) {
   transport::apply_transport_environment(d.transport);
   (void)transport::apply_transport_flags(d.transport, all);
   const bool lockstep = d.timing == service::Timing::lockstep;
+  if (lockstep) service::deepen_histories(d);  // as run_service does for every service
   const double period = 1.0 / d.simulation.rate;
 
   log::install_stop_handlers();
@@ -247,8 +269,16 @@ int run(int argc, char** argv) {
   double first_sample = 0;  // [s] monotonic time of the first sample published
   runtime::PeriodicTimer timer(period);
   std::uint64_t skipped_before = 0;
+  const std::size_t recorders = service::lockstep_recorders(d);
+  bool pace_by_logger = lockstep && recorders > 0;
+  nodes::LogBackpressure backpressure(service::lockstep_log_window(d), recorders > 0 ? recorders : 1);
   while (!log::stop_requested() && n < rec.size()) {
     Cycle c;
+    if (pace_by_logger &&
+        !service::wait_for_logger(io.progress, backpressure, [&] { return backpressure.may_publish(node.seq()); }, d.lockstep_timeout)) {
+      std::fprintf(stderr, "hdrive-bench-plant: the recorders stopped reporting progress: no longer waiting for them\n");
+      pace_by_logger = false;
+    }
     if (lockstep) {
       c.wake = c.deadline = runtime::monotonic_now();
     } else {

@@ -15,6 +15,7 @@
 #include "hdrive/service/command_intake.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/graph_wiring.h"
+#include "hdrive/service/logger_pacing.h"
 
 namespace hdrive::services {
 namespace {
@@ -48,21 +49,6 @@ std::string inactive_peer(SimIo& io, const std::vector<std::string>& peers, std:
   for (std::size_t i = 0; i < peers.size(); ++i)
     if (!active[i]) return "hdrive-" + peers[i] + " not active yet";
   return "";
-}
-
-/// Lockstep with a logger: takes its progress until `caught_up()`. False when it did not catch up
-/// within `timeout` (the caller stops waiting for it).
-template <typename CaughtUp>
-bool wait_for_logger(SimIo& io, nodes::LogBackpressure& bp, CaughtUp caught_up, double timeout) {
-  const auto deadline = steady_clock::now() + duration<double>(timeout);
-  io.progress.take_each([&](const signals::LoggerProgress& p) { bp.on_progress(p); });
-  while (!caught_up()) {
-    const auto left = deadline - steady_clock::now();
-    if (left <= nanoseconds(0)) return false;
-    if (io.progress.wait(duration_cast<nanoseconds>(left)))
-      io.progress.take_each([&](const signals::LoggerProgress& p) { bp.on_progress(p); });
-  }
-  return true;
 }
 
 /// Lockstep: waits for the command answering sample `seq` (through the command gate). False
@@ -104,8 +90,9 @@ int run_sim(service::ServiceContext& ctx) {
     return 0;
   }
   // Lockstep runs as fast as the graph can; the logger paces it (nodes/log_backpressure.h).
-  bool pace_by_logger = lockstep && service::lists(d, "logger");
-  nodes::LogBackpressure backpressure(service::lockstep_log_window(d));
+  const std::size_t recorders = service::lockstep_recorders(d);
+  bool pace_by_logger = lockstep && recorders > 0;
+  nodes::LogBackpressure backpressure(service::lockstep_log_window(d), recorders > 0 ? recorders : 1);
   if (service::lists(d, "servo") &&
       !service::wait_for_peers(ctx, 1, "the servo's hdrive/current_command",
                                [&] { return io.commands.reader().status().matched_writers; })) {
@@ -142,6 +129,7 @@ int run_sim(service::ServiceContext& ctx) {
   runtime::PeriodicTimer timer(period);
   service::CommandIntake intake(service::command_gate_config(period, node.config().watchdog_periods, node.config().watchdog_periods), *ctx.status, "hdrive-sim");
   std::uint64_t late = 0, missing = 0;
+  double first_sample_at = 0.0, last_sample_at = 0.0;  // [s] monotonic: the steady state, from the first sample to the last step
   bool watchdog_reported = false;
   while (!ctx.stop_requested()) {
     if (lockstep && node.seq() >= steps_total) break;
@@ -169,11 +157,11 @@ int run_sim(service::ServiceContext& ctx) {
       continue;
     }
     if (pace_by_logger &&
-        !wait_for_logger(io, backpressure, [&] { return backpressure.may_publish(node.seq()); }, d.lockstep_timeout)) {
+        !service::wait_for_logger(io.progress, backpressure, [&] { return backpressure.may_publish(node.seq()); }, d.lockstep_timeout)) {
       pace_by_logger = false;
       ctx.status->post_event(signals::Severity::warning, 4,
-                             "logger stopped reporting progress: lockstep goes on without waiting for it", node.time());
-      std::fprintf(stderr, "hdrive-sim: the logger is %llu samples behind for %.1f s: no longer waiting for it\n",
+                             "a recorder (logger or telemetry) stopped reporting progress: lockstep goes on without waiting for it", node.time());
+      std::fprintf(stderr, "hdrive-sim: the recorders are %llu samples behind for %.1f s: no longer waiting for them\n",
                    static_cast<unsigned long long>(node.seq() - backpressure.recorded_until()), d.lockstep_timeout);
     }
     io.operator_commands.take_each([&](const signals::OperatorCommand& c) {
@@ -181,6 +169,7 @@ int run_sim(service::ServiceContext& ctx) {
     });
     signals::MeasuredState m = node.measure();
     if (intake.tripped()) m.flags |= signals::flags::foreign_command;
+    if (first_sample_at == 0.0) first_sample_at = runtime::monotonic_now();
     io.measured.publish(m);
     signals::CurrentCommand cmd;
     bool got = false;
@@ -221,17 +210,27 @@ int run_sim(service::ServiceContext& ctx) {
       ctx.status->set_fault(0, "commands resumed");
     }
     watchdog_reported = node.watchdog_tripped();
-    if (lockstep) stats.record(start, runtime::monotonic_now());
+    if (lockstep) {
+      last_sample_at = runtime::monotonic_now();
+      stats.record(start, last_sample_at);
+    }
     ctx.status->publish_stats(stats.snapshot());
   }
   // The graph stops when the sim exits: first let the logger record the last samples.
   if (pace_by_logger && !ctx.stop_requested() &&
-      !wait_for_logger(io, backpressure, [&] { return backpressure.recorded_until() >= node.seq(); }, d.lockstep_timeout)) {
+      !service::wait_for_logger(io.progress, backpressure, [&] { return backpressure.recorded_until() >= node.seq(); }, d.lockstep_timeout)) {
     std::fprintf(stderr, "hdrive-sim: the logger has recorded samples below %llu only, of %llu\n",
                  static_cast<unsigned long long>(backpressure.recorded_until()),
                  static_cast<unsigned long long>(node.seq()));
   }
   intake.print_tally(stderr);
+  if (lockstep && first_sample_at > 0.0 && node.seq() > 1) {
+    // The graph's own steady state (scripts/bench reads this line): from the first sample on,
+    // the logger's pacing included, start-up and the final wait for the logger excluded.
+    const double wall = last_sample_at - first_sample_at;
+    std::fprintf(stderr, "hdrive-sim: lockstep steady state: %.3f simulated s in %.3f s wall (%.2f simulated s per wall s)\n",
+                 static_cast<double>(node.seq() - 1) * period, wall, wall > 0.0 ? static_cast<double>(node.seq() - 1) * period / wall : 0.0);
+  }
   std::fprintf(stderr, "hdrive-sim: stopped at sample %llu (t = %.3f s); %llu late and %llu missing commands\n",
                static_cast<unsigned long long>(node.seq()), node.time(), static_cast<unsigned long long>(late),
                static_cast<unsigned long long>(missing));

@@ -1,6 +1,7 @@
 // hdrive-telemetry: the decimated stream for remote viewers.
 //   subscribes hdrive/measured_state, hdrive/supervisor_telemetry, hdrive/servo_telemetry
-//   publishes  hdrive/telemetry (telemetry profile: best-effort) at services.telemetry.rate
+//   publishes  hdrive/telemetry (telemetry profile: best-effort) at services.telemetry.rate,
+//              hdrive/logger_progress (how far it has taken: a lockstep sim waits for it too)
 // A separate process, so a slow or misconfigured viewer never reaches the control loop's
 // processes: it reads the fast path like the logger does and writes best-effort.
 #include "hdrive/service/graph_wiring.h"

@@ -2,7 +2,9 @@
 
 #include <chrono>
 #include <cstdio>
+#include <optional>
 
+#include "hdrive/nodes/log_backpressure.h"
 #include "hdrive/runtime/loop_stats.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
@@ -15,11 +17,12 @@ namespace {
 using namespace std::chrono;
 
 struct TelemetryIo {
-  explicit TelemetryIo(transport::Participant& p) : measured(p), supervisor(p), servo(p), out(p) {}
+  explicit TelemetryIo(transport::Participant& p) : measured(p), supervisor(p), servo(p), out(p), progress(p) {}
   service::Subscriber<signals::MeasuredState> measured;
   service::Subscriber<signals::SupervisorTelemetry> supervisor;
   service::Subscriber<signals::ServoTelemetry> servo;
   service::Publisher<signals::Telemetry> out;
+  service::Publisher<signals::LoggerProgress> progress;  // lockstep: paces the sim as the logger does
 };
 
 }  // namespace
@@ -40,10 +43,14 @@ int run_telemetry(service::ServiceContext& ctx) {
     if (s && io.out.publish(*s)) ++published;
   };
   double last_stats = runtime::monotonic_now();
+  nodes::ProgressReporter reporter;
+  std::optional<std::uint64_t> newest_taken;
   while (!ctx.stop_requested()) {
     (void)io.measured.wait(milliseconds(20));
     const double start = runtime::monotonic_now();
-    io.measured.take_each([&](const signals::MeasuredState& m) {
+    std::optional<std::uint64_t> newest;
+    const std::size_t taken = io.measured.take_each([&](const signals::MeasuredState& m) {
+      newest = m.seq;
       publish(combiner.on_measured(m));
       // Parts of this sample may already be queued: consume them before the next sample.
       io.supervisor.take_each([&](const signals::SupervisorTelemetry& s) { combiner.on_supervisor(s); });
@@ -54,6 +61,8 @@ int run_telemetry(service::ServiceContext& ctx) {
     io.servo.take_each([&](const signals::ServoTelemetry& s) { combiner.on_servo(s); });
     publish(combiner.take_complete());
     const double end = runtime::monotonic_now();
+    if (newest) newest_taken = newest;
+    if (auto p = reporter.update(newest_taken, true, taken == 0, end)) io.progress.publish(*p);
     stats.record(start, end);
     if (end - last_stats > 0.1) {
       ctx.status->publish_stats(stats.snapshot());

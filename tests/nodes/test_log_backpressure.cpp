@@ -92,8 +92,31 @@ TEST(LogBackpressure, ReporterAndHoldNeverDeadlock) {
   EXPECT_GE(seq, 100u * 6u);
 }
 
+TEST(LogBackpressure, EveryRecorderMustHaveTakenASample) {
+  // The logger and hdrive-telemetry both report; the slower one holds the plant source.
+  LogBackpressure bp(8, 2);
+  signals::LoggerProgress p;
+  p.recorded_until = 100;
+  bp.on_progress(p, 11);  // the logger
+  EXPECT_EQ(bp.recorded_until(), 0u) << "telemetry has not reported: it may have taken nothing";
+  EXPECT_FALSE(bp.may_publish(8));
+  p.recorded_until = 40;
+  bp.on_progress(p, 22);  // telemetry, behind
+  EXPECT_EQ(bp.recorded_until(), 40u);
+  EXPECT_TRUE(bp.may_publish(47));
+  EXPECT_FALSE(bp.may_publish(48));
+  p.recorded_until = 120;
+  bp.on_progress(p, 22);  // telemetry overtakes: the logger (100) holds now
+  EXPECT_EQ(bp.recorded_until(), 100u);
+  p.recorded_until = 30;
+  bp.on_progress(p, 11);  // an old report of the logger changes nothing
+  EXPECT_EQ(bp.recorded_until(), 100u);
+}
+
 TEST(LogBackpressure, RejectsBadSettings) {
   EXPECT_THROW(LogBackpressure(0), std::invalid_argument);
+  EXPECT_THROW(LogBackpressure(8, 0), std::invalid_argument);
+  EXPECT_THROW(LogBackpressure(8, LogBackpressure::kMaxReporters + 1), std::invalid_argument);
   EXPECT_THROW(ProgressReporter(0, 0.1), std::invalid_argument);
   EXPECT_THROW(ProgressReporter(16, 0.0), std::invalid_argument);
 }

@@ -1,6 +1,8 @@
 #include "hdrive/nodes/log_backpressure.h"
 
+#include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace hdrive::nodes {
 
@@ -25,12 +27,24 @@ std::optional<signals::LoggerProgress> ProgressReporter::update(std::optional<st
   return next;
 }
 
-LogBackpressure::LogBackpressure(std::uint64_t window) : window_(window) {
+LogBackpressure::LogBackpressure(std::uint64_t window, std::size_t reporters) : window_(window), expected_(reporters) {
   if (window == 0) throw std::invalid_argument("LogBackpressure: window must be > 0 samples");
+  if (reporters == 0 || reporters > kMaxReporters)
+    throw std::invalid_argument("LogBackpressure: 1 to " + std::to_string(kMaxReporters) + " reporters");
 }
 
-void LogBackpressure::on_progress(const signals::LoggerProgress& p) noexcept {
-  if (p.recorded_until > recorded_until_) recorded_until_ = p.recorded_until;
+void LogBackpressure::on_progress(const signals::LoggerProgress& p, std::uint64_t reporter) noexcept {
+  std::size_t i = 0;
+  while (i < known_ && reporters_[i].key != reporter) ++i;
+  if (i == known_) {
+    if (known_ == kMaxReporters) return;
+    reporters_[known_++] = Reporter{reporter, 0};
+  }
+  if (p.recorded_until > reporters_[i].until) reporters_[i].until = p.recorded_until;
+  if (known_ < expected_) return;  // a recorder that has not reported yet may have taken nothing
+  std::uint64_t slowest = reporters_[0].until;
+  for (std::size_t k = 1; k < known_; ++k) slowest = std::min(slowest, reporters_[k].until);
+  if (slowest > recorded_until_) recorded_until_ = slowest;
 }
 
 bool LogBackpressure::may_publish(std::uint64_t seq) const noexcept { return seq < recorded_until_ + window_; }

@@ -27,7 +27,7 @@ constexpr std::array<Wiring, 8> kWiring{{
     {"hdrive/servo_telemetry", {"servo", nullptr}, {"logger", "telemetry", nullptr, nullptr}},
     {"hdrive/supervisor_telemetry", {"supervisor", nullptr}, {"logger", "telemetry", nullptr, nullptr}},
     {"hdrive/telemetry", {"telemetry", nullptr}, {"logger", nullptr, nullptr, nullptr}},
-    {"hdrive/logger_progress", {"logger", nullptr}, {"sim", nullptr, nullptr, nullptr}},
+    {"hdrive/logger_progress", {"logger", "telemetry"}, {"sim", nullptr, nullptr, nullptr}},
 }};
 
 template <std::size_t N>
@@ -87,6 +87,10 @@ std::vector<std::string> lockstep_peers(const DeploymentConfig& d) {
 void deepen_histories(DeploymentConfig& d) {
   transport::TransportConfig& c = d.transport;
   c.qos.fast_path_depth = c.qos.telemetry_depth = c.shm == transport::ShmMode::off ? 1024 : 200;
+}
+
+std::size_t lockstep_recorders(const DeploymentConfig& d) {
+  return static_cast<std::size_t>(listed(d, kWiring.back().writers));  // the writers of hdrive/logger_progress
 }
 
 std::uint64_t lockstep_log_window(const DeploymentConfig& d) {

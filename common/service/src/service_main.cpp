@@ -7,6 +7,7 @@
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/log/stop_signal.h"
 #include "hdrive/service/config_section.h"
+#include "hdrive/service/graph_wiring.h"
 
 namespace hdrive::service {
 
@@ -61,6 +62,9 @@ int run_service(const std::string& name, const std::string& summary, int argc, c
     transport::apply_transport_environment(ctx.deployment.transport);
     (void)transport::apply_transport_flags(ctx.deployment.transport, args);
     if (adjust) adjust(ctx.deployment);
+    // Lockstep: every writer keeps as deep a history as the logger's readers, so the plant
+    // source may run the whole of it ahead of the logger (lockstep_log_window).
+    if (ctx.deployment.timing == Timing::lockstep) deepen_histories(ctx.deployment);
     transport::validate(ctx.deployment.transport, config_path);
     // The in-memory backend reaches only this process: a service on it would wait for peers for ever.
     if (ctx.deployment.transport.vendor == transport::Vendor::memory)

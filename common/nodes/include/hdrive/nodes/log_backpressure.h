@@ -1,13 +1,15 @@
-// Lockstep back-pressure from the logger to the plant source (hdrive/logger_progress).
-// Over shared memory a reader sends no acknowledgement, and a KEEP_LAST writer never waits for
-// one, so a lockstep graph running flat out can outrun a logger whose CPU or disk lags, and the
-// log loses rows. The logger reports how far it has recorded (ProgressReporter); the plant source
-// holds sample k until every sample below k - window is recorded (LogBackpressure). The window
-// must stay inside the shortest history a lost sample can be repaired from: the writers' own
-// (fast_path_depth, 8 by default) when a path goes over UDP. Pure logic: messages and time come
-// from the caller.
+// Lockstep back-pressure from the recorders (the logger, hdrive-telemetry) to the plant source
+// (hdrive/logger_progress). Over shared memory a reader sends no acknowledgement, and a KEEP_LAST
+// writer never waits for one, so a lockstep graph running flat out can outrun a recorder whose
+// CPU or disk lags, and it loses samples. Each recorder reports how far it has taken
+// (ProgressReporter); the plant source holds sample k until every recorder has taken every sample
+// below k - window (LogBackpressure). The window must stay inside the shortest history a lost
+// sample can be repaired from: the writers' own when a path goes over UDP, the reader's queue
+// over iceoryx (service::lockstep_log_window). Pure logic: messages and time come from the caller.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 
@@ -42,17 +44,29 @@ class ProgressReporter {
 /// Plant-source side: whether the next sample may go out.
 class LogBackpressure {
  public:
-  /// `window` > 0 samples (throws std::invalid_argument otherwise).
-  explicit LogBackpressure(std::uint64_t window);
+  static constexpr std::size_t kMaxReporters = 4;
 
-  void on_progress(const signals::LoggerProgress& p) noexcept;
-  /// True when sample `seq` is less than `window` ahead of what the logger has recorded.
+  /// `window` > 0 samples; `reporters` in 1..kMaxReporters recorders must each report before
+  /// anything counts as recorded (throws std::invalid_argument otherwise).
+  explicit LogBackpressure(std::uint64_t window, std::size_t reporters = 1);
+
+  /// Progress from the recorder `reporter` (any key that tells recorders apart: the writer's id).
+  /// A key beyond kMaxReporters distinct ones is ignored.
+  void on_progress(const signals::LoggerProgress& p, std::uint64_t reporter = 0) noexcept;
+  /// True when sample `seq` is less than `window` ahead of what every recorder has taken.
   [[nodiscard]] bool may_publish(std::uint64_t seq) const noexcept;
-  /// Samples below this seq are recorded (0 before any progress).
+  /// Samples below this seq are taken by every recorder (0 until each has reported).
   [[nodiscard]] std::uint64_t recorded_until() const noexcept { return recorded_until_; }
 
  private:
+  struct Reporter {
+    std::uint64_t key = 0;
+    std::uint64_t until = 0;
+  };
   std::uint64_t window_;
+  std::size_t expected_;
+  std::array<Reporter, kMaxReporters> reporters_{};
+  std::size_t known_ = 0;
   std::uint64_t recorded_until_ = 0;
 };
 

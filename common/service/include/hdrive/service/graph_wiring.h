@@ -35,13 +35,19 @@ namespace hdrive::service {
 /// it active at once. Returns false when a stop was requested first.
 bool await_wiring(ServiceContext& ctx);
 
-/// How far (samples) a lockstep sim may run ahead of the logger (nodes/log_backpressure.h): two
-/// less than the writers' fast-path history, from which a sample lost on UDP is repaired.
+/// The listed recorders (logger, telemetry) a lockstep sim waits for: each reports on
+/// hdrive/logger_progress how far it has taken the fast path.
+[[nodiscard]] std::size_t lockstep_recorders(const DeploymentConfig& d);
+
+/// How far (samples) a lockstep sim may run ahead of the slowest recorder (nodes/log_backpressure.h): two
+/// less than the fast-path depth, which is both the writers' history (from which a sample lost
+/// on UDP is repaired) and the logger's reader queue (iceoryx drops its oldest beyond it). In
+/// lockstep every service deepens its histories (run_service), so this is 198 over SHM.
 [[nodiscard]] std::uint64_t lockstep_log_window(const DeploymentConfig& d);
 
-/// For the processes that only read the whole fast path (logger, telemetry), before their
-/// participant is created: deep histories let a descheduled reader catch up instead of losing
-/// samples. Over shared memory every sample in a reader's history holds an iceoryx chunk, and
+/// For the processes that only read the whole fast path (logger, telemetry), and for every
+/// service in lockstep, before their participant is created: deep histories let a descheduled
+/// reader catch up instead of losing samples. Over shared memory every sample in a reader's history holds an iceoryx chunk, and
 /// a subscriber may hold at most 256: 200 samples (0.1 s at 2 kHz) there, 1024 over UDP.
 void deepen_histories(DeploymentConfig& d);
 
