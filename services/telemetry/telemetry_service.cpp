@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <optional>
+#include <thread>
 
 #include "hdrive/nodes/log_backpressure.h"
 #include "hdrive/runtime/loop_stats.h"
@@ -45,11 +46,14 @@ int run_telemetry(service::ServiceContext& ctx) {
   double last_stats = runtime::monotonic_now();
   nodes::ProgressReporter reporter;
   std::optional<std::uint64_t> newest_taken;
+  std::size_t taken = 1;
   while (!ctx.stop_requested()) {
-    (void)io.measured.wait(milliseconds(20));
+    // Polls as the logger does: a reader asleep on its WaitSet makes every publish of the loop's
+    // writers pay a wake-up (a futex wake across CPUs, some 10 us on a VM), for a 100 Hz stream.
+    if (taken == 0) std::this_thread::sleep_for(milliseconds(1));
     const double start = runtime::monotonic_now();
     std::optional<std::uint64_t> newest;
-    const std::size_t taken = io.measured.take_each([&](const signals::MeasuredState& m) {
+    taken = io.measured.take_each([&](const signals::MeasuredState& m) {
       newest = m.seq;
       publish(combiner.on_measured(m));
       // Parts of this sample may already be queued: consume them before the next sample.
