@@ -11,14 +11,47 @@
  *             next sample of the real one (newest seq + 1), X 0.05 m off, t = 1e6 + n as a marker;
  *   setpoint: a second supervisor: hdrive/servo_setpoint for the next sample, enable and valid,
  *             every position 0.05 m off the measured one, 5 A feed-forward, seq far ahead.
+ * An optional fifth argument makes the plant and setpoint samples hostile in content too:
+ *   nan, inf    every float field NaN, or +-infinity (alternating sign);
+ *   back, repeat, jump   seq running backwards, repeating, or jumping by 1e6 per sample;
+ *   future, past         t 1000 s ahead of the sniffed sample, or 1000 s behind;
+ *   burst       ten samples back to back per 500 us period (20 kHz asked; on a loaded 2-core VM
+ *               the reliable writes themselves hold it to 3-5 kHz, printed as sent=N).
+ * (Out-of-range enum values cannot be sent from here: Cyclone refuses them when it serializes.)
  * Prints "sent=N answered_from=SEQ" and exits 0 when it published, 1 when no reader matched
  * within 10 s (or, for answer, no sample arrived), 2 on bad usage or DDS errors. */
+#include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "dds/dds.h"
 #include "hdrive.h"
+
+enum content { PLAIN, NAN_ALL, INF_ALL, SEQ_BACK, SEQ_REPEAT, SEQ_JUMP, T_FUTURE, T_PAST, BURST };
+
+static enum content content_of(const char* name) {
+  static const char* names[] = {"plain", "nan", "inf", "back", "repeat", "jump", "future", "past", "burst"};
+  for (int i = 0; i < (int)(sizeof names / sizeof names[0]); ++i)
+    if (strcmp(name, names[i]) == 0) return (enum content)i;
+  return (enum content)-1;
+}
+
+/* Every double of a sample, for the nan and inf contents. */
+static void fill_doubles(double* const* fields, int n, enum content how, unsigned long long k) {
+  const double v = how == NAN_ALL ? NAN : ((k % 2) ? -INFINITY : INFINITY);
+  for (int i = 0; i < n; ++i) *fields[i] = v;
+}
+
+/* seq and t as the content asks, from the honest values. */
+static void hostile_numbers(enum content how, uint64_t k, uint64_t* seq, double* t) {
+  if (how == SEQ_BACK) *seq = *seq > k + 1 ? *seq - 2 * k - 1 : 0;
+  if (how == SEQ_REPEAT) *seq = 1000000000ull;
+  if (how == SEQ_JUMP) *seq += 1000000ull * k;
+  if (how == T_FUTURE) *t += 1000.0;
+  if (how == T_PAST) *t -= 1000.0;
+}
 
 static int wait_for_match(dds_entity_t writer) {
   const dds_time_t end = dds_time() + DDS_SECS(10);
@@ -31,10 +64,13 @@ static int wait_for_match(dds_entity_t writer) {
 }
 
 int main(int argc, char** argv) {
-  const char* mode = argc == 4 ? argv[3] : "";
+  const char* mode = argc >= 4 ? argv[3] : "";
   const int answer = strcmp(mode, "answer") == 0, plant = strcmp(mode, "plant") == 0, setpoint = strcmp(mode, "setpoint") == 0;
-  if (argc != 4 || !(answer || plant || setpoint || strcmp(mode, "ahead") == 0)) {
-    fprintf(stderr, "usage: %s DOMAIN SECONDS ahead|answer|plant|setpoint\n", argv[0]);
+  const enum content how = argc == 5 ? content_of(argv[4]) : PLAIN;
+  if (argc < 4 || argc > 5 || !(answer || plant || setpoint || strcmp(mode, "ahead") == 0) || (int)how < 0 ||
+      (how != PLAIN && !(plant || setpoint))) {
+    fprintf(stderr, "usage: %s DOMAIN SECONDS ahead|answer|plant|setpoint [plain|nan|inf|back|repeat|jump|future|past|burst]\n"
+                    "       (contents other than plain: plant and setpoint only)\n", argv[0]);
     return 2;
   }
   const dds_domainid_t domain = (dds_domainid_t)strtoul(argv[1], NULL, 10);
@@ -101,6 +137,11 @@ int main(int argc, char** argv) {
         fake.seq = newest.seq + 1;
         fake.t = 1e6 + (double)sent;
         fake.x += 0.05;
+        if (how == NAN_ALL || how == INF_ALL) {
+          double* const f[] = {&fake.t, &fake.x, &fake.y1, &fake.y2, &fake.theta, &fake.x_dot, &fake.y1_dot, &fake.y2_dot, &fake.theta_dot};
+          fill_doubles(f, 9, how, sent);
+        }
+        hostile_numbers(how, sent, &fake.seq, &fake.t);
         rc = dds_write(writer, &fake);
       } else if (setpoint) {
         sp.seq = 1000000000ull + sent;
@@ -112,6 +153,12 @@ int main(int argc, char** argv) {
         sp.y1_pos = newest.y1 + 0.05;
         sp.y2_pos = newest.y2 + 0.05;
         sp.x_i_ff = sp.y1_i_ff = sp.y2_i_ff = 5.0;
+        if (how == NAN_ALL || how == INF_ALL) {
+          double* const f[] = {&sp.t, &sp.x_pos, &sp.x_vel, &sp.x_acc, &sp.x_i_ff, &sp.y1_pos, &sp.y1_vel, &sp.y1_acc,
+                               &sp.y1_i_ff, &sp.y2_pos, &sp.y2_vel, &sp.y2_acc, &sp.y2_i_ff};
+          fill_doubles(f, 13, how, sent);
+        }
+        hostile_numbers(how, sent, &sp.seq, &sp.t);
         rc = dds_write(writer, &sp);
       } else {
         rc = dds_write(writer, &c);
@@ -119,7 +166,7 @@ int main(int argc, char** argv) {
       if (rc != DDS_RETCODE_OK) return 2;
       ++sent;
     }
-    dds_sleepfor(DDS_USECS(500));
+    if (how != BURST || sent % 10 == 0) dds_sleepfor(DDS_USECS(500));  /* burst: ten back to back per period */
   }
   printf("sent=%llu answered_from=%llu\n", sent, first_answered);
   dds_sleepfor(DDS_MSECS(200)); /* reliable delivery before the participant goes */

@@ -35,7 +35,7 @@ set(_tests
     "bad_setpoints 37 90"
     "bad_commands_and_config 38 90"
     "intruder_commands 41 120"
-    "impostor_inputs 42 90"
+    "impostor_inputs 42 150"
     "logger_disk_full 43 120"
     "roudi_killed 44 150"
     "roudi_stuck 48 150"

@@ -624,22 +624,34 @@ def impostor_inputs(g, c):
     one's next sample, X 0.05 m off) and then a second supervisor (enabling set-points 0.05 m off,
     5 A feed-forward), both plain Cyclone C (tests/interop/cyclone_intruder.c), during the real-time
     experiment. Servo and supervisor follow one writer of each topic (nodes/writer_lock.h): no
-    impostor sample or set-point is ever served, control goes on, the log keeps every good sample."""
+    impostor sample or set-point is ever served, control goes on, the log keeps every good sample.
+    Each impostor writes plain samples first, then hostile ones (cyclone_intruder.c): every float
+    field NaN or infinite, seq running backwards, repeating or jumping, t 1000 s in the future or
+    the past, and a burst at 10x the rate."""
     rt = Realtime(g)
     rt.start_experiment()
     time.sleep(1.0)
+    contents = ("plain", "nan", "inf", "back", "repeat", "jump", "future", "past", "burst")
     for mode in ("plant", "setpoint"):
-        p = g.start("intruder-" + mode, [g.intruder, str(g.domain), "1.0", mode])
-        code = p.wait(timeout=30)
-        c.check(code == 0, "%s: the impostor published (exit %s): %s" % (mode, code, g.output("intruder-" + mode).strip()))
+        for content in contents:
+            name = "intruder-%s-%s" % (mode, content)
+            p = g.start(name, [g.intruder, str(g.domain), "1.0" if content == "plain" else "0.3", mode, content])
+            code = p.wait(timeout=30)
+            c.check(code == 0, "%s %s: the impostor published (exit %s): %s" % (mode, content, code, g.output(name).strip()))
         time.sleep(0.3)
     log = rt.finish()
-    fakes = log.one("SELECT COUNT(*) FROM measured_state WHERE t >= 1e5")
+    # The impostor's samples: t >= 1e5 as its marker (future and past shift it by 1000 s), or NaN
+    # (stored as NULL) and infinite. Real samples have a finite t below 1e5.
+    fake_t = "(t >= 1e5 OR t IS NULL OR t <= -1e300)"
+    fakes = log.one("SELECT COUNT(*) FROM measured_state WHERE " + fake_t)
     c.check(fakes > 100, "the logger recorded the impostor's measured samples (%d): the test is not vacuous" % fakes)
+    for label, where in (("NaN", "t IS NULL"), ("infinite", "ABS(t) > 1e300")):
+        n = log.one("SELECT COUNT(*) FROM measured_state WHERE " + where)
+        c.check(n > 10, "the logger recorded the impostor's %s samples (%d)" % (label, n))
     fake_sp = log.one("SELECT COUNT(*) FROM servo_setpoint WHERE seq >= ?", INTRUDER_SEQ)
     c.check(fake_sp > 100, "the logger recorded the impostor's set-points (%d)" % fake_sp)
     for table in ("servo_telemetry", "supervisor_telemetry"):
-        served = log.one("SELECT COUNT(*) FROM %s WHERE t >= 1e5" % table)
+        served = log.one("SELECT COUNT(*) FROM %s WHERE %s" % (table, fake_t))
         c.check(served == 0, "%s: no impostor sample served (%d rows)" % (table, served))
     invalid = log.one("SELECT COUNT(*) FROM servo_telemetry WHERE (status & 2) != 0")
     c.check(invalid == 0, "the servo never saw an invalid or out-of-order sample (%d cycles)" % invalid)
@@ -659,7 +671,7 @@ def impostor_inputs(g, c):
     for who, text in (("servo", "a second writer claims the plant source"), ("supervisor", "a second writer claims the plant source"),
                       ("servo", "from a writer other than the supervisor")):
         c.check(any(m.startswith(who + ":") and text in m for m in events), "%s reported: %s" % (who, text))
-    lo, hi, n = log.one("SELECT MIN(seq), MAX(seq), COUNT(*) FROM measured_state WHERE t < 1e5")
+    lo, hi, n = log.one("SELECT MIN(seq), MAX(seq), COUNT(*) FROM measured_state WHERE t < 1e5 AND t > -1e300")
     c.check(n == hi - lo + 1, "every real sample logged once (%d of %d)" % (n, hi - lo + 1))
 
 
