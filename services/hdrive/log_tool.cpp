@@ -13,6 +13,7 @@
 #include "hdrive/log/csv_export.h"
 #include "hdrive/log/log_reader.h"
 #include "hdrive/log/mat_export.h"
+#include "hdrive/log/mcap_export.h"
 #include "hdrive/log/run_quality.h"
 #include "hdrive/sim/closed_loop.h"
 #include "subcommands.h"
@@ -34,17 +35,32 @@ int topics(int argc, const char* const* argv) {
 
 int export_topic(int argc, const char* const* argv) {
   std::string file, topic, format = "csv", out;
-  cli::ArgParser p("hdrive log export", "Writes one topic of a run log as CSV (header row) or MATLAB .mat.");
+  cli::ArgParser p("hdrive log export",
+                   "Writes one topic of a run log as CSV (header row) or MATLAB .mat, or the whole run as MCAP\n"
+                   "(one JSON channel per topic, chunked and indexed, the run's configuration and events as\n"
+                   "metadata) for Foxglove, Lichtblick and PlotJuggler.");
   p.positional("FILE", &file, "run log (SQLite)");
-  p.option("topic", &topic, "NAME", "topic table, e.g. plant_truth (required; see hdrive log topics)");
-  p.choice("format", &format, {"csv", "mat"}, "output format (default csv)");
-  p.option("out", &out, "PATH", "output file (default: stdout for csv; TOPIC.mat for mat)");
+  p.option("topic", &topic, "NAME", "topic table, e.g. plant_truth (required for csv and mat; see hdrive log topics)");
+  p.choice("format", &format, {"csv", "mat", "mcap"}, "output format (default csv)");
+  p.option("out", &out, "PATH", "output file (default: stdout for csv; TOPIC.mat for mat; FILE with .mcap for mcap)");
+  p.epilog("Example: hdrive log export run.db --format mcap --out run.mcap");
   if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
+  const log::LogReader reader(file);
+  if (format == "mcap") {
+    const std::string path = out.empty() ? std::filesystem::path(file).replace_extension(".mcap").string() : out;
+    std::ofstream o(path, std::ios::binary | std::ios::trunc);
+    if (!o) {
+      std::cerr << "hdrive log export: cannot write " << path << "\n";
+      return 1;
+    }
+    log::export_mcap(reader, o);
+    std::fprintf(stderr, "hdrive log export: wrote %s\n", path.c_str());
+    return 0;
+  }
   if (topic.empty()) {
-    std::cerr << "hdrive log export: --topic is required (try 'hdrive log topics " << file << "')\n";
+    std::cerr << "hdrive log export: --topic is required for csv and mat (try 'hdrive log topics " << file << "')\n";
     return 2;
   }
-  const log::LogReader reader(file);
   if (format == "mat") {
     log::export_mat(reader, topic, out.empty() ? topic + ".mat" : out);
   } else {
@@ -157,7 +173,7 @@ int log(int argc, const char* const* argv) {
   std::fprintf(help ? stdout : stderr,
                "usage: hdrive log topics|export|plot|quality|spectrum FILE [options]\n"
                "  topics   list the topic tables\n"
-               "  export   one topic as CSV or MATLAB .mat\n"
+               "  export   one topic as CSV or MATLAB .mat, or the whole run as MCAP\n"
                "  plot     the report's figures as PNG files\n"
                "  quality  missing and late commands, limit cycles, tracking p99 (JSON)\n"
                "  spectrum Welch power spectrum of the residual motion (A.5, Figure A.9)\n");

@@ -31,3 +31,15 @@ add_test(NAME log.disk_full
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/disk_full.sh $<TARGET_FILE:disk_full_probe> ${HDRIVE_SYSTEM_PYTHON3}
           ${CMAKE_CURRENT_SOURCE_DIR}/check_disk_full.py ${CMAKE_CURRENT_BINARY_DIR}/disk_full)
 set_tests_properties(log.disk_full PROPERTIES LABELS log SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# MCAP export read back by @mcap/core (tests/js, installed by scripts/setup with npm ci).
+add_executable(make_mcap_fixture make_mcap_fixture.cpp)
+hdrive_warnings(make_mcap_fixture)
+target_link_libraries(make_mcap_fixture PRIVATE hdrive_log hdrive_signals)
+set_target_properties(make_mcap_fixture PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+find_program(HDRIVE_NODE node)
+add_test(NAME log.mcap_export
+  COMMAND ${HDRIVE_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_mcap_export.py $<TARGET_FILE:hdrive>
+          $<TARGET_FILE:make_mcap_fixture> ${HDRIVE_NODE} ${PROJECT_SOURCE_DIR}/tests/js/mcap_read.mjs
+          ${CMAKE_CURRENT_BINARY_DIR}/mcap_export)
+set_tests_properties(log.mcap_export PROPERTIES LABELS log TIMEOUT 180)

@@ -113,6 +113,13 @@ std::optional<std::string> LogReader::meta(std::string_view key) const {
   return column_text(stmt.get(), 0);
 }
 
+std::vector<std::pair<std::string, std::string>> LogReader::meta_entries() const {
+  detail::Statement stmt = impl_->db.prepare("SELECT key, value FROM _meta ORDER BY key");
+  std::vector<std::pair<std::string, std::string>> entries;
+  while (impl_->db.step(stmt)) entries.emplace_back(column_text(stmt.get(), 0), column_text(stmt.get(), 1));
+  return entries;
+}
+
 std::vector<Gap> LogReader::gaps() const {
   detail::Statement stmt = impl_->db.prepare(
       "SELECT topic, t, expected_seq, received_seq FROM _gaps ORDER BY rowid");

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "hdrive/log/table_spec.h"
@@ -56,6 +57,8 @@ class LogReader {
   TableData read(std::string_view topic) const;
   /// _meta(key), or nullopt.
   std::optional<std::string> meta(std::string_view key) const;
+  /// Every (key, value) of _meta, by key.
+  std::vector<std::pair<std::string, std::string>> meta_entries() const;
   /// Every row of _gaps in insertion order.
   std::vector<Gap> gaps() const;
 
