@@ -1,5 +1,5 @@
 # hdrive: the operator and analysis tool (subcommands in one binary, build/bin/hdrive).
-add_executable(hdrive main.cpp simulate.cpp study.cpp analyze.cpp log_tool.cpp log_spectrum.cpp launcher.cpp operator_client.cpp
+add_executable(hdrive main.cpp simulate.cpp study.cpp analyze.cpp log_tool.cpp log_play.cpp log_spectrum.cpp launcher.cpp operator_client.cpp
                graph_tools.cpp demo.cpp security_init.cpp)
 target_link_libraries(hdrive PRIVATE hdrive_cli hdrive_sim hdrive_params hdrive_log hdrive_model hdrive_twin hdrive_service)
 hdrive_warnings(hdrive)

@@ -25,16 +25,6 @@ constexpr const char* kTransportHelp =
     "  --partition P  --shm on|off|auto  --transport-config FILE (its transport: section);\n"
     "  or HDRIVE_DOMAIN, HDRIVE_PEERS, ... (docs/transport.md).";
 
-/// Transport settings of an operator tool: defaults, --transport-config, environment, flags.
-/// Operator tools never need shared memory: they default to UDP.
-transport::TransportConfig tool_transport(int argc, const char* const* argv, std::vector<std::string>& rest) {
-  transport::TransportConfig c = transport::transport_config_from_args(argc, argv, &rest);
-  bool shm_given = std::getenv("HDRIVE_SHM") != nullptr;
-  for (int i = 0; i < argc; ++i) shm_given = shm_given || std::string_view(argv[i]).rfind("--shm", 0) == 0;
-  if (!shm_given) c.shm = transport::ShmMode::off;
-  return c;
-}
-
 cli::ParseOutcome parse_rest(cli::ArgParser& p, const std::vector<std::string>& rest) {
   std::vector<const char*> v{p.program().c_str()};
   for (const auto& a : rest) v.push_back(a.c_str());

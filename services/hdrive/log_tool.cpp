@@ -169,14 +169,16 @@ int log(int argc, const char* const* argv) {
   if (what == "plot") return plot(argc - 1, argv + 1);
   if (what == "quality") return quality(argc - 1, argv + 1);
   if (what == "spectrum") return log_spectrum_command(argc - 1, argv + 1);
+  if (what == "play") return play(argc - 1, argv + 1);
   const bool help = what == "-h" || what == "--help";
   std::fprintf(help ? stdout : stderr,
-               "usage: hdrive log topics|export|plot|quality|spectrum FILE [options]\n"
+               "usage: hdrive log topics|export|plot|quality|spectrum|play FILE [options]\n"
                "  topics   list the topic tables\n"
                "  export   one topic as CSV or MATLAB .mat, or the whole run as MCAP\n"
                "  plot     the report's figures as PNG files\n"
                "  quality  missing and late commands, limit cycles, tracking p99 (JSON)\n"
-               "  spectrum Welch power spectrum of the residual motion (A.5, Figure A.9)\n");
+               "  spectrum Welch power spectrum of the residual motion (A.5, Figure A.9)\n"
+               "  play     publish the run onto DDS again, at its pace, faster or stepped\n");
   if (!help && !what.empty()) std::fprintf(stderr, "hdrive log: unknown action '%s'\n", what.c_str());
   return help ? 0 : 2;
 }

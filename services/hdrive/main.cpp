@@ -19,7 +19,7 @@ constexpr Subcommand kSubcommands[] = {
     {"simulate", hdrive::tool::simulate, "the whole closed loop in one process, writing a run log"},
     {"study", hdrive::tool::study, "Appendix A's repeated runs: parallel, seeded, a table of remaining errors"},
     {"analyze", hdrive::tool::analyze, "controllability and tracking-dynamics analyses (JSON)"},
-    {"log", hdrive::tool::log, "list, export (CSV, MAT), plot a run log, its loop quality (JSON)"},
+    {"log", hdrive::tool::log, "list, export (CSV, MAT, MCAP), plot, replay a run log; its loop quality (JSON)"},
     {"launch", hdrive::tool::launch, "start the services of a deployment file and supervise them"},
     {"status", hdrive::tool::status, "list the running services and their loop statistics"},
     {"echo", hdrive::tool::echo, "print a topic's samples as text"},

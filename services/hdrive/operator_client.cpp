@@ -2,12 +2,22 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <map>
+#include <string_view>
 #include <thread>
 
 #include "hdrive/nodes/supervisor_node.h"
 
 namespace hdrive::tool {
+
+transport::TransportConfig tool_transport(int argc, const char* const* argv, std::vector<std::string>& rest) {
+  transport::TransportConfig c = transport::transport_config_from_args(argc, argv, &rest);
+  bool shm_given = std::getenv("HDRIVE_SHM") != nullptr;
+  for (int i = 0; i < argc; ++i) shm_given = shm_given || std::string_view(argv[i]).rfind("--shm", 0) == 0;
+  if (!shm_given) c.shm = transport::ShmMode::off;
+  return c;
+}
 
 using namespace std::chrono;
 

@@ -11,6 +11,10 @@
 
 namespace hdrive::tool {
 
+/// Transport settings of an operator tool: defaults, --transport-config, environment, flags
+/// (the rest of argv in `rest`). Operator tools never need shared memory: they default to UDP.
+[[nodiscard]] transport::TransportConfig tool_transport(int argc, const char* const* argv, std::vector<std::string>& rest);
+
 /// "enable", "start", "select-plant", ... -> kind; nullopt for an unknown name.
 [[nodiscard]] std::optional<signals::CommandKind> command_kind(const std::string& name);
 

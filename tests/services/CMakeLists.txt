@@ -68,3 +68,9 @@ foreach(t ${_tests})
     set_tests_properties(services.${name} PROPERTIES RUN_SERIAL TRUE)
   endif()
 endforeach()
+
+# Issue 14: hdrive log play, recorded again by the logger (DDS over UDP, no RouDi needed).
+add_test(NAME services.log_play
+         COMMAND ${HDRIVE_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_log_play.py $<TARGET_FILE_DIR:hdrive>
+                 ${CMAKE_CURRENT_BINARY_DIR}/work-log_play 49)
+set_tests_properties(services.log_play PROPERTIES LABELS graph TIMEOUT 180)

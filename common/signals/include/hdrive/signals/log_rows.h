@@ -5,10 +5,13 @@
 
 #include <array>
 #include <cstdint>
+#include <cmath>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 
+#include "hdrive/log/log_reader.h"
 #include "hdrive/log/table_spec.h"
 #include "hdrive/log/value.h"
 #include "hdrive/signals/reflect.h"
@@ -75,5 +78,49 @@ std::span<const log::Value> to_row(const T& msg, Row& row, double t_fallback = 0
   });
   return {row.data(), n};
 }
+
+/// The inverse of to_row: message T read back from a table of the log (its columns found by
+/// name once, at construction), so a run can be published again (`hdrive log play`). A logged
+/// NaN (NULL) reads back as NaN; INTEGER and enum fields from their exact values.
+template <typename T>
+class RowDecoder {
+ public:
+  /// Throws std::invalid_argument naming the column when `table` lacks one of T's fields.
+  explicit RowDecoder(const log::TableData& table) : table_(&table) {
+    std::size_t n = 0;
+    T probe{};
+    Reflect<T>::visit(probe, [&](const char* name, const char*, const char*, const auto&) {
+      index_[n++] = index_of(std::string_view(name));
+    });
+  }
+
+  [[nodiscard]] T operator()(std::size_t row) const {
+    T msg{};
+    std::size_t n = 0;
+    Reflect<T>::visit(msg, [&](const char*, const char*, const char*, auto& f) {
+      const log::ColumnData& c = table_->columns[index_[n++]];
+      using Field = std::remove_cvref_t<decltype(f)>;
+      if constexpr (std::is_same_v<Field, double>) {
+        f = c.values[row];
+      } else if constexpr (is_text_v<Field>) {
+        f.assign(c.text[row]);
+      } else if constexpr (std::is_enum_v<Field>) {
+        f = static_cast<Field>(static_cast<std::underlying_type_t<Field>>(std::llround(c.values[row])));
+      } else {
+        f = std::isfinite(c.values[row]) ? static_cast<Field>(std::llround(c.values[row])) : Field{};
+      }
+    });
+    return msg;
+  }
+
+ private:
+  std::size_t index_of(std::string_view name) const {
+    for (std::size_t i = 0; i < table_->columns.size(); ++i)
+      if (table_->columns[i].spec.name == name) return i;
+    throw std::invalid_argument("table " + table_->topic + " has no column " + std::string(name));
+  }
+  const log::TableData* table_;
+  std::array<std::size_t, log::kMaxColumns> index_{};
+};
 
 }  // namespace hdrive::signals
