@@ -39,6 +39,7 @@ set(_tests
     "logger_disk_full 43 120"
     "roudi_killed 44 150"
     "roudi_stuck 48 150"
+    "secured_graph 50 180 security"
     "lockstep_waits_for_logger 40 150"
     "realtime_2min_no_gaps 39 300 long open")
 foreach(t ${_tests})

@@ -18,6 +18,8 @@ import subprocess
 import sys
 import time
 
+import yaml
+
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from graph_lib import FAST_TABLES, PARAMS, W, Checks, Graph, Log, wait_until, write_config  # noqa: E402
 
@@ -789,8 +791,63 @@ def roudi_lost(g, c, sig, said):
     c.check(("enable done, state hold",) in acks, "the restarted graph logged the accepted enable (%s)" % acks)
 
 
+def secured_graph(g, c):
+    """Issue 12: the whole service graph with DDS Security (docs/security.md): `hdrive security
+    init` makes the lab's files, every service runs its own identity (UDP only: shared memory
+    bypasses the plugins), the operator identity enables and starts the periodic experiment, and
+    the loop runs. The viewer identity's command is refused when its writer is created, and a
+    participant without security never reaches the supervisor. Default scheduling: this test
+    shows what works, not its timing (the bench measures that)."""
+    sec = os.path.join(g.work, "lab-security")
+    r = subprocess.run([os.path.join(g.bin, "hdrive"), "security", "init", sec, "--services", "sim,servo,supervisor,logger",
+                        "--tools", "operator,viewer"], capture_output=True, text=True, timeout=120)
+    c.check(r.returncode == 0 and os.path.exists(os.path.join(sec, "servo", "key.pem")),
+            "hdrive security init (%s)" % (r.stdout + r.stderr).strip()[-200:])
+    db = os.path.join(g.work, "secured.db")
+    # 1 kHz: signing every RTPS message under default scheduling on a loaded 2-core machine
+    # missed the sim's command watchdog at 2 kHz (the bench measures the secured loop's timing).
+    cfg = write_config(os.path.join(g.work, "secured.yaml"), g.domain, "realtime", "periodic", 600.0, db, rate=1000)
+    with open(cfg) as f:
+        root = yaml.safe_load(f)
+    for name in root["services"]:
+        root["services"][name].pop("realtime", None)
+    # As the lab files give a remote supervisor (deploy/lab-hosts.yaml): 200 periods before a
+    # missing sample latches a fault, for the stalls of default scheduling on a loaded machine.
+    for name in ("servo", "supervisor"):
+        root["services"][name]["sample_timeout"] = 200
+    root["transport"].update({"shm": "off", "security": {"dir": sec}})
+    with open(cfg, "w") as f:
+        yaml.safe_dump(root, f, sort_keys=False)
+    launch = g.start("launch", [os.path.join(g.bin, "hdrive"), "launch", cfg, "--domain", str(g.domain)])
+    wait_until("the secured graph's first 1000 samples",
+               lambda: logged_samples(db) >= 1000 or launch.poll() is not None, 90, poll=0.2)
+    c.check(launch.poll() is None, "the secured graph runs (%s)" % g.output("launch").strip()[-300:])
+    as_operator = ("--security-dir", sec, "--identity", "operator", "--timeout", "15")
+    for cmd in (("enable",), ("start", "periodic")):
+        code, out = g.hdrive("cmd", *cmd, *as_operator)
+        c.check(code == 0, "operator identity: hdrive cmd %s accepted (%s)" % (" ".join(cmd), out.strip()[-200:]))
+    code, out = g.hdrive("cmd", "stop", "--security-dir", sec, "--identity", "viewer", "--timeout", "5")
+    c.check(code != 0 and "security" in out.lower(), "viewer identity: its command writer is refused (exit %d: %s)" % (code, out.strip()[-200:]))
+    code, out = g.hdrive("cmd", "stop", "--timeout", "3")
+    c.check(code != 0, "a participant without security reaches no supervisor (exit %d: %s)" % (code, out.strip()[-200:]))
+    time.sleep(5.0)
+    launch.send_signal(signal.SIGINT)
+    c.check(launch.wait(timeout=60) == 0, "hdrive launch stops cleanly")
+    log = Log(db)
+    running = log.one("SELECT COUNT(*) FROM supervisor_telemetry WHERE state = ?", RUNNING)
+    c.check(running > 1500, "the periodic experiment ran under security (%d running rows)" % running)
+    acks = [r[0] for r in log.rows("SELECT reason FROM command_ack WHERE accepted = 1")]
+    c.check(any("enable" in a for a in acks) and any("start" in a for a in acks), "the operator's enable and start acknowledged (%s)" % acks)
+    refused = log.one("SELECT COUNT(*) FROM command_ack WHERE reason LIKE 'stop%'")
+    c.check(refused == 0, "no stop from the viewer or the unsecured participant reached the supervisor (%d acks)" % refused)
+    answered = log.one("SELECT COUNT(DISTINCT measured_seq) FROM current_command WHERE enable = 1")
+    c.check(answered > 1500, "the servo answered under security (%d enabled commands)" % answered)
+    faults = log.one("SELECT COUNT(*) FROM supervisor_telemetry WHERE state = 3")
+    c.check(faults == 0, "no supervisor fault under security (%d fault rows)" % faults)
+
+
 GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, constant_lockstep, chained_lockstep, twin_lockstep, repeatable_under_load, kill_supervisor_and_restart,
-                                  kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs, logger_disk_full, roudi_killed, roudi_stuck,
+                                  kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs, logger_disk_full, roudi_killed, roudi_stuck, secured_graph,
                                   realtime_2min_no_gaps)}
 
 
