@@ -49,14 +49,17 @@ TEST(NextOnGrid, ALongStallSkipsEveryPassedDeadline) {
 
 TEST(PeriodicTimer, DeadlinesLieOnTheGridOfItsStart) {
   hdrive::runtime::PeriodicTimer timer(0.001);
-  const double first = timer.upcoming();
+  (void)timer.wait_next();
+  const double first = timer.deadline();
+  const std::uint64_t missed_before = timer.missed();
   (void)timer.wait_next();
   (void)timer.wait_next();
-  // Whatever the machine's wake-up latency, the second deadline is the start + k periods.
+  // Whatever the machine's wake-up latency, two waits later the deadline is first + k periods,
+  // k = 2 plus the deadlines skipped on the way (a delay before the first wait is not among them).
   const double k = (timer.deadline() - first) / 0.001;
   EXPECT_NEAR(k, std::round(k), 1e-6);
-  EXPECT_GE(k, 1.0);
-  EXPECT_EQ(timer.missed(), static_cast<std::uint64_t>(std::round(k)) - 1);
+  EXPECT_GE(k, 2.0);
+  EXPECT_EQ(timer.missed() - missed_before, static_cast<std::uint64_t>(std::round(k)) - 2);
 }
 
 }  // namespace
