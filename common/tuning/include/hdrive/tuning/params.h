@@ -1,0 +1,153 @@
+// The live parameter model (issue 13, docs/parameters.md): every service declares its tunables in
+// one table (name, SI unit, type, bounds, default, live or idle-only, one-line meaning), and that
+// table drives validation, the `hdrive param` tool, the generated docs and the log.
+//
+// A request names one service and one or more (name, value) pairs. validate() checks every pair
+// and then the whole candidate set, and either returns the complete new set or a refusal naming
+// the first rule broken; nothing is half-applied (all-or-nothing). Rules, in the order checked:
+//   per pair:  unknown_name, repeated_name, not_finite (NaN, inf), wrong_type (an integer
+//              parameter given a fraction), out_of_bounds (the table's [min, max]),
+//              not_while_running (an idle-only parameter while the service runs)
+//   per set:   not_hurwitz (k0, k1: the error dynamics e'' + k0 e' + k1 e = 0 of (3.11),
+//              outer_loop.h, are Hurwitz iff k0 > 0 and k1 > 0), outside_travel (the circle or the
+//              profile target beyond the supervisor's travel limit), above_hardware_limit (the
+//              servo's current limit above the amplifier limit the plant source gives),
+//              no_servo_design (no PI lead/lag design for that crossover and phase margin at the
+//              loop's rate, servo_design.h), above_loop_rate (telemetry faster than the loop).
+// Values are doubles in the parameter's SI unit; an integer parameter holds a whole number.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "hdrive/control/servo_design.h"
+
+namespace hdrive::tuning {
+
+enum class ValueType : std::uint8_t { real, integer };
+/// live: may change while the service runs (at a cycle boundary); idle_only: only while it does
+/// not (the supervisor: no experiment running), so a reference never steps.
+enum class When : std::uint8_t { live, idle_only };
+
+struct ParamDecl {
+  std::string_view name;
+  std::string_view unit;  ///< SI unit ("" when dimensionless)
+  ValueType type;
+  double min;  ///< inclusive
+  double max;  ///< inclusive
+  double default_value;
+  When when;
+  std::string_view meaning;  ///< one line
+};
+
+/// Most parameters one service declares.
+inline constexpr std::size_t kMaxParams = 16;
+
+/// One value per declaration, in table order (fixed size: copied into a loop without allocating).
+struct ParamValues {
+  std::array<double, kMaxParams> v{};
+  [[nodiscard]] double operator[](std::size_t i) const { return v[i]; }
+  double& operator[](std::size_t i) { return v[i]; }
+  friend bool operator==(const ParamValues&, const ParamValues&) = default;
+};
+
+enum class Rule : std::uint8_t {
+  ok,
+  unknown_service,
+  unknown_name,
+  repeated_name,
+  not_finite,
+  wrong_type,
+  out_of_bounds,
+  not_while_running,
+  not_hurwitz,
+  outside_travel,
+  above_hardware_limit,
+  no_servo_design,
+  above_loop_rate,
+  too_late,  ///< "at sample k" with k already served
+  busy,      ///< another request is still pending for this service
+};
+
+/// "out_of_bounds", ...: the rule's stable name (wire, CLI, tests).
+[[nodiscard]] const char* rule_name(Rule rule);
+/// The rule named `name`, or nullopt.
+[[nodiscard]] std::optional<Rule> rule_by_name(std::string_view name);
+
+struct Verdict {
+  Rule rule = Rule::ok;
+  std::string name;    ///< the parameter concerned ("" for the whole request)
+  std::string detail;  ///< what was wrong, in words with numbers
+  [[nodiscard]] bool ok() const { return rule == Rule::ok; }
+  /// "refused (not_hurwitz): k0: ..." or "ok".
+  [[nodiscard]] std::string message() const;
+};
+
+/// What validation needs to know about the service and its plant beyond the values.
+struct Context {
+  bool running = false;  ///< the service runs (idle-only parameters refused)
+  double hardware_current_limit = std::numeric_limits<double>::infinity();  ///< [A] from the plant source
+  double sample_period = 5e-4;  ///< [s] the loop's period
+  ServoSpec servo_x{};          ///< the servo's axis models (mass, k_m, period); crossover and margin replaced
+  ServoSpec servo_y{};
+};
+
+struct NamedValue {
+  std::string name;
+  double value = 0.0;
+};
+
+using SetCheck = Verdict (*)(const ParamValues& candidate, const Context& context);
+
+struct ServiceTable {
+  std::string_view service;
+  std::span<const ParamDecl> params;
+  SetCheck check;  ///< the per-set rules
+
+  [[nodiscard]] std::optional<std::size_t> find(std::string_view name) const;
+  [[nodiscard]] ParamValues defaults() const;
+};
+
+/// The supervisor's, the servo's and the telemetry service's tables.
+[[nodiscard]] const ServiceTable& supervisor_table();
+[[nodiscard]] const ServiceTable& servo_table();
+[[nodiscard]] const ServiceTable& telemetry_table();
+[[nodiscard]] std::span<const ServiceTable* const> all_tables();
+/// The table of `service`, or nullptr.
+[[nodiscard]] const ServiceTable* table_for(std::string_view service);
+
+/// Indices into the tables (table order).
+namespace supervisor_param {
+enum : std::size_t {
+  k0, k1, travel_limit, tracking_error_limit,
+  circle_radius, circle_frequency, circle_centre_x, circle_centre_y,
+  profile_target_x, profile_target_y, profile_v_max, profile_a_max, profile_j_max,
+  count
+};
+}
+namespace servo_param {
+enum : std::size_t { crossover_hz, phase_margin_deg, current_limit, setpoint_timeout, count };
+}
+namespace telemetry_param {
+enum : std::size_t { rate, count };
+}
+
+/// Checks `request` against `table` with the values in force `current`. On success `out` holds
+/// the complete new set (current with the request applied) and the verdict is ok; on a refusal
+/// `out` is untouched.
+[[nodiscard]] Verdict validate(const ServiceTable& table, const ParamValues& current,
+                               std::span<const NamedValue> request, const Context& context, ParamValues& out);
+
+/// True when any idle-only parameter differs between a and b.
+[[nodiscard]] bool changes_idle_only(const ServiceTable& table, const ParamValues& a, const ParamValues& b);
+
+/// "%.17g": the text form of a value everywhere (round-trips exactly).
+[[nodiscard]] std::string format_value(double v);
+
+}  // namespace hdrive::tuning

@@ -1,0 +1,187 @@
+// The parameter model: every refusal rule, each leaving the values in force unchanged, the
+// all-or-nothing rule for multi-parameter requests, and the tables' own consistency.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "hdrive/control/outer_loop.h"
+#include "hdrive/control/servo_loop3.h"
+#include "hdrive/tuning/params.h"
+
+namespace hdrive::tuning {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Context rig_context(bool running = false) {
+  const ServoLoop3Config loop = default_servo_loop3_config(Rigid3Params{}, 5e-4);
+  Context c;
+  c.running = running;
+  c.hardware_current_limit = 5.0;
+  c.sample_period = 5e-4;
+  c.servo_x = loop.x;
+  c.servo_y = loop.y;
+  return c;
+}
+
+/// Validates `request` against the defaults; expects the refusal `rule` naming `name`, and `out`
+/// (pre-filled with a marker) untouched.
+void expect_refused(const ServiceTable& t, std::vector<NamedValue> request, Rule rule, const std::string& name,
+                    const Context& ctx = rig_context()) {
+  const ParamValues current = t.defaults();
+  ParamValues out;
+  out.v.fill(-7.0);
+  const ParamValues marker = out;
+  const Verdict v = validate(t, current, request, ctx, out);
+  EXPECT_EQ(v.rule, rule) << v.message();
+  EXPECT_EQ(v.name, name) << v.message();
+  EXPECT_FALSE(v.detail.empty());
+  EXPECT_EQ(out, marker) << "a refused request wrote values";
+  EXPECT_EQ(current, t.defaults());
+}
+
+TEST(TuningTables, DefaultsAreInsideTheirBoundsAndPassTheSetRules) {
+  for (const ServiceTable* t : all_tables()) {
+    ASSERT_LE(t->params.size(), kMaxParams);
+    for (const ParamDecl& d : t->params) {
+      EXPECT_LE(d.min, d.default_value) << t->service << "." << d.name;
+      EXPECT_LE(d.default_value, d.max) << t->service << "." << d.name;
+      EXPECT_FALSE(d.meaning.empty());
+      EXPECT_EQ(t->find(d.name).value_or(99), static_cast<std::size_t>(&d - t->params.data()));
+    }
+    ParamValues out;
+    EXPECT_TRUE(t->check(t->defaults(), rig_context()).ok()) << t->service;
+    EXPECT_TRUE(validate(*t, t->defaults(), {}, rig_context(), out).ok());
+    EXPECT_EQ(out, t->defaults());
+  }
+  EXPECT_EQ(table_for("servo"), &servo_table());
+  EXPECT_EQ(table_for("nobody"), nullptr);
+}
+
+TEST(TuningTables, DefaultsAreTheCodesDefaults) {
+  // The tables describe the values the code runs with when nothing is tuned.
+  const ServoLoop3Config loop{};
+  EXPECT_EQ(servo_table().defaults()[servo_param::crossover_hz], loop.x.crossover_hz);
+  EXPECT_EQ(servo_table().defaults()[servo_param::phase_margin_deg], loop.x.phase_margin_deg);
+  EXPECT_EQ(servo_table().defaults()[servo_param::current_limit], loop.current_limit);
+  const OuterLoopGains g{};
+  EXPECT_EQ(supervisor_table().defaults()[supervisor_param::k0], g.k0());
+  EXPECT_EQ(supervisor_table().defaults()[supervisor_param::k1], g.k1());
+}
+
+TEST(TuningValidate, AcceptsAValidSetAndReturnsTheWholeNewSet) {
+  const ServiceTable& t = supervisor_table();
+  ParamValues out;
+  const Verdict v = validate(t, t.defaults(), std::vector<NamedValue>{{"k0", 80.0}, {"k1", 1600.0}}, rig_context(true), out);
+  ASSERT_TRUE(v.ok()) << v.message();
+  ParamValues expected = t.defaults();
+  expected[supervisor_param::k0] = 80.0;
+  expected[supervisor_param::k1] = 1600.0;
+  EXPECT_EQ(out, expected);
+}
+
+TEST(TuningValidate, UnknownName) {
+  expect_refused(servo_table(), {{"gain", 1.0}}, Rule::unknown_name, "gain");
+}
+
+TEST(TuningValidate, RepeatedName) {
+  expect_refused(servo_table(), {{"current_limit", 4.0}, {"current_limit", 3.0}}, Rule::repeated_name, "current_limit");
+}
+
+TEST(TuningValidate, NaNAndInfinity) {
+  expect_refused(servo_table(), {{"current_limit", kNaN}}, Rule::not_finite, "current_limit");
+  expect_refused(supervisor_table(), {{"k0", kInf}}, Rule::not_finite, "k0");
+  expect_refused(supervisor_table(), {{"k1", -kInf}}, Rule::not_finite, "k1");
+}
+
+TEST(TuningValidate, WrongType) {
+  expect_refused(servo_table(), {{"setpoint_timeout", 2.5}}, Rule::wrong_type, "setpoint_timeout");
+  ParamValues out;
+  EXPECT_TRUE(validate(servo_table(), servo_table().defaults(), std::vector<NamedValue>{{"setpoint_timeout", 3.0}},
+                       rig_context(), out).ok());
+}
+
+TEST(TuningValidate, OutOfBounds) {
+  expect_refused(servo_table(), {{"crossover_hz", 0.5}}, Rule::out_of_bounds, "crossover_hz");
+  expect_refused(supervisor_table(), {{"k0", -1.0}}, Rule::out_of_bounds, "k0");
+  expect_refused(supervisor_table(), {{"travel_limit", 0.51}}, Rule::out_of_bounds, "travel_limit");
+  expect_refused(telemetry_table(), {{"rate", 0.0}}, Rule::out_of_bounds, "rate");
+}
+
+TEST(TuningValidate, IdleOnlyNotWhileRunning) {
+  expect_refused(supervisor_table(), {{"circle_radius", 0.1}}, Rule::not_while_running, "circle_radius", rig_context(true));
+  expect_refused(supervisor_table(), {{"profile_j_max", 50.0}}, Rule::not_while_running, "profile_j_max",
+                 rig_context(true));
+  ParamValues out;
+  EXPECT_TRUE(validate(supervisor_table(), supervisor_table().defaults(), std::vector<NamedValue>{{"circle_radius", 0.1}},
+                       rig_context(false), out).ok());
+}
+
+TEST(TuningValidate, NonHurwitzGainPairs) {
+  // s^2 + k0 s + k1 with k0 = 0: roots +-j sqrt(k1), on the imaginary axis; k1 = 0: a root at 0.
+  expect_refused(supervisor_table(), {{"k0", 0.0}}, Rule::not_hurwitz, "k0");
+  expect_refused(supervisor_table(), {{"k0", 100.0}, {"k1", 0.0}}, Rule::not_hurwitz, "k1");
+  expect_refused(supervisor_table(), {{"k0", 0.0}, {"k1", 0.0}}, Rule::not_hurwitz, "k0");
+}
+
+TEST(TuningValidate, CurrentLimitAboveTheHardwareLimit) {
+  expect_refused(servo_table(), {{"current_limit", 5.5}}, Rule::above_hardware_limit, "current_limit");
+  Context ctx = rig_context();
+  ctx.hardware_current_limit = 10.0;
+  ParamValues out;
+  EXPECT_TRUE(validate(servo_table(), servo_table().defaults(), std::vector<NamedValue>{{"current_limit", 5.5}}, ctx, out).ok());
+}
+
+TEST(TuningValidate, NoServoDesign) {
+  // 80 deg at 60 Hz and 2 kHz needs a lead ratio above max_lead_ratio = 36.
+  expect_refused(servo_table(), {{"crossover_hz", 60.0}, {"phase_margin_deg", 80.0}}, Rule::no_servo_design,
+                 "crossover_hz");
+  // fs/20: 100 Hz at 2 kHz is in the table's bounds but not below fs/20.
+  expect_refused(servo_table(), {{"crossover_hz", 100.0}}, Rule::no_servo_design, "crossover_hz");
+}
+
+TEST(TuningValidate, OutsideTravel) {
+  expect_refused(supervisor_table(), {{"circle_centre_x", 0.2}}, Rule::outside_travel, "circle_centre_x");
+  expect_refused(supervisor_table(), {{"travel_limit", 0.15}}, Rule::outside_travel, "circle_centre_x");
+}
+
+TEST(TuningValidate, TelemetryAboveTheLoopRate) {
+  Context ctx = rig_context();
+  ctx.sample_period = 1e-2;  // a 100 Hz loop
+  expect_refused(telemetry_table(), {{"rate", 200.0}}, Rule::above_loop_rate, "rate", ctx);
+}
+
+TEST(TuningValidate, AllOrNothing) {
+  // The first pair is valid, the second is not: nothing of the request is taken.
+  expect_refused(servo_table(), {{"current_limit", 4.0}, {"crossover_hz", kNaN}}, Rule::not_finite, "crossover_hz");
+  expect_refused(supervisor_table(), {{"k0", 80.0}, {"k1", 0.0}}, Rule::not_hurwitz, "k1");
+  expect_refused(supervisor_table(), {{"k0", 80.0}, {"nope", 1.0}}, Rule::unknown_name, "nope");
+}
+
+TEST(TuningValidate, RefusalOnChangedValuesLeavesThemUnchanged) {
+  // The values in force after an accepted change stay exactly as they were after a refusal.
+  const ServiceTable& t = servo_table();
+  ParamValues in_force = t.defaults();
+  ASSERT_TRUE(validate(t, in_force, std::vector<NamedValue>{{"current_limit", 3.0}}, rig_context(), in_force).ok());
+  const ParamValues before = in_force;
+  EXPECT_EQ(validate(t, in_force, std::vector<NamedValue>{{"current_limit", 9.0}}, rig_context(), in_force).rule,
+            Rule::above_hardware_limit);
+  EXPECT_EQ(in_force, before);
+  EXPECT_EQ(in_force[servo_param::current_limit], 3.0);
+}
+
+TEST(TuningRules, NamesRoundTrip) {
+  for (int i = 0; i <= static_cast<int>(Rule::busy); ++i) {
+    const auto r = static_cast<Rule>(i);
+    EXPECT_EQ(rule_by_name(rule_name(r)), r);
+  }
+  EXPECT_EQ(rule_by_name("nonsense"), std::nullopt);
+  EXPECT_EQ(Verdict{}.message(), "ok");
+  EXPECT_EQ((Verdict{Rule::not_hurwitz, "k0", "x"}).message(), "refused (not_hurwitz): k0: x");
+}
+
+}  // namespace
+}  // namespace hdrive::tuning
