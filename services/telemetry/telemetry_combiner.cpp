@@ -12,6 +12,14 @@ TelemetryCombiner::TelemetryCombiner(double rate, bool with_supervisor, bool wit
   for (auto& s : servo_) s.measured_seq = ~std::uint64_t{0};
 }
 
+void TelemetryCombiner::set_rate(double rate) noexcept {
+  if (started_) {
+    t0_ += static_cast<double>(next_k_) * period_;  // the next instant, now k = 0
+    next_k_ = 0;
+  }
+  period_ = 1.0 / rate;
+}
+
 std::optional<signals::Telemetry> TelemetryCombiner::on_measured(const signals::MeasuredState& m) noexcept {
   if (!started_) {
     started_ = true;

@@ -27,6 +27,9 @@ class TelemetryCombiner {
   [[nodiscard]] std::optional<signals::Telemetry> take_complete() noexcept;
 
   [[nodiscard]] double period() const noexcept { return period_; }
+  /// Live retune (issue 13, validated by tuning::telemetry_table): the decimation instant already
+  /// due stays, the ones after it follow at the new rate [Hz] (finite, > 0).
+  void set_rate(double rate) noexcept;
 
  private:
   void fill_supervisor(const signals::SupervisorTelemetry& s) noexcept;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -117,6 +118,67 @@ TEST(ServoFilter, ResetClearsState) {
 TEST(ServoFilter, RejectsInvalidLimit) {
   EXPECT_THROW(ServoFilter(y_axis_design(), 0.0), std::invalid_argument);
   EXPECT_THROW(ServoFilter(y_axis_design(), std::nan("")), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hdrive
+
+namespace hdrive {
+namespace {
+
+ServoDesign y_axis_design(double crossover_hz, double phase_margin_deg) {
+  ServoSpec s;
+  s.mass = Rigid3Params{}.m_x;
+  s.crossover_hz = crossover_hz;
+  s.phase_margin_deg = phase_margin_deg;
+  return design_servo(s);
+}
+
+// Live retune (issue 13): at the swap sample the new filter's current differs from the old one's
+// by exactly (D_new - D_old)(e_k - e_{k-1}) (servo_filter.h), D the direct feed-through, for
+// crossover and margin changes both ways, at random points of a random error history.
+TEST(ServoFilter, RetuneAddsNoJumpBeyondWhatTheNewGainMakesOfTheErrorChange) {
+  std::mt19937_64 rng(13);
+  const ServoDesign designs[] = {y_axis_design(30.0, 40.0), y_axis_design(45.0, 40.0), y_axis_design(15.0, 55.0),
+                                 y_axis_design(30.0, 25.0)};
+  constexpr double kLimit = 1e6;  // no clip and no anti-windup action: the bound is about the filter
+  int cases = 0;
+  for (const ServoDesign& from : designs) {
+    for (const ServoDesign& to : designs) {
+      ServoFilter old_filter(from, kLimit);
+      const int swap_at = 200 + static_cast<int>(rng() % 800);
+      double e = 0.0;
+      for (int k = 0; k < swap_at; ++k) {
+        e += test::uniform(rng, -2e-5, 2e-5);  // a wandering error, micrometres per sample
+        (void)old_filter.step(e, 0.3);
+      }
+      ServoFilter new_filter = old_filter;
+      const double d_old = new_filter.direct_gain();
+      new_filter.retune(to, kLimit);
+      const double d_new = new_filter.direct_gain();
+      EXPECT_EQ(new_filter.last_error(), e);
+      const double e_next = e + test::uniform(rng, -2e-5, 2e-5);
+      const double u_old = old_filter.step(e_next, 0.3).current;
+      const double u_new = new_filter.step(e_next, 0.3).current;
+      const double implied = (d_new - d_old) * (e_next - e);
+      // Rounding only: about 20 operations on terms below 10 A, 2.2e-16 each.
+      const double rounding = 20 * 10.0 * std::numeric_limits<double>::epsilon();
+      EXPECT_NEAR(u_new - u_old, implied, rounding) << "swap at " << swap_at;
+      EXPECT_LE(std::abs(u_new - u_old), std::abs(d_new - d_old) * std::abs(e_next - e) + rounding);
+      ++cases;
+    }
+  }
+  EXPECT_EQ(cases, 16);
+}
+
+TEST(ServoFilter, RetuneAtConstantErrorIsSeamlessAndTakesTheNewLimit) {
+  ServoFilter f(y_axis_design(30.0, 40.0), 5.0);
+  for (int k = 0; k < 500; ++k) (void)f.step(1e-4, 0.0);
+  ServoFilter same = f;
+  const double u_old = same.step(1e-4, 0.0).current;
+  f.retune(y_axis_design(20.0, 50.0), 2.0);
+  EXPECT_EQ(f.current_limit(), 2.0);
+  EXPECT_NEAR(f.step(1e-4, 0.0).current, std::clamp(u_old, -2.0, 2.0), 1e-12);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "hdrive/model/rigid3.h"
 #include "hdrive/nodes/servo_node.h"
@@ -346,6 +347,55 @@ TEST(ServoNode, FuzzNeverEmitsNonFiniteOrOverLimitCurrent) {
 
 TEST(ServoNode, FuzzIdealNeverEmitsNonFiniteOrOverLimitCurrent) {
   for (unsigned seed : {4u, 5u}) fuzz(ServoMode::ideal, seed);
+}
+
+}  // namespace
+}  // namespace hdrive::nodes
+
+namespace hdrive::nodes {
+namespace {
+
+// Live tuning (issue 13): a retune taken at a cycle boundary while the servo drives. At the swap
+// sample each motor's current differs from an untouched twin's by (D_new - D_old)(e_k - e_{k-1})
+// (ServoFilter::retune), the current limit is the new one, and the values in force say so.
+TEST(ServoNodeTuning, RetuneAtACycleBoundaryIsBumpless) {
+  Driven tuned, untouched;
+  // A set-point moving 1 um per sample: the error changes every sample.
+  auto drive = [](Driven& d, int n) {
+    for (int i = 0; i < n; ++i, ++d.seq) {
+      const auto sp = setpoint(d.seq, 0.3 + 1e-6 * static_cast<double>(d.seq), 0.5 - 1e-6 * static_cast<double>(d.seq));
+      d.last = d.servo.on_sample(measured(d.seq), &sp);
+    }
+  };
+  drive(tuned, 300);
+  drive(untouched, 300);
+  ASSERT_TRUE(tuned.last.command.enable);
+  const ServoNodeConfig c = config();
+  ServoTuning t;
+  const std::vector<tuning::NamedValue> request{{"crossover_hz", 40.0}, {"phase_margin_deg", 45.0}, {"current_limit", 4.0}};
+  ASSERT_TRUE(prepare_servo_tuning(c, tuned.servo.params(), request, servo_context(c, 5.0), t).ok());
+  const double e_before[3] = {tuned.last.telemetry.e_x, tuned.last.telemetry.e_y1, tuned.last.telemetry.e_y2};
+  const double d_old[3] = {tuned.servo.loop().x().direct_gain(), tuned.servo.loop().y1().direct_gain(),
+                           tuned.servo.loop().y2().direct_gain()};
+  const tuning::Applied a = tuned.servo.apply(t, tuned.seq, 0.0);
+  EXPECT_EQ(a.rule, tuning::Rule::ok);
+  EXPECT_EQ(a.after, t.values);
+  EXPECT_EQ(a.before, servo_params(c));
+  EXPECT_EQ(tuned.servo.params()[tuning::servo_param::crossover_hz], 40.0);
+  EXPECT_EQ(tuned.servo.loop().x().current_limit(), 4.0);
+  const double d_new[3] = {tuned.servo.loop().x().direct_gain(), tuned.servo.loop().y1().direct_gain(),
+                           tuned.servo.loop().y2().direct_gain()};
+  drive(tuned, 1);
+  drive(untouched, 1);
+  const double e_after[3] = {tuned.last.telemetry.e_x, tuned.last.telemetry.e_y1, tuned.last.telemetry.e_y2};
+  const double i_new[3] = {tuned.last.command.i_x, tuned.last.command.i_y1, tuned.last.command.i_y2};
+  const double i_old[3] = {untouched.last.command.i_x, untouched.last.command.i_y1, untouched.last.command.i_y2};
+  for (int m = 0; m < 3; ++m) {
+    ASSERT_LT(std::abs(i_old[m]), 4.0) << "the bound is about the filter: no clip at the swap";
+    const double implied = std::abs(d_new[m] - d_old[m]) * std::abs(e_after[m] - e_before[m]);
+    EXPECT_GT(implied, 0.0);
+    EXPECT_LE(std::abs(i_new[m] - i_old[m]), implied + 200 * std::numeric_limits<double>::epsilon()) << "motor " << m;
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "hdrive/control/experiments.h"
 #include "hdrive/control/io_linearizing_law.h"
@@ -605,6 +606,71 @@ TEST_F(Supervisor, AForeignCommandTripOfThePlantSourceFaultsWhileEnabled) {
     EXPECT_EQ(n.state(), SupervisorState::fault);
     EXPECT_NE(n.fault_reason().find("foreign writer"), std::string::npos) << n.fault_reason();
   }
+}
+
+}  // namespace
+}  // namespace hdrive::nodes
+
+namespace hdrive::nodes {
+namespace {
+
+tuning::Context supervisor_context(bool running) {
+  tuning::Context c;
+  c.running = running;
+  return c;
+}
+
+SupervisorTuning prepared(const SupervisorNode& node, std::vector<tuning::NamedValue> request, bool running) {
+  SupervisorTuning t;
+  const tuning::Verdict v = prepare_supervisor_tuning(node.params(), request, supervisor_context(running), t);
+  EXPECT_TRUE(v.ok()) << v.message();
+  return t;
+}
+
+TEST_F(Supervisor, GainsChangeLiveFromTheNextSample) {
+  to_running();
+  const SupervisorTuning t = prepared(node, {{"k0", 60.0}, {"k1", 900.0}}, true);
+  const tuning::Applied a = node.apply(t, k, 0.0);
+  EXPECT_EQ(a.rule, tuning::Rule::ok);
+  EXPECT_EQ(node.params()[tuning::supervisor_param::k0], 60.0);
+  EXPECT_EQ(node.params()[tuning::supervisor_param::k1], 900.0);
+  EXPECT_EQ(node.state(), SupervisorState::running);
+}
+
+TEST_F(Supervisor, IdleOnlyChangeTakenWhileRunningIsRefusedAtTheBoundaryAndChangesNothing) {
+  // Validated while in hold (not running), taken after the start.
+  to_hold();
+  const SupervisorTuning t = prepared(node, {{"circle_radius", 0.1}, {"k0", 80.0}}, false);
+  ASSERT_TRUE(send(CommandKind::start, "periodic").accepted);
+  (void)step();
+  const tuning::ParamValues before = node.params();
+  const tuning::Applied a = node.apply(t, k, 0.0);
+  EXPECT_EQ(a.rule, tuning::Rule::not_while_running);
+  EXPECT_EQ(node.params(), before);
+  EXPECT_EQ(a.after, before);
+}
+
+TEST_F(Supervisor, CircleParametersTakeEffectAtTheNextStart) {
+  to_hold();
+  const SupervisorTuning t = prepared(node, {{"circle_radius", 0.1}, {"circle_centre_x", 0.05}}, false);
+  EXPECT_EQ(node.apply(t, k, 0.0).rule, tuning::Rule::ok);
+  ASSERT_TRUE(send(CommandKind::start, "periodic").accepted);
+  const auto first = step();
+  // The start row reports the reference at experiment time 0: centre + R (sin 0, cos 0).
+  EXPECT_DOUBLE_EQ(first.telemetry.r_x_ref, 0.05);
+  EXPECT_DOUBLE_EQ(first.telemetry.r_y_ref, 0.1);
+}
+
+TEST_F(Supervisor, TrackingErrorBeyondTheLimitIsAFault) {
+  to_running();
+  for (int i = 0; i < 5; ++i) (void)step();
+  EXPECT_EQ(node.state(), SupervisorState::running);
+  // The rig stands at q; the circle's reference is ~0.2 m away: a 1 cm limit trips.
+  const SupervisorTuning t = prepared(node, {{"tracking_error_limit", 0.01}}, true);
+  EXPECT_EQ(node.apply(t, k, 0.0).rule, tuning::Rule::ok);
+  (void)step();
+  EXPECT_EQ(node.state(), SupervisorState::fault);
+  EXPECT_NE(node.fault_reason().find("tracking_error_limit"), std::string::npos);
 }
 
 }  // namespace

@@ -6,20 +6,21 @@
 
 namespace hdrive {
 
-Experiment periodic_experiment() {
+Experiment periodic_experiment(const ExperimentParams& params) {
   Experiment e;
   e.name = "periodic";
   e.x0 << 0.16, 0.24, std::numbers::pi / 2.0, 0.0, 0.0, 0.0;
-  e.reference = std::make_shared<CircleTrajectory>(0.2, 0.25, 20.0);
+  e.reference = std::make_shared<CircleTrajectory>(params.circle_radius, params.circle_frequency, 20.0,
+                                                   params.circle_centre);
   e.duration = e.reference->duration();
   return e;
 }
 
-Experiment constant_experiment(double sample_period) {
+Experiment constant_experiment(double sample_period, const ExperimentParams& params) {
   Experiment e;
   e.name = "constant";
   e.x0 << 0.2, 0.2, 0.0, 0.0, 0.0, 0.0;
-  e.reference = std::make_shared<PointToPointTrajectory>(Vec2{0.2, 0.2}, Vec2{0.0, 0.0}, kConstantExperimentBounds,
+  e.reference = std::make_shared<PointToPointTrajectory>(Vec2{0.2, 0.2}, params.profile_target, params.profile_bounds,
                                                          sample_period);
   e.duration = 30.0;  // the link, kicked to ~6 rad/s by the move, needs ~22 s of bearing friction to stop
   return e;
@@ -51,9 +52,9 @@ Experiment stabilise_experiment(bool mirrored) {
   return e;
 }
 
-std::optional<Experiment> experiment_by_name(std::string_view name, double sample_period) {
-  if (name == "periodic") return periodic_experiment();
-  if (name == "constant") return constant_experiment(sample_period);
+std::optional<Experiment> experiment_by_name(std::string_view name, double sample_period, const ExperimentParams& params) {
+  if (name == "periodic") return periodic_experiment(params);
+  if (name == "constant") return constant_experiment(sample_period, params);
   if (name == "stabilise") return stabilise_experiment(false);
   if (name == "stabilise-mirrored") return stabilise_experiment(true);
   return std::nullopt;

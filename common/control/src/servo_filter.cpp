@@ -42,6 +42,25 @@ ServoOutput ServoFilter::step(double error, double feed_forward) {
   return ServoOutput{clipped, clipped == u ? ControlStatus::ok : ControlStatus::saturated};
 }
 
+double ServoFilter::unclipped_next(double error) const noexcept {
+  const FirstOrderSection& ld = design_.lead;
+  const FirstOrderSection& lp = design_.low_pass;
+  const double lead = ld.b0 * error + ld.b1 * lead_in_ - ld.a1 * lead_out_;
+  const double w = lp.b0 * lead + lp.b1 * lead_out_ - lp.a1 * lp_out_;
+  return design_.K * w + integral_ + design_.K * design_.integrator_gain * (w + lp_out_);
+}
+
+double ServoFilter::direct_gain() const noexcept {
+  return design_.K * (1.0 + design_.integrator_gain) * design_.low_pass.b0 * design_.lead.b0;
+}
+
+void ServoFilter::retune(const ServoDesign& design, double current_limit) noexcept {
+  const double before = unclipped_next(lead_in_);
+  design_ = design;
+  limit_ = current_limit;
+  integral_ += before - unclipped_next(lead_in_);
+}
+
 void ServoFilter::reset() {
   lead_in_ = lead_out_ = lp_out_ = integral_ = 0.0;
 }

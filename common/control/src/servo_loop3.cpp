@@ -54,6 +54,12 @@ void ServoLoop3::reset() {
   y2_.reset();
 }
 
+void ServoLoop3::retune(const ServoDesign& x, const ServoDesign& y, double current_limit) noexcept {
+  x_.retune(x, current_limit);
+  y1_.retune(y, current_limit);
+  y2_.retune(y, current_limit);
+}
+
 void ServoLoop3::seed(const MachinePosition& setpoint, const MachinePosition& measured,
                       const MachineCurrents& feed_forward, const MachineCurrents& current) {
   x_.seed(setpoint.x - measured.x, feed_forward.i_x, current.i_x);

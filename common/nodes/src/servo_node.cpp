@@ -14,7 +14,59 @@ MachinePosition position_of(const signals::MeasuredState& m) { return {m.x, m.y1
 
 }  // namespace
 
-ServoNode::ServoNode(const ServoNodeConfig& config) : config_(config), loop_(config.loop) {}
+tuning::ParamValues servo_params(const ServoNodeConfig& c) {
+  namespace p = tuning::servo_param;
+  tuning::ParamValues v = tuning::servo_table().defaults();
+  v[p::crossover_hz] = c.loop.x.crossover_hz;
+  v[p::phase_margin_deg] = c.loop.x.phase_margin_deg;
+  v[p::current_limit] = c.loop.current_limit;
+  v[p::setpoint_timeout] = c.setpoint_timeout;
+  return v;
+}
+
+tuning::Context servo_context(const ServoNodeConfig& c, double hardware_current_limit) {
+  tuning::Context ctx;
+  ctx.hardware_current_limit = hardware_current_limit;
+  ctx.sample_period = c.loop.x.sample_period;
+  ctx.servo_x = c.loop.x;
+  ctx.servo_y = c.loop.y;
+  return ctx;
+}
+
+tuning::Verdict prepare_servo_tuning(const ServoNodeConfig& c, const tuning::ParamValues& in_force,
+                                     std::span<const tuning::NamedValue> request, const tuning::Context& context,
+                                     ServoTuning& out) {
+  namespace p = tuning::servo_param;
+  tuning::ParamValues values;
+  tuning::Verdict v = tuning::validate(tuning::servo_table(), in_force, request, context, values);
+  if (!v.ok()) return v;
+  ServoSpec x = c.loop.x, y = c.loop.y;
+  for (ServoSpec* s : {&x, &y}) {
+    s->crossover_hz = values[p::crossover_hz];
+    s->phase_margin_deg = values[p::phase_margin_deg];
+  }
+  out = ServoTuning{values, design_servo(x), design_servo(y)};  // validate() tried both designs
+  return v;
+}
+
+ServoNode::ServoNode(const ServoNodeConfig& config)
+    : config_(config), loop_(config.loop), params_(servo_params(config)) {}
+
+tuning::Applied ServoNode::apply(const ServoTuning& t, std::uint64_t sample, double time) noexcept {
+  namespace p = tuning::servo_param;
+  tuning::Applied a;
+  a.sample = sample;
+  a.t = time;
+  a.before = params_;
+  loop_.retune(t.x, t.y, t.values[p::current_limit]);
+  config_.loop.x = t.x.spec;
+  config_.loop.y = t.y.spec;
+  config_.loop.current_limit = t.values[p::current_limit];
+  config_.setpoint_timeout = static_cast<int>(t.values[p::setpoint_timeout]);
+  params_ = t.values;
+  a.after = params_;
+  return a;
+}
 
 ServoNodeOutput ServoNode::zero_output(std::uint32_t status) const {
   ServoNodeOutput out;

@@ -80,9 +80,66 @@ const char* state_name(SupervisorState state) {
   return "unknown";
 }
 
+tuning::ParamValues supervisor_params(const SupervisorNodeConfig& c) {
+  namespace p = tuning::supervisor_param;
+  tuning::ParamValues v;
+  v[p::k0] = c.controller.gains.k0();
+  v[p::k1] = c.controller.gains.k1();
+  v[p::travel_limit] = c.travel_limit;
+  v[p::tracking_error_limit] = c.tracking_error_limit;
+  v[p::circle_radius] = c.experiment.circle_radius;
+  v[p::circle_frequency] = c.experiment.circle_frequency;
+  v[p::circle_centre_x] = c.experiment.circle_centre(0);
+  v[p::circle_centre_y] = c.experiment.circle_centre(1);
+  v[p::profile_target_x] = c.experiment.profile_target(0);
+  v[p::profile_target_y] = c.experiment.profile_target(1);
+  v[p::profile_v_max] = c.experiment.profile_bounds.velocity;
+  v[p::profile_a_max] = c.experiment.profile_bounds.acceleration;
+  v[p::profile_j_max] = c.experiment.profile_bounds.jerk;
+  return v;
+}
+
+tuning::Verdict prepare_supervisor_tuning(const tuning::ParamValues& in_force,
+                                          std::span<const tuning::NamedValue> request, const tuning::Context& context,
+                                          SupervisorTuning& out) {
+  namespace p = tuning::supervisor_param;
+  tuning::ParamValues values;
+  tuning::Verdict v = tuning::validate(tuning::supervisor_table(), in_force, request, context, values);
+  if (!v.ok()) return v;
+  out = SupervisorTuning{values, OuterLoopGains(values[p::k0], values[p::k1])};  // Hurwitz: validated
+  return v;
+}
+
+tuning::Applied SupervisorNode::apply(const SupervisorTuning& t, std::uint64_t sample, double time) noexcept {
+  namespace p = tuning::supervisor_param;
+  tuning::Applied a;
+  a.sample = sample;
+  a.t = time;
+  a.before = a.after = params_;
+  if (running() && tuning::changes_idle_only(tuning::supervisor_table(), params_, t.values)) {
+    a.rule = tuning::Rule::not_while_running;
+    return a;
+  }
+  const tuning::ParamValues& v = t.values;
+  config_.controller.gains = t.gains;
+  controller_.set_gains(t.gains);
+  config_.travel_limit = v[p::travel_limit];
+  config_.tracking_error_limit = v[p::tracking_error_limit];
+  ExperimentParams& e = config_.experiment;
+  e.circle_radius = v[p::circle_radius];
+  e.circle_frequency = v[p::circle_frequency];
+  e.circle_centre = Vec2{v[p::circle_centre_x], v[p::circle_centre_y]};
+  e.profile_target = Vec2{v[p::profile_target_x], v[p::profile_target_y]};
+  e.profile_bounds = MotionBounds{v[p::profile_v_max], v[p::profile_a_max], v[p::profile_j_max]};
+  params_ = v;
+  a.after = params_;
+  return a;
+}
+
 SupervisorNode::SupervisorNode(const SupervisorNodeConfig& config)
     : config_(config),
       controller_(config.controller),
+      params_(supervisor_params(config)),
       lead_(supervisor_lead(config)),
       source_(config.source) {
   if (config.law == HighLevelLaw::chained_form) chained_.emplace(config.chained);
@@ -141,7 +198,7 @@ signals::CommandAck SupervisorNode::handle(const signals::OperatorCommand& c) {
       break;
     case CommandKind::start: {
       if (state_ != SupervisorState::hold) return refuse("start needs state hold (enable first, or stop the running experiment)");
-      auto exp = experiment_by_name(c.argument.view(), config_.controller.sample_period);
+      auto exp = experiment_by_name(c.argument.view(), config_.controller.sample_period, config_.experiment);
       if (!exp) return refuse("unknown experiment '" + std::string(c.argument.view()) + "' (known: " + kExperimentNames + ")");
       if (config_.experiment_duration > 0.0) exp->duration = config_.experiment_duration;
       experiment_ = std::move(exp);
@@ -354,6 +411,10 @@ void SupervisorNode::plan_hold(const signals::MeasuredState& m, Plan& plan) {
 
 SupervisorNodeOutput SupervisorNode::output_for(const signals::MeasuredState& m) {
   const Rigid3State x = link_state(config_.controller.geometry, m);
+  if (state_ == SupervisorState::running && pending_.tracking &&
+      std::hypot(x(0) - pending_.telemetry.r_x_ref, x(1) - pending_.telemetry.r_y_ref) > config_.tracking_error_limit) {
+    enter_fault("tracking error beyond tracking_error_limit");
+  }
   Plan plan;  // the set-point for sample m.seq + lead_ and what it aims at
   if (state_ == SupervisorState::running && experiment_) plan_running(x, m.t, plan);
   if (state_ == SupervisorState::hold) plan_hold(m, plan);

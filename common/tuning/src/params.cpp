@@ -179,6 +179,14 @@ const ServiceTable* table_for(std::string_view service) {
   return nullptr;
 }
 
+std::vector<Change> changes(const ServiceTable& table, const ParamValues& before, const ParamValues& after) {
+  std::vector<Change> out;
+  for (std::size_t i = 0; i < table.params.size(); ++i) {
+    if (before[i] != after[i]) out.push_back(Change{i, before[i], after[i]});
+  }
+  return out;
+}
+
 bool changes_idle_only(const ServiceTable& table, const ParamValues& a, const ParamValues& b) {
   for (std::size_t i = 0; i < table.params.size(); ++i) {
     if (table.params[i].when == When::idle_only && a[i] != b[i]) return true;

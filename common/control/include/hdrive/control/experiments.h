@@ -46,10 +46,19 @@ struct Experiment {
 /// Bounds of the constant experiment's profile.
 inline constexpr MotionBounds kConstantExperimentBounds{0.5, 5.0, 100.0};
 
+/// The experiments' tunables (issue 13, the supervisor's idle-only parameters): the circle (4.1)
+/// and the constant experiment's profile. The defaults are the experiments above.
+struct ExperimentParams {
+  double circle_radius = 0.2;       ///< [m]
+  double circle_frequency = 0.25;   ///< [Hz]
+  Vec2 circle_centre = Vec2::Zero();   ///< [m]
+  Vec2 profile_target = Vec2::Zero();  ///< [m]
+  MotionBounds profile_bounds = kConstantExperimentBounds;
+};
 /// Section 4.2; see the header comment.
-[[nodiscard]] Experiment periodic_experiment();
+[[nodiscard]] Experiment periodic_experiment(const ExperimentParams& params = {});
 /// Section 4.1; sample_period > 0 plans the discrete-time profile for that period [s].
-[[nodiscard]] Experiment constant_experiment(double sample_period = 0.0);
+[[nodiscard]] Experiment constant_experiment(double sample_period = 0.0, const ExperimentParams& params = {});
 /// Figure A.2 (a): (r_x, r_y, theta) at rest [m, m, rad] (ours; see the header comment).
 inline const Vec3 kStabiliseInitialPosition{0.1, 0.1, 0.5235987755982988};  // theta_0 = 30 deg
 inline constexpr double kStabiliseDuration = 40.0;
@@ -60,6 +69,7 @@ inline constexpr double kStabiliseDuration = 40.0;
 /// Every name experiment_by_name knows, for messages.
 inline constexpr const char* kExperimentNames = "periodic, constant, stabilise, stabilise-mirrored";
 /// "periodic", "constant", "stabilise" or "stabilise-mirrored"; std::nullopt for any other name.
-[[nodiscard]] std::optional<Experiment> experiment_by_name(std::string_view name, double sample_period = 0.0);
+[[nodiscard]] std::optional<Experiment> experiment_by_name(std::string_view name, double sample_period = 0.0,
+                                                           const ExperimentParams& params = {});
 
 }  // namespace hdrive

@@ -92,6 +92,9 @@ class HighLevelController {
   /// invalid_input, virtual model not advanced.
   [[nodiscard]] HighLevelOutput step(const Rigid3State& measured, const TrajectorySample& ref);
 
+  /// New outer-loop gains from the next step() on (a live retune at a cycle boundary: the
+  /// virtual model keeps its state, so nu changes only by what the new gains make of the error).
+  void set_gains(const OuterLoopGains& gains) noexcept { config_.gains = gains; }
   [[nodiscard]] const VirtualModel& virtual_model() const { return model_; }
   [[nodiscard]] const HighLevelConfig& config() const { return config_; }
 

@@ -38,6 +38,20 @@ class ServoFilter {
   /// chosen so that step(error, feed_forward) returns `current` (clipped to the limit).
   void seed(double error, double feed_forward, double current);
 
+  /// Live retune at a cycle boundary (no allocation, no throw): the new design and limit from the
+  /// next step() on, with the states transferred bumplessly. The next output is affine in the
+  /// next error e_k, u_k = A + D e_k, with direct feed-through D = direct_gain(); the sections keep
+  /// their states and the integral absorbs the change of A + D e_{k-1}, so at e_k = e_{k-1} the
+  /// new filter gives exactly what the old one would have. Hence, before clipping and with the
+  /// same feed-forward, u_new,k - u_old,k = (D_new - D_old)(e_k - e_{k-1}): the swap adds no jump
+  /// beyond what the new gain makes of the error's change over that sample. `design` must come
+  /// from design_servo() and `current_limit` be finite and > 0 (validated by the caller).
+  void retune(const ServoDesign& design, double current_limit) noexcept;
+  /// d u_k / d e_k of the next step: K (1 + g) b0_lp b0_lead [A/m].
+  [[nodiscard]] double direct_gain() const noexcept;
+  /// The error of the last step [m] (0 after reset).
+  [[nodiscard]] double last_error() const noexcept { return lead_in_; }
+
   [[nodiscard]] double integral() const { return integral_; }  ///< integral part [A]
   [[nodiscard]] double current_limit() const { return limit_; }
   [[nodiscard]] const ServoDesign& design() const { return design_; }
@@ -46,6 +60,9 @@ class ServoFilter {
   ServoDesign design_;
   double limit_;
   AntiWindup anti_windup_;
+  /// u_k - ff for error e, before the anti-windup and the clip (the current states).
+  [[nodiscard]] double unclipped_next(double error) const noexcept;
+
   double lead_in_ = 0.0, lead_out_ = 0.0;  // lead section u_{k-1}, y_{k-1}
   double lp_out_ = 0.0;                    // low-pass y_{k-1} (its u_{k-1} is lead_out_)
   double integral_ = 0.0;                  // I_{k-1} [A]

@@ -46,6 +46,9 @@ class ServoLoop3 {
                                       const MachineCurrents& feed_forward);
 
   void reset();
+  /// Live retune of all three filters at a cycle boundary (ServoFilter::retune): X gets `x`, Y1
+  /// and Y2 get `y`, every motor `current_limit`. No allocation, no throw.
+  void retune(const ServoDesign& x, const ServoDesign& y, double current_limit) noexcept;
   /// Bumpless enable: seed every filter so that this sample's output equals `current`.
   void seed(const MachinePosition& setpoint, const MachinePosition& measured,
             const MachineCurrents& feed_forward, const MachineCurrents& current);

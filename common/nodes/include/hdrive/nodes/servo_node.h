@@ -25,6 +25,7 @@
 
 #include "hdrive/control/servo_loop3.h"
 #include "hdrive/signals/messages.h"
+#include "hdrive/tuning/params.h"
 
 namespace hdrive::nodes {
 
@@ -46,6 +47,25 @@ struct ServoNodeOutput {
   signals::ServoTelemetry telemetry{};
 };
 
+/// A servo parameter set prepared off the loop thread (validated, filters designed), for
+/// ServoNode::apply at a cycle boundary. Trivially copyable: it goes through tuning::Mailbox.
+struct ServoTuning {
+  tuning::ParamValues values{};
+  ServoDesign x{};
+  ServoDesign y{};
+};
+
+/// The servo's parameters (tuning::servo_table) as `config` sets them.
+[[nodiscard]] tuning::ParamValues servo_params(const ServoNodeConfig& config);
+/// The validation context of a servo with `config` whose plant source's amplifiers stop at
+/// `hardware_current_limit` [A].
+[[nodiscard]] tuning::Context servo_context(const ServoNodeConfig& config, double hardware_current_limit);
+/// Validates `request` against the values in force and designs the filters (off the loop: may
+/// allocate). On a refusal `out` is untouched.
+[[nodiscard]] tuning::Verdict prepare_servo_tuning(const ServoNodeConfig& config, const tuning::ParamValues& in_force,
+                                                   std::span<const tuning::NamedValue> request,
+                                                   const tuning::Context& context, ServoTuning& out);
+
 class ServoNode {
  public:
   explicit ServoNode(const ServoNodeConfig& config);
@@ -55,6 +75,15 @@ class ServoNode {
                                           const signals::ServoSetpoint* setpoint);
   /// No sample arrived within the expected time.
   [[nodiscard]] ServoNodeOutput on_missing_sample();
+
+  /// Takes a prepared parameter set at a cycle boundary (between two samples): the filters are
+  /// retuned bumplessly (ServoFilter::retune), limit and timeout from the next sample on. No
+  /// allocation, lock or throw. Every servo parameter is live, so this never refuses.
+  /// `sample` and `t` stamp the answer: the first sample served with the new values and its time.
+  tuning::Applied apply(const ServoTuning& tuning, std::uint64_t sample, double t) noexcept;
+  /// The values in force.
+  [[nodiscard]] const tuning::ParamValues& params() const { return params_; }
+  [[nodiscard]] const ServoLoop3& loop() const { return loop_; }
 
   [[nodiscard]] bool faulted() const { return fault_; }
   [[nodiscard]] bool holding() const { return holding_; }
@@ -68,6 +97,7 @@ class ServoNode {
 
   ServoNodeConfig config_;
   ServoLoop3 loop_;
+  tuning::ParamValues params_;
   std::uint64_t cycle_ = 0;
   std::optional<std::uint64_t> last_measured_seq_;  // for the ordering check; reset by a fault
   std::uint64_t reported_seq_ = 0;                   // last valid sample, stamps fault outputs

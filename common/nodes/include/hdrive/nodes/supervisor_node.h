@@ -50,6 +50,7 @@
 #include "hdrive/control/experiments.h"
 #include "hdrive/control/high_level_controller.h"
 #include "hdrive/signals/messages.h"
+#include "hdrive/tuning/params.h"
 
 namespace hdrive::nodes {
 
@@ -61,6 +62,11 @@ struct SupervisorNodeConfig {
   HighLevelLaw law = HighLevelLaw::io_linearizing;
   ChainedFormConfig chained{};  ///< used when law = chained_form
   double travel_limit = 0.35;  ///< |r_x|, |r_y| beyond this while enabled is a fault [m]
+  /// |e_r| beyond this while running is a fault [m]; checked against the reference of the
+  /// set-point the servo answers the sample with (lead 1), the sample before's under lead 0.
+  /// 1 m: never within the travel.
+  double tracking_error_limit = 1.0;
+  ExperimentParams experiment{};  ///< circle and profile of the experiments started
   double experiment_duration = 0.0;  ///< [s]; 0: each experiment's own length
   signals::PlantSource source = signals::PlantSource::sim;  ///< selected plant source at start
 };
@@ -81,6 +87,20 @@ struct SupervisorNodeOutput {
 /// sends it: a lockstep graph and `hdrive simulate` start their experiment with these.
 [[nodiscard]] signals::OperatorCommand operator_command(signals::CommandKind kind, const std::string& argument = "");
 
+/// A supervisor parameter set prepared off the loop thread (validated, gains built) for
+/// SupervisorNode::apply at a cycle boundary. Trivially copyable (tuning::Mailbox).
+struct SupervisorTuning {
+  tuning::ParamValues values{};
+  OuterLoopGains gains{};
+};
+
+/// The supervisor's parameters (tuning::supervisor_table) as `config` sets them.
+[[nodiscard]] tuning::ParamValues supervisor_params(const SupervisorNodeConfig& config);
+/// Validates `request` against the values in force (off the loop). On a refusal `out` is untouched.
+[[nodiscard]] tuning::Verdict prepare_supervisor_tuning(const tuning::ParamValues& in_force,
+                                                        std::span<const tuning::NamedValue> request,
+                                                        const tuning::Context& context, SupervisorTuning& out);
+
 class SupervisorNode {
  public:
   /// Throws std::invalid_argument for an invalid configuration (e.g. non-Hurwitz gains).
@@ -92,6 +112,17 @@ class SupervisorNode {
   [[nodiscard]] SupervisorNodeOutput on_sample(const signals::MeasuredState& measured);
   /// No sample arrived within the expected time: fault.
   [[nodiscard]] SupervisorNodeOutput on_missing_sample();
+
+  /// Takes a prepared parameter set at a cycle boundary (between two samples): gains and limits
+  /// from the next sample on, circle and profile for the next experiment started. Refused
+  /// (not_while_running, nothing changes) when it changes an idle-only parameter while an
+  /// experiment runs: validation may have seen the service idle. No allocation, lock or throw.
+  /// `sample` and `t` stamp the answer.
+  tuning::Applied apply(const SupervisorTuning& tuning, std::uint64_t sample, double t) noexcept;
+  /// The values in force.
+  [[nodiscard]] const tuning::ParamValues& params() const { return params_; }
+  /// An experiment runs (idle-only parameters are refused).
+  [[nodiscard]] bool running() const { return state_ == signals::SupervisorState::running; }
 
   [[nodiscard]] signals::SupervisorState state() const { return state_; }
   [[nodiscard]] const std::string& fault_reason() const { return fault_reason_; }
@@ -125,6 +156,7 @@ class SupervisorNode {
 
   SupervisorNodeConfig config_;
   HighLevelController controller_;
+  tuning::ParamValues params_;
   std::optional<ChainedFormController> chained_;  // law = chained_form only
   std::uint64_t lead_;  // setpoint_lead(): the set-point from sample k is for sample k + lead_
   Plan pending_;        // the set-point for the sample after the last one (lead 1), for its telemetry row

@@ -25,6 +25,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "hdrive/control/servo_design.h"
 
@@ -146,6 +147,27 @@ enum : std::size_t { rate, count };
 
 /// True when any idle-only parameter differs between a and b.
 [[nodiscard]] bool changes_idle_only(const ServiceTable& table, const ParamValues& a, const ParamValues& b);
+
+/// What a loop answers for a request it took at a cycle boundary: applied (ok) or refused there
+/// (not_while_running: the service started running after the request was validated), the sample
+/// it was taken before, and the values before and after (equal when refused).
+struct Applied {
+  Rule rule = Rule::ok;
+  std::uint64_t sample = 0;  ///< the first sample served with the new values
+  double t = 0.0;            ///< [s] that sample's time (the sample before when applied between samples)
+  ParamValues before{};
+  ParamValues after{};
+};
+
+/// One parameter that changed.
+struct Change {
+  std::size_t index = 0;
+  double old_value = 0.0;
+  double new_value = 0.0;
+};
+
+/// The parameters that differ between before and after, in table order.
+[[nodiscard]] std::vector<Change> changes(const ServiceTable& table, const ParamValues& before, const ParamValues& after);
 
 /// "%.17g": the text form of a value everywhere (round-trips exactly).
 [[nodiscard]] std::string format_value(double v);
