@@ -13,6 +13,7 @@
 #include "hdrive/sim/closed_loop.h"
 #include "hdrive/sim/logged_run.h"
 #include "hdrive/sim/run_summary.h"
+#include "hdrive/tuning/params.h"
 #include "subcommands.h"
 
 namespace hdrive::tool {
@@ -39,6 +40,7 @@ int simulate(int argc, const char* const* argv) {
   double duration = 0.0, rate = 2000.0, current_limit = 0.0, theta_d_deg = 0.0;
   double alpha = ChainedFormConfig{}.alpha;
   std::string log_tables;
+  std::vector<std::string> set_at;
   int substeps = 1, log_every = 1;
   bool overwrite = false, quiet = false, no_switch_off = false;
   cli::ArgParser p("hdrive simulate",
@@ -64,9 +66,13 @@ int simulate(int argc, const char* const* argv) {
            "reduced log: only these comma-separated tables (of measured_state, servo_setpoint, "
            "supervisor_telemetry, servo_telemetry, current_command, plant_truth); no summary");
   p.option("log-every", &log_every, "N", "reduced log: only samples with seq % N == 0, and the last (default 1)", 1, 1000000);
+  p.repeated("set-at", &set_at, "K:SERVICE.NAME=VALUE",
+             "change a parameter before sample K (repeatable; several at one K and service: one request, "
+             "all or nothing; docs/parameters.md). Logged in the parameter_change table");
   p.flag("overwrite", &overwrite, "replace an existing log file");
   p.flag("quiet", &quiet, "no progress lines");
-  p.epilog("Example: hdrive simulate --experiment periodic --controller ideal --out /tmp/ideal.db");
+  p.epilog("Example: hdrive simulate --experiment periodic --controller ideal --out /tmp/ideal.db\n"
+           "         hdrive simulate --set-at 4000:servo.crossover_hz=40 --set-at 4000:servo.phase_margin_deg=45");
   if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
 
   sim::SimulationConfig c;
@@ -82,6 +88,20 @@ int simulate(int argc, const char* const* argv) {
   c.rate = rate;
   c.substeps = substeps;
   c.current_limit = current_limit;
+  for (const std::string& text : set_at) {
+    try {
+      c.schedule.push_back(tuning::parse_scheduled_set(text));
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "hdrive simulate: --set-at " << e.what() << "\n";
+      return 2;
+    }
+  }
+  try {  // validated before anything runs: a refused change is a usage error
+    sim::validate_schedule(c);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "hdrive simulate: --set-at " << e.what() << "\n";
+    return 2;
+  }
   std::string params_yaml;
   if (!params.empty()) {
     const PlantParams loaded = load_plant_params(params);

@@ -126,7 +126,8 @@ int run_logger(service::ServiceContext& ctx) {
                  std::type_identity<signals::SupervisorTelemetry>, std::type_identity<signals::PlantTruth>,
                  std::type_identity<signals::ServiceStatus>, std::type_identity<signals::OperatorCommand>,
                  std::type_identity<signals::CommandAck>, std::type_identity<signals::ParameterUpdate>,
-                 std::type_identity<signals::Event>, std::type_identity<signals::Telemetry>>{});
+                 std::type_identity<signals::Event>, std::type_identity<signals::Telemetry>,
+                 std::type_identity<signals::ParameterChange>>{});
   // Progress for the lockstep plant source; the file writer keeps up while no table ring is more
   // than half full.
   service::Publisher<signals::LoggerProgress> progress(p);

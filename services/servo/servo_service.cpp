@@ -1,11 +1,13 @@
 #include "servo_service.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
 #include "hdrive/nodes/servo_node.h"
 #include "hdrive/nodes/setpoint_ring.h"
+#include "hdrive/nodes/tuning_schedule.h"
 #include "hdrive/runtime/loop_stats.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
@@ -19,11 +21,12 @@ namespace {
 using namespace std::chrono;
 
 struct ServoIo {
-  explicit ServoIo(transport::Participant& p) : measured(p), setpoints(p), commands(p), telemetry(p) {}
+  explicit ServoIo(transport::Participant& p) : measured(p), setpoints(p), commands(p), telemetry(p), changes(p) {}
   service::Subscriber<signals::MeasuredState> measured;
   service::Subscriber<signals::ServoSetpoint> setpoints;
   service::Publisher<signals::CurrentCommand> commands;
   service::Publisher<signals::ServoTelemetry> telemetry;
+  service::Publisher<signals::ParameterChange> changes;
 };
 
 /// The servo follows one supervisor: set-points of any other writer are refused (docs/safety.md).
@@ -73,7 +76,15 @@ int run_servo(service::ServiceContext& ctx) {
   const service::DeploymentConfig& d = ctx.deployment;
   const bool lockstep = d.timing == service::Timing::lockstep;
   const double period = 1.0 / d.simulation.rate;
-  nodes::ServoNode node(sim::servo_node_config(d.simulation));
+  const nodes::ServoNodeConfig node_config = sim::servo_node_config(d.simulation);
+  nodes::ServoNode node(node_config);
+  // The amplifier limit the current limit may never exceed: the plant source's (the simulated
+  // amplifier's; with the bridge, the servo's configured limit, equal to the bridge's clamp in deploy/).
+  const double hardware_current_limit = sim::sim_node_config(d.simulation).current_limit;
+  // Scheduled changes (graph.set_at), applied before the sample they name as sim::ClosedLoop does.
+  nodes::ScheduleCursor<nodes::ServoTuning> schedule(nodes::prepare_servo_schedule(
+      node_config, hardware_current_limit, tuning::group_schedule(d.simulation.schedule)));
+  std::array<signals::ParameterChange, tuning::kMaxParams> change_rows{};
   const nodes::SupervisorNodeConfig limits = sim::supervisor_node_config(d.simulation);
   ServoIo io(*ctx.participant);
   const bool with_supervisor = service::lists(d, "supervisor");
@@ -109,6 +120,10 @@ int run_servo(service::ServiceContext& ctx) {
       ctx.status->post_event(signals::Severity::error, 3, "set-point outside the travel limit refused: holding", m.t);
     }
     refusing = refuse;
+    schedule.apply_due(node, m.seq, m.t, [&](const tuning::Applied& a) {
+      const std::size_t n = nodes::change_messages(tuning::servo_table(), a, sim::kScheduleWho, change_rows);
+      for (std::size_t i = 0; i < n; ++i) io.changes.publish(change_rows[i]);
+    });
     const auto out = node.on_sample(m, sp != nullptr ? &used : nullptr);
     if (!node.faulted()) measured.accepted(m, from, start);
     last_command_seq = out.command.seq;

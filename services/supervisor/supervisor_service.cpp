@@ -1,10 +1,12 @@
 #include "supervisor_service.h"
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <string>
 
 #include "hdrive/nodes/supervisor_node.h"
+#include "hdrive/nodes/tuning_schedule.h"
 #include "hdrive/runtime/loop_stats.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
@@ -18,13 +20,14 @@ using namespace std::chrono;
 
 struct SupervisorIo {
   explicit SupervisorIo(transport::Participant& p)
-      : measured(p), commands(p), setpoints(p), telemetry(p), acks(p), selection(p) {}
+      : measured(p), commands(p), setpoints(p), telemetry(p), acks(p), selection(p), changes(p) {}
   service::Subscriber<signals::MeasuredState> measured;
   service::Subscriber<signals::OperatorCommand> commands;
   service::Publisher<signals::ServoSetpoint> setpoints;
   service::Publisher<signals::SupervisorTelemetry> telemetry;
   service::Publisher<signals::CommandAck> acks;
   service::Publisher<signals::PlantSelection> selection;
+  service::Publisher<signals::ParameterChange> changes;
 };
 
 /// [s] the selection is republished at least this often (sources time it out after 0.5 s).
@@ -102,6 +105,10 @@ int run_supervisor(service::ServiceContext& ctx) {
   config.source = service::lists(d, "sim") || !service::lists(d, "bridge") ? signals::PlantSource::sim
                                                                           : signals::PlantSource::hardware;
   nodes::SupervisorNode node(config);
+  // Scheduled changes (graph.set_at), applied before the sample they name as sim::ClosedLoop does.
+  nodes::ScheduleCursor<nodes::SupervisorTuning> schedule(
+      nodes::prepare_supervisor_schedule(config, tuning::group_schedule(d.simulation.schedule)));
+  std::array<signals::ParameterChange, tuning::kMaxParams> change_rows{};
   SelectionPublisher selection;
   SupervisorIo io(*ctx.participant);
   if (lockstep) {
@@ -138,6 +145,10 @@ int run_supervisor(service::ServiceContext& ctx) {
     bool got = false;
     const double start = runtime::monotonic_now();
     auto serve = [&] {
+      schedule.apply_due(node, m.seq, m.t, [&](const tuning::Applied& a) {
+        const std::size_t n = nodes::change_messages(tuning::supervisor_table(), a, sim::kScheduleWho, change_rows);
+        for (std::size_t i = 0; i < n; ++i) io.changes.publish(change_rows[i]);
+      });
       const auto out = node.on_sample(m);
       if (node.take_swap_completed()) {
         ctx.status->post_event(signals::Severity::info, 22, feeds_message(m.source), m.t);

@@ -67,3 +67,18 @@ TEST(ArgParser, HelpExitsZeroAndListsOptions) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ArgParser, RepeatedOptionKeepsEveryValueInOrder) {
+  std::vector<std::string> sets;
+  hdrive::cli::ArgParser p("prog", "test");
+  p.repeated("set-at", &sets, "K:S.N=V", "a change");
+  const char* argv[] = {"prog", "--set-at", "1:a.b=2", "--set-at=5:c.d=6"};
+  ASSERT_TRUE(p.parse(4, argv).run);
+  EXPECT_EQ(sets, (std::vector<std::string>{"1:a.b=2", "5:c.d=6"}));
+  const char* missing[] = {"prog", "--set-at"};
+  EXPECT_EQ(p.parse(2, missing).exit_code, 2);
+}
+
+}  // namespace

@@ -33,15 +33,16 @@ def _die_with_parent():
 
 def write_config(path, domain, timing, experiment="periodic", duration=20.0, log="run.db", rate=2000,
                  services=("logger", "sim", "supervisor", "servo"), extra=None, base="sim-graph.yaml",
-                 params=PARAMS):
-    """deploy/BASE with the test's choices; `extra` is merged into services.*. params=None keeps
-    the base file's services.sim.params, resolved from deploy/ as hdrive launch would."""
+                 params=PARAMS, graph=None):
+    """deploy/BASE with the test's choices; `extra` is merged into services.*, `graph` into graph.
+    params=None keeps the base file's services.sim.params, resolved from deploy/ as hdrive launch would."""
     with open(os.path.join(SRC, "deploy", base)) as f:
         root = yaml.safe_load(f)
     if params is None:
         params = os.path.normpath(os.path.join(SRC, "deploy", root["services"]["sim"]["params"]))
     root["transport"]["domain"] = domain
     root["graph"].update({"timing": timing, "experiment": experiment, "duration": duration, "rate": rate})
+    root["graph"].update(graph or {})
     root["services"]["logger"]["out"] = os.path.abspath(log)
     root["services"]["logger"]["overwrite"] = True
     root["services"]["sim"]["params"] = params

@@ -188,6 +188,42 @@ def constant_lockstep(g, c):
     same_tables(c, log, simulate(g, "constant-simulate", "constant", duration), "graph vs hdrive simulate")
 
 
+# Scheduled parameter changes (issue 13): outer-loop gains at sample 2000, the servo's crossover and
+# margin at 4000, its current limit at 5000 (all live parameters; the experiment runs throughout).
+SCHEDULE = ("2000:supervisor.k0=80", "2000:supervisor.k1=1600", "4000:servo.crossover_hz=40",
+            "4000:servo.phase_margin_deg=45", "5000:servo.current_limit=4.5")
+
+
+def tuning_schedule_lockstep(g, c):
+    """A lockstep run with graph.set_at logs what `hdrive simulate` with the same --set-at schedule
+    computes, byte for byte: the six fast-path tables and the parameter_change rows (at the samples
+    named, old and new values, who). And the schedule acted: the run leaves an unscheduled one at
+    command 2001, the first set-point computed with the new gains (from sample 2000, for 2001: lead 1)."""
+    duration = 4.0
+    log = launch_lockstep(g, "schedule", "periodic", duration, graph={"set_at": list(SCHEDULE)})
+    common_lockstep_checks(c, log, duration)
+    args = [a for s in SCHEDULE for a in ("--set-at", s)]
+    sim = simulate(g, "schedule-simulate", "periodic", duration, args=args)
+    same_tables(c, log, sim, "graph vs hdrive simulate with the same schedule")
+    sql = "SELECT t, sample, service, name, old_value, new_value, who FROM parameter_change ORDER BY sample, service, name"
+    graph_rows, sim_rows = log.rows(sql), sim.rows(sql)
+    c.check(graph_rows == sim_rows, "parameter_change identical (graph %s, simulate %s)" % (graph_rows, sim_rows))
+    expected = [(2000, "supervisor", "k0", 100.0, 80.0), (2000, "supervisor", "k1", 2500.0, 1600.0),
+                (4000, "servo", "crossover_hz", 30.0, 40.0), (4000, "servo", "phase_margin_deg", 40.0, 45.0),
+                (5000, "servo", "current_limit", 5.0, 4.5)]
+    got = [(r[1], r[2], r[3], r[4], r[5]) for r in graph_rows]
+    c.check(got == expected, "every change logged once at its sample (%s)" % got)
+    c.check(all(abs(r[0] - r[1] / 2000.0) < 1e-9 and r[6] == "schedule" for r in graph_rows),
+            "each change stamped with its sample's time and who asked")
+    plain = simulate(g, "plain-simulate", "periodic", duration)
+    a = log.rows("SELECT measured_seq, i_x, i_y1, i_y2 FROM current_command ORDER BY rowid")
+    b = plain.rows("SELECT measured_seq, i_x, i_y1, i_y2 FROM current_command ORDER BY rowid")
+    first = next((x[0] for x, y in zip(a, b) if x != y), None)
+    c.check(first == 2001, "the schedule acts from command 2001 on (first difference from an unscheduled run: %s)" % first)
+    late = log.one("SELECT MAX(MAX(ABS(i_x), ABS(i_y1), ABS(i_y2))) FROM current_command WHERE measured_seq >= 5000")
+    c.check(late <= 4.5, "no command beyond the new 4.5 A limit from sample 5000 (peak %.3f A)" % late)
+
+
 def busy_loops(g):
     """Two busy processes loading both CPUs while a lockstep run goes on."""
     hog = "import time\nend = time.monotonic() + 300\nwhile time.monotonic() < end: pass\n"
@@ -764,7 +800,7 @@ def roudi_killed(g, c):
     c.check(("enable done, state hold",) in acks, "the restarted graph logged the accepted enable (%s)" % acks)
 
 
-GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, constant_lockstep, chained_lockstep, twin_lockstep, repeatable_under_load, kill_supervisor_and_restart,
+GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, tuning_schedule_lockstep, constant_lockstep, chained_lockstep, twin_lockstep, repeatable_under_load, kill_supervisor_and_restart,
                                   kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs, logger_disk_full, roudi_killed,
                                   realtime_2min_no_gaps)}
 

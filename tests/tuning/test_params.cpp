@@ -185,3 +185,38 @@ TEST(TuningRules, NamesRoundTrip) {
 
 }  // namespace
 }  // namespace hdrive::tuning
+
+namespace hdrive::tuning {
+namespace {
+
+TEST(TuningSchedule, ParsesTheSetAtForm) {
+  const ScheduledSet s = parse_scheduled_set("4000:servo.crossover_hz=35.5");
+  EXPECT_EQ(s.sample, 4000u);
+  EXPECT_EQ(s.service, "servo");
+  EXPECT_EQ(s.name, "crossover_hz");
+  EXPECT_EQ(s.value, 35.5);
+  EXPECT_TRUE(std::isnan(parse_scheduled_set("1:servo.current_limit=nan").value));  // refused later, by rule
+  for (const char* bad : {"", "4000", "x:servo.k0=1", "-1:servo.k0=1", "10:servo=1", "10:servo.k0", "10:.k0=1",
+                          "10:servo.=1", "10:servo.k0=", "10:servo.k0=1x"}) {
+    EXPECT_THROW((void)parse_scheduled_set(bad), std::invalid_argument) << bad;
+  }
+}
+
+TEST(TuningSchedule, GroupsBySampleAndService) {
+  const std::vector<ScheduledSet> s{{20, "servo", "current_limit", 4.0}, {10, "supervisor", "k0", 80.0},
+                                    {20, "supervisor", "k0", 70.0}, {10, "supervisor", "k1", 1600.0},
+                                    {20, "servo", "crossover_hz", 35.0}};
+  const std::vector<ScheduledRequest> g = group_schedule(s);
+  ASSERT_EQ(g.size(), 3u);
+  EXPECT_EQ(g[0].sample, 10u);
+  EXPECT_EQ(g[0].service, "supervisor");
+  ASSERT_EQ(g[0].items.size(), 2u);
+  EXPECT_EQ(g[0].items[1].name, "k1");
+  EXPECT_EQ(g[1].service, "servo");
+  ASSERT_EQ(g[1].items.size(), 2u);
+  EXPECT_EQ(g[1].items[1].name, "crossover_hz");
+  EXPECT_EQ(g[2].service, "supervisor");
+}
+
+}  // namespace
+}  // namespace hdrive::tuning

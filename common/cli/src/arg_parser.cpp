@@ -59,6 +59,16 @@ void ArgParser::option(const std::string& name, std::string* out, const std::str
                       nullptr});
 }
 
+void ArgParser::repeated(const std::string& name, std::vector<std::string>* out, const std::string& metavar,
+                         const std::string& help) {
+  options_.push_back({name, metavar, help,
+                      [out](const std::string& v) {
+                        out->push_back(v);
+                        return std::string();
+                      },
+                      nullptr});
+}
+
 void ArgParser::option(const std::string& name, double* out, const std::string& metavar,
                        const std::string& help, std::optional<double> min,
                        std::optional<double> max) {

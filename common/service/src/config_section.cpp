@@ -103,6 +103,18 @@ std::vector<int> ConfigSection::integers(const std::string& key) {
   return out;
 }
 
+std::vector<std::string> ConfigSection::texts(const std::string& key) {
+  const auto got = get(key);
+  std::vector<std::string> out;
+  if (!got) return out;
+  if (!got->IsSequence()) fail(key, "must be a list of strings");
+  for (const auto& item : *got) {
+    if (!item.IsScalar()) fail(key, "must be a list of strings");
+    out.push_back(item.Scalar());
+  }
+  return out;
+}
+
 ConfigSection ConfigSection::section(const std::string& key) {
   const auto got = get(key);
   return ConfigSection(got ? *got : YAML::Node(YAML::NodeType::Undefined), source_,

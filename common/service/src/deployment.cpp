@@ -4,6 +4,7 @@
 
 #include "hdrive/params/plant_params.h"
 #include "hdrive/service/config_section.h"
+#include "hdrive/tuning/params.h"
 
 namespace hdrive::service {
 namespace {
@@ -194,6 +195,19 @@ DeploymentConfig load_deployment(const std::string& path) {
   c.duration = graph.number("duration", 0.0, 0.0, 86400.0);
   d.lockstep_timeout = graph.number("lockstep_timeout", 2.0, 0.01, 60.0);
   d.fast_path_network = graph.choice("fast_path", "host", {"host", "network"}) == "network";
+  // Scheduled parameter changes, "K:SERVICE.NAME=VALUE" as `hdrive simulate --set-at` takes them.
+  for (const std::string& text : graph.texts("set_at")) {
+    try {
+      c.schedule.push_back(tuning::parse_scheduled_set(text));
+    } catch (const std::invalid_argument& e) {
+      graph.fail("set_at", e.what());
+    }
+  }
+  try {  // refused before any process starts, by the rules the services apply
+    sim::validate_schedule(c);
+  } catch (const std::invalid_argument& e) {
+    graph.fail("set_at", e.what());
+  }
   graph.finish();
 
   if (top.has("hosts")) d.hosts = parse_hosts(top.section("hosts"));

@@ -19,7 +19,7 @@ struct Wiring {
   std::array<const char*, 4> readers;
 };
 
-constexpr std::array<Wiring, 8> kWiring{{
+constexpr std::array<Wiring, 9> kWiring{{
     {"hdrive/measured_state", {"sim", "bridge"}, {"servo", "supervisor", "logger", "telemetry"}},
     {"hdrive/plant_truth", {"sim", nullptr}, {"logger", nullptr, nullptr, nullptr}},
     {"hdrive/current_command", {"servo", nullptr}, {"sim", "bridge", "logger", nullptr}},
@@ -28,6 +28,8 @@ constexpr std::array<Wiring, 8> kWiring{{
     {"hdrive/supervisor_telemetry", {"supervisor", nullptr}, {"logger", "telemetry", nullptr, nullptr}},
     {"hdrive/telemetry", {"telemetry", nullptr}, {"logger", nullptr, nullptr, nullptr}},
     {"hdrive/logger_progress", {"logger", nullptr}, {"sim", nullptr, nullptr, nullptr}},
+    // Waited for only with a schedule (graph.set_at): its changes must reach the log.
+    {"hdrive/parameter_change", {"servo", "supervisor"}, {"logger", nullptr, nullptr, nullptr}},
 }};
 
 template <std::size_t N>
@@ -48,6 +50,7 @@ std::int32_t measured_state_readers(const DeploymentConfig& d) {
 }
 
 std::int32_t expected_matches(const DeploymentConfig& d, std::string_view topic, bool is_writer) {
+  if (topic == "hdrive/parameter_change" && d.simulation.schedule.empty()) return 0;
   for (const Wiring& w : kWiring) {
     if (w.topic != topic) continue;
     if (is_writer) return listed(d, w.readers);

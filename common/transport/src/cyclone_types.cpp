@@ -25,6 +25,9 @@ const std::array<const dds_topic_descriptor_t*, kTopics.size()> kDescriptors{{
     &hdrive_msg_Telemetry_desc,
     &hdrive_msg_PlantSelection_desc,
     &hdrive_msg_LoggerProgress_desc,
+    &hdrive_msg_ParameterRequest_desc,
+    &hdrive_msg_ParameterAnswer_desc,
+    &hdrive_msg_ParameterChange_desc,
 }};
 
 }  // namespace

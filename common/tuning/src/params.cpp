@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace hdrive::tuning {
@@ -177,6 +178,46 @@ const ServiceTable* table_for(std::string_view service) {
     if (t->service == service) return t;
   }
   return nullptr;
+}
+
+ScheduledSet parse_scheduled_set(std::string_view text) {
+  const std::string whole(text);
+  auto bad = [&](const std::string& why) {
+    return std::invalid_argument("'" + whole + "' is not K:SERVICE.NAME=VALUE: " + why);
+  };
+  const auto colon = text.find(':');
+  const auto dot = text.find('.', colon == std::string_view::npos ? 0 : colon);
+  const auto eq = text.find('=', dot == std::string_view::npos ? 0 : dot);
+  if (colon == std::string_view::npos || dot == std::string_view::npos || eq == std::string_view::npos) {
+    throw bad("expected a sample, ':', a service, '.', a name, '=' and a value");
+  }
+  const std::string k(text.substr(0, colon));
+  if (k.empty() || k.find_first_not_of("0123456789") != std::string::npos || k.size() > 18) {
+    throw bad("the sample '" + k + "' is not a whole number");
+  }
+  ScheduledSet s;
+  s.sample = std::stoull(k);
+  s.service = std::string(text.substr(colon + 1, dot - colon - 1));
+  s.name = std::string(text.substr(dot + 1, eq - dot - 1));
+  if (s.service.empty() || s.name.empty()) throw bad("empty service or parameter name");
+  const std::string v(text.substr(eq + 1));
+  char* end = nullptr;
+  s.value = std::strtod(v.c_str(), &end);
+  if (v.empty() || end != v.c_str() + v.size()) throw bad("the value '" + v + "' is not a number");
+  return s;
+}
+
+std::vector<ScheduledRequest> group_schedule(std::span<const ScheduledSet> schedule) {
+  std::vector<ScheduledSet> sorted(schedule.begin(), schedule.end());
+  std::stable_sort(sorted.begin(), sorted.end(), [](const ScheduledSet& a, const ScheduledSet& b) { return a.sample < b.sample; });
+  std::vector<ScheduledRequest> out;
+  for (const ScheduledSet& s : sorted) {
+    auto same = std::find_if(out.begin(), out.end(),
+                             [&](const ScheduledRequest& r) { return r.sample == s.sample && r.service == s.service; });
+    if (same == out.end()) same = out.insert(out.end(), ScheduledRequest{s.sample, s.service, {}});
+    same->items.push_back(NamedValue{s.name, s.value});
+  }
+  return out;
 }
 
 std::vector<Change> changes(const ServiceTable& table, const ParamValues& before, const ParamValues& after) {

@@ -39,6 +39,19 @@ void validate(const SimulationConfig& c) {
   if (!(c.current_limit >= 0.0) || !std::isfinite(c.current_limit)) throw std::invalid_argument("current limit must be >= 0 A");
 }
 
+/// The schedule grouped into requests; a service hdrive simulate does not run is refused.
+std::vector<tuning::ScheduledRequest> schedule_of(const SimulationConfig& c) {
+  std::vector<tuning::ScheduledRequest> g = tuning::group_schedule(c.schedule);
+  for (const tuning::ScheduledRequest& r : g) {
+    if (r.service != tuning::servo_table().service && r.service != tuning::supervisor_table().service) {
+      throw std::invalid_argument("change at sample " + std::to_string(r.sample) + " for " + r.service + " refused (" +
+                                  tuning::rule_name(tuning::Rule::unknown_service) +
+                                  "): the closed loop tunes supervisor and servo only");
+    }
+  }
+  return g;
+}
+
 }  // namespace
 
 std::unique_ptr<Plant> make_plant(const SimulationConfig& c) {
@@ -88,13 +101,22 @@ nodes::SupervisorNodeConfig supervisor_node_config(const SimulationConfig& c) {
   return s;
 }
 
+void validate_schedule(const SimulationConfig& c) {
+  const auto g = schedule_of(c);
+  (void)nodes::prepare_supervisor_schedule(supervisor_node_config(c), g);
+  (void)nodes::prepare_servo_schedule(servo_node_config(c), sim_node_config(c).current_limit, g);
+}
+
 ClosedLoop::ClosedLoop(const SimulationConfig& c)
     : period_(1.0 / c.rate),
       duration_(c.duration > 0.0 ? c.duration : find_experiment(c).duration),
       steps_total_(static_cast<std::uint64_t>(std::llround(duration_ * c.rate))),
       plant_(make_plant(c), sim_node_config(c)),
       supervisor_(supervisor_node_config(c)),
-      servo_(servo_node_config(c)) {
+      servo_(servo_node_config(c)),
+      supervisor_schedule_(nodes::prepare_supervisor_schedule(supervisor_node_config(c), schedule_of(c))),
+      servo_schedule_(nodes::prepare_servo_schedule(servo_node_config(c), sim_node_config(c).current_limit,
+                                                    schedule_of(c))) {
   const Experiment e = find_experiment(c);
   plant_.reset(link_state_of(c.initial_state.value_or(e.x0)));
   for (const auto& cmd : {nodes::operator_command(signals::CommandKind::enable),
@@ -107,6 +129,17 @@ ClosedLoop::ClosedLoop(const SimulationConfig& c)
 bool ClosedLoop::step(SampleRecord& out) {
   if (plant_.seq() >= steps_total_) return false;
   out.measured = plant_.measure();
+  // Scheduled changes at the cycle boundary before this sample, as the graph's services apply them.
+  changes_n_ = 0;
+  auto record = [&](const tuning::ServiceTable& table) {
+    return [&](const tuning::Applied& a) {
+      std::array<signals::ParameterChange, tuning::kMaxParams> rows;
+      const std::size_t n = nodes::change_messages(table, a, kScheduleWho, rows);
+      for (std::size_t i = 0; i < n && changes_n_ < changes_.size(); ++i) changes_[changes_n_++] = rows[i];
+    };
+  };
+  supervisor_schedule_.apply_due(supervisor_, out.measured.seq, out.measured.t, record(tuning::supervisor_table()));
+  servo_schedule_.apply_due(servo_, out.measured.seq, out.measured.t, record(tuning::servo_table()));
   const auto sup = supervisor_.on_sample(out.measured);
   out.setpoint = sup.setpoint;
   out.supervisor = sup.telemetry;

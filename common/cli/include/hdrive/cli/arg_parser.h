@@ -31,6 +31,9 @@ class ArgParser {
   /// --name VALUE, parsed as an integer in [min, max].
   void option(const std::string& name, int* out, const std::string& metavar,
               const std::string& help, std::optional<int> min = {}, std::optional<int> max = {});
+  /// --name VALUE, repeatable: every VALUE appended to *out in command-line order.
+  void repeated(const std::string& name, std::vector<std::string>* out, const std::string& metavar,
+                const std::string& help);
   /// --name VALUE where VALUE is one of `choices`.
   void choice(const std::string& name, std::string* out, std::vector<std::string> choices,
               const std::string& help);

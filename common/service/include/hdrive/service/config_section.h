@@ -33,6 +33,8 @@ class ConfigSection {
   [[nodiscard]] std::string choice(const std::string& key, const std::string& fallback,
                                    const std::vector<std::string>& choices);
   [[nodiscard]] std::vector<int> integers(const std::string& key);
+  /// A list of strings (absent: empty).
+  [[nodiscard]] std::vector<std::string> texts(const std::string& key);
   [[nodiscard]] bool has(const std::string& key) const;
   /// A nested mapping (may be absent).
   [[nodiscard]] ConfigSection section(const std::string& key);

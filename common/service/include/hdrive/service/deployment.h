@@ -4,7 +4,7 @@
 // control behaviour. Layout:
 //
 //   transport: {...}                          # common/transport (docs/transport.md)
-//   graph: {rate, timing, experiment, duration}
+//   graph: {rate, timing, experiment, duration, set_at}   # set_at: ["K:SERVICE.NAME=VALUE", ...] (docs/parameters.md)
 //   services:
 //     sim:        {plant, params, substeps, watchdog_periods, realtime}
 //     servo:      {controller, current_limit, setpoint_timeout, sample_timeout, realtime}

@@ -10,6 +10,7 @@ enum class Lifecycle : std::int32_t { unconfigured, inactive, active, fault, fin
 enum class SupervisorState : std::int32_t { idle, hold, running, fault };
 enum class CommandKind : std::int32_t { enable, disable, hold, start, stop, estop, reset, select_plant };
 enum class Severity : std::int32_t { info, warning, error, fatal };
+enum class ParameterOp : std::int32_t { list, get, set };
 
 /// Bits of MeasuredState::flags (FLAG_* in the IDL).
 namespace flags {

@@ -159,6 +159,50 @@ using u32 = std::uint32_t;
   F(Text31, name, "", "parameter name")                               \
   F(double, value, "", "new value, SI units of the parameter")
 
+#define HDRIVE_PARAMETER_REQUEST(F)                                    \
+  F(u64, request_id, "", "chosen by the client")                      \
+  F(u32, client_id, "", "client identity")                            \
+  F(Text31, client, "", "who asks")                                   \
+  F(Text31, service, "", "service name")                              \
+  F(ParameterOp, op, "", "0 list, 1 get, 2 set")                      \
+  F(u64, at_sample, "", "set: before this measured sample; 0 next boundary") \
+  F(Text255, names, "", "comma-separated parameter names")            \
+  F(double, value0, "", "set: values in the order of names")          \
+  F(double, value1, "", "")                                           \
+  F(double, value2, "", "")                                           \
+  F(double, value3, "", "")                                           \
+  F(double, value4, "", "")                                           \
+  F(double, value5, "", "")                                           \
+  F(double, value6, "", "")                                           \
+  F(double, value7, "", "")
+
+#define HDRIVE_PARAMETER_ANSWER(F)                                     \
+  F(u64, request_id, "", "the request's")                             \
+  F(u32, client_id, "", "the request's")                              \
+  F(Text31, service, "", "service name")                              \
+  F(bool, accepted, "", "false: refused")                             \
+  F(Text31, rule, "", "ok or the refusal rule")                       \
+  F(u32, index, "", "answer number from 0")                           \
+  F(u32, count, "", "answers to this request")                        \
+  F(Text31, name, "", "parameter name")                               \
+  F(double, value, "", "value in force, SI units")                    \
+  F(Text31, unit, "", "its unit")                                     \
+  F(double, min, "", "lower bound")                                   \
+  F(double, max, "", "upper bound")                                   \
+  F(double, default_value, "", "default")                             \
+  F(bool, live, "", "may change while running")                       \
+  F(u64, sample, "", "set: first sample with the new values")         \
+  F(Text127, detail, "", "refusal or meaning")
+
+#define HDRIVE_PARAMETER_CHANGE(F)                                     \
+  F(double, t, "s", "time of the first sample with the new value")    \
+  F(u64, sample, "", "its seq")                                       \
+  F(Text31, service, "", "service name")                              \
+  F(Text31, name, "", "parameter name")                               \
+  F(double, old_value, "", "value before, SI units")                  \
+  F(double, new_value, "", "value after, SI units")                   \
+  F(Text31, who, "", "who asked")
+
 #define HDRIVE_EVENT(F)                                                \
   F(u64, seq, "", "event number of the service")                      \
   F(double, t, "s", "emitting service's clock")                       \
@@ -195,7 +239,10 @@ using u32 = std::uint32_t;
   X(Event, HDRIVE_EVENT, "Event", "hdrive/event")                                         \
   X(Telemetry, HDRIVE_TELEMETRY, "Telemetry", "hdrive/telemetry")                         \
   X(PlantSelection, HDRIVE_PLANT_SELECTION, "PlantSelection", "hdrive/plant_selection")   \
-  X(LoggerProgress, HDRIVE_LOGGER_PROGRESS, "LoggerProgress", "hdrive/logger_progress")
+  X(LoggerProgress, HDRIVE_LOGGER_PROGRESS, "LoggerProgress", "hdrive/logger_progress")   \
+  X(ParameterRequest, HDRIVE_PARAMETER_REQUEST, "ParameterRequest", "hdrive/parameter_request") \
+  X(ParameterAnswer, HDRIVE_PARAMETER_ANSWER, "ParameterAnswer", "hdrive/parameter_answer") \
+  X(ParameterChange, HDRIVE_PARAMETER_CHANGE, "ParameterChange", "hdrive/parameter_change")
 
 #define HDRIVE_DECLARE_MESSAGE(Name, LIST, idl_name, topic) \
   struct Name {                                             \

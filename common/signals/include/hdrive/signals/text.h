@@ -30,5 +30,6 @@ inline constexpr bool is_text_v<Text<N>> = true;
 
 using Text31 = Text<31>;
 using Text127 = Text<127>;
+using Text255 = Text<255>;
 
 }  // namespace hdrive::signals

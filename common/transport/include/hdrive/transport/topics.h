@@ -30,6 +30,9 @@ struct hdrive_msg_Event;
 struct hdrive_msg_Telemetry;
 struct hdrive_msg_PlantSelection;
 struct hdrive_msg_LoggerProgress;
+struct hdrive_msg_ParameterRequest;
+struct hdrive_msg_ParameterAnswer;
+struct hdrive_msg_ParameterChange;
 }
 
 namespace hdrive::transport {
@@ -45,7 +48,7 @@ struct TopicInfo {
   std::string_view writers;
 };
 
-inline constexpr std::array<TopicInfo, 14> kTopics{{
+inline constexpr std::array<TopicInfo, 17> kTopics{{
     {"hdrive/measured_state", "hdrive::msg::MeasuredState", QosProfile::fast_path, "sim bridge"},
     {"hdrive/current_command", "hdrive::msg::CurrentCommand", QosProfile::fast_path, "servo"},
     {"hdrive/servo_setpoint", "hdrive::msg::ServoSetpoint", QosProfile::fast_path, "supervisor"},
@@ -60,6 +63,9 @@ inline constexpr std::array<TopicInfo, 14> kTopics{{
     {"hdrive/telemetry", "hdrive::msg::Telemetry", QosProfile::telemetry, "telemetry"},
     {"hdrive/plant_selection", "hdrive::msg::PlantSelection", QosProfile::supervision, "supervisor"},
     {"hdrive/logger_progress", "hdrive::msg::LoggerProgress", QosProfile::supervision, "logger"},
+    {"hdrive/parameter_request", "hdrive::msg::ParameterRequest", QosProfile::command, "operator"},
+    {"hdrive/parameter_answer", "hdrive::msg::ParameterAnswer", QosProfile::command, "services"},
+    {"hdrive/parameter_change", "hdrive::msg::ParameterChange", QosProfile::command, "services"},
 }};
 
 /// Topic<T>::index is the row of message type T in kTopics; undefined for non-topic types.
@@ -79,6 +85,9 @@ template <> struct Topic<hdrive_msg_Event> { static constexpr std::size_t index 
 template <> struct Topic<hdrive_msg_Telemetry> { static constexpr std::size_t index = 11; };
 template <> struct Topic<hdrive_msg_PlantSelection> { static constexpr std::size_t index = 12; };
 template <> struct Topic<hdrive_msg_LoggerProgress> { static constexpr std::size_t index = 13; };
+template <> struct Topic<hdrive_msg_ParameterRequest> { static constexpr std::size_t index = 14; };
+template <> struct Topic<hdrive_msg_ParameterAnswer> { static constexpr std::size_t index = 15; };
+template <> struct Topic<hdrive_msg_ParameterChange> { static constexpr std::size_t index = 16; };
 
 /// Name, type and profile of message type T.
 template <class T>

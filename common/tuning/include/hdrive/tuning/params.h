@@ -169,6 +169,31 @@ struct Change {
 /// The parameters that differ between before and after, in table order.
 [[nodiscard]] std::vector<Change> changes(const ServiceTable& table, const ParamValues& before, const ParamValues& after);
 
+/// One scheduled change, "K:SERVICE.NAME=VALUE" (`hdrive simulate --set-at`, graph.set_at of a
+/// deployment file): applied before the measured sample with seq K.
+struct ScheduledSet {
+  std::uint64_t sample = 0;
+  std::string service;
+  std::string name;
+  double value = 0.0;
+};
+
+/// Parses "K:SERVICE.NAME=VALUE" (K a whole number, VALUE a number as strtod reads it, inf and
+/// nan included: validation refuses those by rule). Throws std::invalid_argument saying what is
+/// wrong with the text.
+[[nodiscard]] ScheduledSet parse_scheduled_set(std::string_view text);
+
+/// The changes of one service at one sample: one request, applied together or refused whole.
+struct ScheduledRequest {
+  std::uint64_t sample = 0;
+  std::string service;
+  std::vector<NamedValue> items;
+};
+
+/// Groups a schedule into requests: by sample (ascending, stable), the sets of one service at one
+/// sample merged into one request in the order given.
+[[nodiscard]] std::vector<ScheduledRequest> group_schedule(std::span<const ScheduledSet> schedule);
+
 /// "%.17g": the text form of a value everywhere (round-trips exactly).
 [[nodiscard]] std::string format_value(double v);
 

@@ -11,6 +11,8 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <span>
+#include <vector>
 #include <string>
 #include <string_view>
 
@@ -20,6 +22,7 @@
 #include "hdrive/nodes/setpoint_ring.h"
 #include "hdrive/nodes/sim_node.h"
 #include "hdrive/nodes/supervisor_node.h"
+#include "hdrive/nodes/tuning_schedule.h"
 #include "hdrive/twin/twin_effects.h"
 
 namespace hdrive::sim {
@@ -50,7 +53,13 @@ struct SimulationConfig {
   double current_limit = 0.0;            ///< amplifier limit [A]; 0: servo default (vimfc, chained), none (ideal)
   ChainedFormConfig chained{};           ///< chained: target, alpha, hand-over, gains (model and period from above)
   std::optional<Rigid3State> initial_state;  ///< replaces the experiment's x0 (studies perturb it)
+  /// Parameter changes at given samples (`--set-at`, graph.set_at; issue 13): each applied before
+  /// the measured sample it names, by the same node code in a lockstep graph.
+  std::vector<tuning::ScheduledSet> schedule;
 };
+
+/// The `who` of a scheduled change in the log (the same for `hdrive simulate` and a graph).
+inline constexpr const char* kScheduleWho = "schedule";
 
 /// Everything one sample produced, as the graph's topics carry it.
 struct SampleRecord {
@@ -70,6 +79,10 @@ struct SampleRecord {
 [[nodiscard]] nodes::ServoNodeConfig servo_node_config(const SimulationConfig& config);
 [[nodiscard]] nodes::SupervisorNodeConfig supervisor_node_config(const SimulationConfig& config);
 
+/// Validates config.schedule as ClosedLoop will (throws std::invalid_argument with the first
+/// refusal: rule and reason).
+void validate_schedule(const SimulationConfig& config);
+
 class ClosedLoop {
  public:
   /// Validates the configuration and places the plant at the experiment's initial state with
@@ -78,6 +91,8 @@ class ClosedLoop {
 
   /// Runs one sample; returns false once the experiment (or the configured duration) is over.
   bool step(SampleRecord& out);
+  /// The parameter changes applied before the sample of the last step() (usually none).
+  [[nodiscard]] std::span<const signals::ParameterChange> changes() const { return {changes_.data(), changes_n_}; }
 
   [[nodiscard]] double period() const { return period_; }
   [[nodiscard]] double duration() const { return duration_; }
@@ -92,6 +107,10 @@ class ClosedLoop {
   nodes::SupervisorNode supervisor_;
   nodes::ServoNode servo_;
   nodes::SetpointRing setpoints_;
+  nodes::ScheduleCursor<nodes::SupervisorTuning> supervisor_schedule_;
+  nodes::ScheduleCursor<nodes::ServoTuning> servo_schedule_;
+  std::array<signals::ParameterChange, 2 * tuning::kMaxParams> changes_{};
+  std::size_t changes_n_ = 0;
 };
 
 }  // namespace hdrive::sim
