@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "hdrive/cli/arg_parser.h"
+#include "hdrive/control/servo_filter.h"
+#include "hdrive/control/servo_loop3.h"
 #include "hdrive/model/analysis/controllability.h"
 #include "hdrive/model/analysis/link_dynamics.h"
 #include "hdrive/model/analysis/linearisation.h"
@@ -113,17 +115,45 @@ int tracking(int argc, const char* const* argv) {
   return 0;
 }
 
+int servo_design(int argc, const char* const* argv) {
+  double rate = 2000.0, crossover = 30.0, margin = 40.0;
+  cli::ArgParser p("hdrive analyze servo-design",
+                   "Prints the PI lead/lag design of the X and Y motors (servo_design.h) for the controller's\n"
+                   "model (Table 4.1): gain K, lead ratio, and the direct feed-through D = du_k/de_k that bounds\n"
+                   "the current step of a live retune, |du| <= |D_new - D_old| |e_k - e_{k-1}| (servo_filter.h).");
+  p.option("rate", &rate, "HZ", "loop rate (default 2000)", 1.0, 100000.0);
+  p.option("crossover", &crossover, "HZ", "crossover (default 30)", 0.01, 10000.0);
+  p.option("margin", &margin, "DEG", "phase margin (default 40)", 1.0, 89.0);
+  if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
+  ServoLoop3Config c = default_servo_loop3_config(Rigid3Params{}, 1.0 / rate);
+  std::printf("{");
+  const char* sep = "";
+  for (auto [name, spec] : {std::pair{"x", c.x}, std::pair{"y", c.y}}) {
+    spec.crossover_hz = crossover;
+    spec.phase_margin_deg = margin;
+    const ServoDesign d = design_servo(spec);
+    const ServoFilter f(d, c.current_limit);
+    std::printf("%s\"%s\": {\"K\": %.17g, \"lead_ratio\": %.17g, \"direct_gain\": %.17g}", sep, name, d.K, d.lead_ratio,
+                f.direct_gain());
+    sep = ", ";
+  }
+  std::printf("}\n");
+  return 0;
+}
+
 }  // namespace
 
 int analyze(int argc, const char* const* argv) {
   const std::string what = argc > 1 ? argv[1] : "";
   if (what == "controllability") return controllability(argc - 1, argv + 1);
   if (what == "tracking-dynamics") return tracking(argc - 1, argv + 1);
+  if (what == "servo-design") return servo_design(argc - 1, argv + 1);
   const bool help = what == "-h" || what == "--help";
   std::fprintf(help ? stdout : stderr,
-               "usage: hdrive analyze controllability|tracking-dynamics [options]\n"
+               "usage: hdrive analyze controllability|tracking-dynamics|servo-design [options]\n"
                "  controllability     rank and matrix of (B.14) at a rest point (JSON)\n"
-               "  tracking-dynamics   eigenvalues of (3.15) for constant accelerations (JSON)\n");
+               "  tracking-dynamics   eigenvalues of (3.15) for constant accelerations (JSON)\n"
+               "  servo-design        the servo's PI lead/lag design and direct feed-through (JSON)\n");
   if (!help && !what.empty()) std::fprintf(stderr, "hdrive analyze: unknown analysis '%s'\n", what.c_str());
   return help ? 0 : 2;
 }

@@ -14,19 +14,17 @@
 #include "launcher.h"
 #include "operator_client.h"
 #include "subcommands.h"
+#include "tool_transport.h"
 
 namespace hdrive::tool {
-namespace {
 
 using namespace std::chrono;
 
-constexpr const char* kTransportHelp =
+const char* const kTransportHelp =
     "Transport flags: --domain N  --peer ADDR (repeatable)  --multicast on|off  --interface IF\n"
     "  --partition P  --shm on|off|auto  --transport-config FILE (its transport: section);\n"
     "  or HDRIVE_DOMAIN, HDRIVE_PEERS, ... (docs/transport.md).";
 
-/// Transport settings of an operator tool: defaults, --transport-config, environment, flags.
-/// Operator tools never need shared memory: they default to UDP.
 transport::TransportConfig tool_transport(int argc, const char* const* argv, std::vector<std::string>& rest) {
   transport::TransportConfig c = transport::transport_config_from_args(argc, argv, &rest);
   bool shm_given = std::getenv("HDRIVE_SHM") != nullptr;
@@ -40,6 +38,8 @@ cli::ParseOutcome parse_rest(cli::ArgParser& p, const std::vector<std::string>& 
   for (const auto& a : rest) v.push_back(a.c_str());
   return p.parse(static_cast<int>(v.size()), v.data());
 }
+
+namespace {
 
 const char* lifecycle_name(signals::Lifecycle l) {
   switch (l) {

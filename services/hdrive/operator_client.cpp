@@ -26,26 +26,7 @@ OperatorClient::OperatorClient(transport::Participant& participant)
       next_id_(static_cast<std::uint64_t>(steady_clock::now().time_since_epoch().count())) {}
 
 bool OperatorClient::wait_for_supervisor(milliseconds timeout) {
-  const auto deadline = steady_clock::now() + timeout;
-  while (commands_.writer().status().matched_readers < 1 || acks_.reader().status().matched_writers < 1) {
-    if (steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(milliseconds(10));
-  }
-  // hdrive/operator_command has several readers (supervisor, logger, bridge) and volatile
-  // durability: publishing at the first match loses the command for every reader not matched
-  // yet, and a match seen here may not be complete on the reader's side (discovery is
-  // asymmetric). Wait until the reader count has been stable for a moment.
-  auto readers = commands_.writer().status().matched_readers;
-  auto stable_since = steady_clock::now();
-  while (steady_clock::now() - stable_since < milliseconds(300) && steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(milliseconds(10));
-    const auto now_readers = commands_.writer().status().matched_readers;
-    if (now_readers != readers) {
-      readers = now_readers;
-      stable_since = steady_clock::now();
-    }
-  }
-  return true;
+  return wait_matched_stable(commands_, acks_, steady_clock::now() + timeout);
 }
 
 std::optional<signals::CommandAck> OperatorClient::send(signals::CommandKind kind, const std::string& argument,

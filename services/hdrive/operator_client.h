@@ -5,6 +5,7 @@
 #include <chrono>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "hdrive/service/endpoints.h"
@@ -13,6 +14,30 @@ namespace hdrive::tool {
 
 /// "enable", "start", "select-plant", ... -> kind; nullopt for an unknown name.
 [[nodiscard]] std::optional<signals::CommandKind> command_kind(const std::string& name);
+
+/// Waits until `writer` matched a reader and `reader` a writer, then until the writer's reader
+/// count has been stable for 300 ms: a command topic has several readers and volatile
+/// durability, so a sample published at the first match is lost for every reader not matched yet,
+/// and a match seen here may not be complete on the reader's side (discovery is asymmetric).
+/// False when `deadline` passed before the first matches.
+template <class W, class R>
+bool wait_matched_stable(W& writer, R& reader, std::chrono::steady_clock::time_point deadline) {
+  using namespace std::chrono;
+  while (writer.writer().status().matched_readers < 1 || reader.reader().status().matched_writers < 1) {
+    if (steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  auto readers = writer.writer().status().matched_readers;
+  auto stable_since = steady_clock::now();
+  while (steady_clock::now() - stable_since < milliseconds(300) && steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(milliseconds(10));
+    if (const auto now = writer.writer().status().matched_readers; now != readers) {
+      readers = now;
+      stable_since = steady_clock::now();
+    }
+  }
+  return true;
+}
 
 class OperatorClient {
  public:

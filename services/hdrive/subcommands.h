@@ -25,6 +25,7 @@ int echo(int argc, const char* const* argv);
 int cmd(int argc, const char* const* argv);
 int demo(int argc, const char* const* argv);
 int security(int argc, const char* const* argv);
+int param(int argc, const char* const* argv);
 
 /// "hdrive" and argv joined by spaces, for _meta command_line (simulate.cpp).
 [[nodiscard]] std::string command_line(int argc, const char* const* argv);

@@ -13,6 +13,7 @@
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/graph_wiring.h"
 #include "hdrive/service/measured_intake.h"
+#include "hdrive/service/param_server.h"
 #include "hdrive/sim/closed_loop.h"
 
 namespace hdrive::services {
@@ -85,6 +86,18 @@ int run_servo(service::ServiceContext& ctx) {
   nodes::ScheduleCursor<nodes::ServoTuning> schedule(nodes::prepare_servo_schedule(
       node_config, hardware_current_limit, tuning::group_schedule(d.simulation.schedule)));
   std::array<signals::ParameterChange, tuning::kMaxParams> change_rows{};
+  // Live tuning from the wire (hdrive param): prepared on the server's thread, taken below at a
+  // cycle boundary.
+  const tuning::Context tuning_context = nodes::servo_context(node_config, hardware_current_limit);
+  service::ParamServer<nodes::ServoTuning> param_server(
+      *ctx.participant, tuning::servo_table(), node.params(),
+      [&](const tuning::ParamValues& in_force, std::span<const tuning::NamedValue> request, bool running,
+          nodes::ServoTuning& out) {
+        tuning::Context c = tuning_context;
+        c.running = running;
+        return nodes::prepare_servo_tuning(node_config, in_force, request, c, out);
+      });
+  auto apply_tuning = [&](const nodes::ServoTuning& t, std::uint64_t seq, double time) { return node.apply(t, seq, time); };
   const nodes::SupervisorNodeConfig limits = sim::supervisor_node_config(d.simulation);
   ServoIo io(*ctx.participant);
   const bool with_supervisor = service::lists(d, "supervisor");
@@ -123,7 +136,9 @@ int run_servo(service::ServiceContext& ctx) {
     schedule.apply_due(node, m.seq, m.t, [&](const tuning::Applied& a) {
       const std::size_t n = nodes::change_messages(tuning::servo_table(), a, sim::kScheduleWho, change_rows);
       for (std::size_t i = 0; i < n; ++i) io.changes.publish(change_rows[i]);
+      param_server.values_changed(node.params());
     });
+    param_server.at_boundary(m.seq, m.t, node.params(), apply_tuning);
     const auto out = node.on_sample(m, sp != nullptr ? &used : nullptr);
     if (!node.faulted()) measured.accepted(m, from, start);
     last_command_seq = out.command.seq;
@@ -141,6 +156,8 @@ int run_servo(service::ServiceContext& ctx) {
     }
   };
   while (!ctx.stop_requested()) {
+    // Between samples: a set for the next boundary is taken even while no sample comes.
+    param_server.at_boundary(seen_sample ? m.seq + 1 : 0, m.t, node.params(), apply_tuning, true);
     bool got = false;
     double start = 0.0;
     if (io.measured.wait(seen_sample ? sample_timeout : nanoseconds(milliseconds(100)))) {

@@ -11,6 +11,7 @@
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/measured_intake.h"
+#include "hdrive/service/param_server.h"
 #include "hdrive/service/graph_wiring.h"
 
 namespace hdrive::services {
@@ -109,6 +110,21 @@ int run_supervisor(service::ServiceContext& ctx) {
   nodes::ScheduleCursor<nodes::SupervisorTuning> schedule(
       nodes::prepare_supervisor_schedule(config, tuning::group_schedule(d.simulation.schedule)));
   std::array<signals::ParameterChange, tuning::kMaxParams> change_rows{};
+  // Live tuning from the wire (hdrive param): prepared on the server's thread, taken below at a
+  // cycle boundary.
+  service::ParamServer<nodes::SupervisorTuning> param_server(
+      *ctx.participant, tuning::supervisor_table(), node.params(),
+      [period](const tuning::ParamValues& in_force, std::span<const tuning::NamedValue> request, bool running,
+               nodes::SupervisorTuning& out) {
+        tuning::Context c;
+        c.running = running;
+        c.sample_period = period;
+        return nodes::prepare_supervisor_tuning(in_force, request, c, out);
+      });
+  auto apply_tuning = [&](const nodes::SupervisorTuning& t, std::uint64_t seq, double time) {
+    return node.apply(t, seq, time);
+  };
+  param_server.set_running(node.running());
   SelectionPublisher selection;
   SupervisorIo io(*ctx.participant);
   if (lockstep) {
@@ -136,6 +152,9 @@ int run_supervisor(service::ServiceContext& ctx) {
   signals::SupervisorState last_state = node.state();
   while (!ctx.stop_requested()) {
     handle_commands(io, node, ctx, m.t);
+    param_server.set_running(node.running());
+    // Between samples: a set for the next boundary is taken even while no sample comes.
+    param_server.at_boundary(seen_sample ? m.seq + 1 : 0, m.t, node.params(), apply_tuning, true);
     selection.tick(io, node, runtime::monotonic_now());
     if (node.selection() != selection_seen) {  // a swap: the new source's writer is locked afresh
       selection_seen = node.selection();
@@ -148,8 +167,11 @@ int run_supervisor(service::ServiceContext& ctx) {
       schedule.apply_due(node, m.seq, m.t, [&](const tuning::Applied& a) {
         const std::size_t n = nodes::change_messages(tuning::supervisor_table(), a, sim::kScheduleWho, change_rows);
         for (std::size_t i = 0; i < n; ++i) io.changes.publish(change_rows[i]);
+        param_server.values_changed(node.params());
       });
+      param_server.at_boundary(m.seq, m.t, node.params(), apply_tuning);
       const auto out = node.on_sample(m);
+      param_server.set_running(node.running());
       if (node.take_swap_completed()) {
         ctx.status->post_event(signals::Severity::info, 22, feeds_message(m.source), m.t);
         std::fprintf(stderr, "hdrive-supervisor: plant source %s feeds the loop from seq %llu (x %.4f, y1 %.4f, y2 %.4f m)\n",

@@ -7,6 +7,7 @@
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/graph_wiring.h"
+#include "hdrive/service/param_server.h"
 #include "telemetry_combiner.h"
 
 namespace hdrive::services {
@@ -28,6 +29,33 @@ int run_telemetry(service::ServiceContext& ctx) {
   const service::DeploymentConfig& d = ctx.deployment;
   TelemetryCombiner combiner(d.telemetry_rate, service::lists(d, "supervisor"), service::lists(d, "servo"));
   TelemetryIo io(*ctx.participant);
+  // Live tuning of the rate (hdrive param set telemetry rate HZ), taken between batches.
+  struct RateTuning {
+    tuning::ParamValues values;
+  };
+  tuning::ParamValues in_force = tuning::telemetry_table().defaults();
+  in_force[tuning::telemetry_param::rate] = d.telemetry_rate;
+  const double loop_period = 1.0 / d.simulation.rate;
+  service::ParamServer<RateTuning> param_server(
+      *ctx.participant, tuning::telemetry_table(), in_force,
+      [loop_period](const tuning::ParamValues& now, std::span<const tuning::NamedValue> request, bool running,
+                    RateTuning& out) {
+        tuning::Context c;
+        c.running = running;
+        c.sample_period = loop_period;
+        return tuning::validate(tuning::telemetry_table(), now, request, c, out.values);
+      });
+  std::uint64_t last_seq = 0;
+  double last_t = 0.0;
+  auto apply_rate = [&](const RateTuning& t, std::uint64_t seq, double time) {
+    tuning::Applied a;
+    a.sample = seq;
+    a.t = time;
+    a.before = in_force;
+    combiner.set_rate(t.values[tuning::telemetry_param::rate]);
+    in_force = a.after = t.values;
+    return a;
+  };
   if (!service::await_wiring(ctx)) return 0;
   ctx.status->set_detail("publishing hdrive/telemetry");
   std::fprintf(stderr, "hdrive-telemetry: hdrive/telemetry at %.6g Hz of source time\n", d.telemetry_rate);
@@ -43,7 +71,11 @@ int run_telemetry(service::ServiceContext& ctx) {
   while (!ctx.stop_requested()) {
     (void)io.measured.wait(milliseconds(20));
     const double start = runtime::monotonic_now();
+    param_server.at_boundary(last_seq + 1, last_t, in_force, apply_rate, true);
     io.measured.take_each([&](const signals::MeasuredState& m) {
+      param_server.at_boundary(m.seq, m.t, in_force, apply_rate);
+      last_seq = m.seq;
+      last_t = m.t;
       publish(combiner.on_measured(m));
       // Parts of this sample may already be queued: consume them before the next sample.
       io.supervisor.take_each([&](const signals::SupervisorTelemetry& s) { combiner.on_supervisor(s); });

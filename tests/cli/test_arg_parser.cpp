@@ -82,3 +82,20 @@ TEST(ArgParser, RepeatedOptionKeepsEveryValueInOrder) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ArgParser, RemainingCollectsTheExtraPositionals) {
+  std::string action;
+  std::vector<std::string> rest;
+  hdrive::cli::ArgParser p("prog", "test");
+  p.positional("ACTION", &action, "what");
+  p.remaining("ARG", &rest, "the rest");
+  const char* argv[] = {"prog", "set", "k0", "-0.5", "k1", "3"};
+  ASSERT_TRUE(p.parse(6, argv).run);
+  EXPECT_EQ(action, "set");
+  EXPECT_EQ(rest, (std::vector<std::string>{"k0", "-0.5", "k1", "3"}));
+  EXPECT_NE(p.help().find("[ARG ...]"), std::string::npos);
+}
+
+}  // namespace

@@ -9,6 +9,7 @@ the model, not taken from a previous run; see tests/sim/test_closed_loop.cpp for
 counterparts.
 """
 import argparse
+import json
 import math
 import os
 import shutil
@@ -222,6 +223,87 @@ def tuning_schedule_lockstep(g, c):
     c.check(first == 2001, "the schedule acts from command 2001 on (first difference from an unscheduled run: %s)" % first)
     late = log.one("SELECT MAX(MAX(ABS(i_x), ABS(i_y1), ABS(i_y2))) FROM current_command WHERE measured_seq >= 5000")
     c.check(late <= 4.5, "no command beyond the new 4.5 A limit from sample 5000 (peak %.3f A)" % late)
+
+
+def live_tuning(g, c):
+    """hdrive param against a running lockstep graph (issue 13). Every refusal rule the wire can
+    reach is answered with its name and changes nothing; then the servo's crossover and margin are
+    set together and acknowledged with the sample S they are in force from. The log has exactly
+    those two changes at S; the run equals `hdrive simulate --set-at S:...` byte for byte (the swap
+    happened at the boundary before S, nowhere else) and an unchanged run up to S-1; and at S each
+    motor's current differs from the unchanged run's by no more than |D_new - D_old| |e_S - e_S-1|
+    (ServoFilter::retune; D, the direct feed-through, from `hdrive analyze servo-design`)."""
+    duration = 90.0  # lockstep runs ~2x real time here: the dozen hdrive param calls fit well inside
+    hdrive = os.path.join(g.bin, "hdrive")
+    db = os.path.join(g.work, "live.db")
+    cfg = write_config(os.path.join(g.work, "live.yaml"), g.domain, "lockstep", "periodic", duration, db)
+    launch = g.start("launch-live", [hdrive, "launch", cfg, "--domain", str(g.domain)])
+
+    def param(*args):
+        return subprocess.run([hdrive, "param", *args, "--domain", str(g.domain), "--timeout", "20"],
+                              capture_output=True, text=True, timeout=120)
+
+    # Past the start's saturation (about 0.1 s) and well inside the run: the bound is about the filter.
+    wait_until("2 s of the run logged", lambda: logged_samples(db) > 4000, 120)
+    refusals = [(("supervisor", "k0", "0"), "not_hurwitz"),
+                (("supervisor", "k0", "100", "k1", "0"), "not_hurwitz"),
+                (("servo", "current_limit", "6"), "above_hardware_limit"),
+                (("servo", "current_limit", "nan"), "not_finite"),
+                (("servo", "gain", "1"), "unknown_name"),
+                (("servo", "setpoint_timeout", "2.5"), "wrong_type"),
+                (("servo", "crossover_hz", "0.5"), "out_of_bounds"),
+                (("supervisor", "circle_radius", "0.1"), "not_while_running"),
+                (("servo", "crossover_hz", "40", "current_limit", "6"), "above_hardware_limit")]
+    for args, rule in refusals:
+        r = param("set", *args, "--wait")
+        c.check(r.returncode == 1 and ("refused (%s)" % rule) in r.stderr,
+                "set %s refused by %s (exit %d: %s)" % (" ".join(args), rule, r.returncode, r.stderr.strip()))
+    r = param("get", "servo", "crossover_hz", "phase_margin_deg", "current_limit")
+    c.check(r.returncode == 0 and "servo.crossover_hz = 30 Hz" in r.stdout and "servo.current_limit = 5 A" in r.stdout,
+            "servo values unchanged after the refusals (%s)" % r.stdout.strip().replace("\n", "; "))
+    r = param("get", "supervisor", "k0", "k1", "circle_radius")
+    c.check(r.returncode == 0 and "supervisor.k0 = 100 1/s" in r.stdout and "supervisor.circle_radius = 0.2 m" in r.stdout,
+            "supervisor values unchanged after the refusals (%s)" % r.stdout.strip().replace("\n", "; "))
+    r = param("set", "servo", "crossover_hz", "40", "phase_margin_deg", "45", "--wait")
+    c.check(r.returncode == 0 and "servo.crossover_hz = 40 Hz" in r.stdout, "set acknowledged in force: %s" % r.stdout.strip())
+    samples = {int(line.split("from sample ")[1].rstrip(")")) for line in r.stdout.splitlines() if "from sample" in line}
+    c.check(len(samples) == 1, "both in force from one sample (%s)" % samples)
+    S = samples.pop() if len(samples) == 1 else 0
+    r = param("list", "servo")
+    c.check(r.returncode == 0 and r.stdout.split("\n")[0].split()[:2] == ["crossover_hz", "40"],
+            "list shows the value in force (%s)" % r.stdout.split("\n")[0])
+    code = launch.wait(timeout=600)
+    c.check(code == 0, "hdrive launch exited 0 (%d)" % code)
+    log = Log(db)
+    rows = log.rows("SELECT t, sample, service, name, old_value, new_value, who FROM parameter_change ORDER BY rowid")
+    c.check([(r[1], r[2], r[3], r[4], r[5]) for r in rows] == [(S, "servo", "crossover_hz", 30.0, 40.0),
+                                                              (S, "servo", "phase_margin_deg", 40.0, 45.0)],
+            "the log has the two changes at sample %d and nothing of the refused sets (%s)" % (S, rows))
+    t_S = log.one("SELECT t FROM measured_state WHERE seq = ?", S)
+    c.check(all(r[0] == t_S and r[6].startswith("hdrive param") for r in rows), "stamped with t of sample %d and who asked" % S)
+    args = ["--set-at", "%d:servo.crossover_hz=40" % S, "--set-at", "%d:servo.phase_margin_deg=45" % S]
+    same_tables(c, log, simulate(g, "live-set-at", "periodic", duration, args=args), "graph vs hdrive simulate --set-at S")
+    plain = simulate(g, "live-plain", "periodic", duration)
+    sql = "SELECT measured_seq, i_x, i_y1, i_y2 FROM current_command ORDER BY rowid"
+    a, b = log.rows(sql), plain.rows(sql)
+    first = next((x[0] for x, y in zip(a, b) if x != y), None)
+    c.check(first == S, "the currents leave the unchanged run's at sample S = %d (first difference %s)" % (S, first))
+
+    def design(*extra):
+        out = subprocess.run([hdrive, "analyze", "servo-design", *extra], capture_output=True, text=True, check=True).stdout
+        d = json.loads(out)
+        return d["x"]["direct_gain"], d["y"]["direct_gain"]
+    d_old, d_new = design(), design("--crossover", "40", "--margin", "45")
+    e = {row[0]: row[1:] for row in log.rows(
+        "SELECT measured_seq, e_x, e_y1, e_y2 FROM servo_telemetry WHERE measured_seq IN (?, ?)", S - 1, S)}
+    i_new = log.rows("SELECT i_x, i_y1, i_y2 FROM current_command WHERE measured_seq = ?", S)[0]
+    i_old = plain.rows("SELECT i_x, i_y1, i_y2 FROM current_command WHERE measured_seq = ?", S)[0]
+    for m, name in enumerate(("X", "Y1", "Y2")):
+        dd = abs(d_new[0 if m == 0 else 1] - d_old[0 if m == 0 else 1])
+        bound = dd * abs(e[S][m] - e[S - 1][m]) + 1e-12  # + rounding: ~20 operations on terms below 10 A
+        c.check(abs(i_old[m]) < LIMIT and abs(i_new[m]) < LIMIT, "%s not clipped at the swap (%.4f, %.4f A)" % (name, i_old[m], i_new[m]))
+        c.check(abs(i_new[m] - i_old[m]) <= bound, "%s: current step at the swap %.3e A <= |D_new - D_old| |de| = %.3e A"
+                % (name, abs(i_new[m] - i_old[m]), bound))
 
 
 def busy_loops(g):
@@ -800,7 +882,7 @@ def roudi_killed(g, c):
     c.check(("enable done, state hold",) in acks, "the restarted graph logged the accepted enable (%s)" % acks)
 
 
-GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, tuning_schedule_lockstep, constant_lockstep, chained_lockstep, twin_lockstep, repeatable_under_load, kill_supervisor_and_restart,
+GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, tuning_schedule_lockstep, live_tuning, constant_lockstep, chained_lockstep, twin_lockstep, repeatable_under_load, kill_supervisor_and_restart,
                                   kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs, logger_disk_full, roudi_killed,
                                   realtime_2min_no_gaps)}
 

@@ -12,3 +12,8 @@ endforeach()
 add_test(NAME tools.SetupPackages
   COMMAND ${HDRIVE_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_setup_packages.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.SetupPackages PROPERTIES LABELS tools TIMEOUT 60)
+# docs/parameters.md is generated from the parameter tables (hdrive param doc): the committed page
+# must equal what the code declares.
+add_test(NAME tools.parameters_doc
+  COMMAND sh -c "\"$1\" param doc | diff -u \"$2\" -" sh $<TARGET_FILE:hdrive> ${PROJECT_SOURCE_DIR}/docs/parameters.md)
+set_tests_properties(tools.parameters_doc PROPERTIES LABELS tools TIMEOUT 30)

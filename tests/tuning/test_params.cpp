@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <vector>
 
@@ -216,6 +217,19 @@ TEST(TuningSchedule, GroupsBySampleAndService) {
   ASSERT_EQ(g[1].items.size(), 2u);
   EXPECT_EQ(g[1].items[1].name, "crossover_hz");
   EXPECT_EQ(g[2].service, "supervisor");
+}
+
+}  // namespace
+}  // namespace hdrive::tuning
+
+namespace hdrive::tuning {
+namespace {
+
+TEST(TuningFormat, ShortestTextThatRoundTrips) {
+  EXPECT_EQ(format_value(0.35), "0.35");
+  EXPECT_EQ(format_value(2500.0), "2500");
+  EXPECT_EQ(format_value(0.1 + 0.2), "0.30000000000000004");
+  for (double v : {1.0 / 3.0, 1e-300, -7.25e12, 5e-4}) EXPECT_EQ(std::strtod(format_value(v).c_str(), nullptr), v);
 }
 
 }  // namespace

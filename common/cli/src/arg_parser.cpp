@@ -119,6 +119,12 @@ ParseOutcome ArgParser::usage_error(const std::string& message) const {
   return {false, 2};
 }
 
+void ArgParser::remaining(const std::string& name, std::vector<std::string>* out, const std::string& help) {
+  remaining_ = out;
+  remaining_name_ = name;
+  remaining_help_ = help;
+}
+
 ParseOutcome ArgParser::parse(int argc, const char* const* argv, int first) {
   std::size_t next_positional = 0;
   for (int i = first; i < argc; ++i) {
@@ -151,6 +157,10 @@ ParseOutcome ArgParser::parse(int argc, const char* const* argv, int first) {
       }
       continue;
     }
+    if (next_positional >= positionals_.size() && remaining_ != nullptr) {
+      remaining_->push_back(arg);
+      continue;
+    }
     if (next_positional >= positionals_.size()) return usage_error("unexpected argument '" + arg + "'");
     *positionals_[next_positional++].out = arg;
   }
@@ -164,11 +174,13 @@ std::string ArgParser::help() const {
   std::ostringstream out;
   out << "usage: " << program_;
   for (const auto& p : positionals_) out << (p.required ? " " + p.name : " [" + p.name + "]");
+  if (remaining_ != nullptr) out << " [" << remaining_name_ << " ...]";
   if (!options_.empty()) out << " [options]";
   out << "\n\n" << summary_ << "\n";
-  if (!positionals_.empty()) {
+  if (!positionals_.empty() || remaining_ != nullptr) {
     out << "\narguments:\n";
     for (const auto& p : positionals_) out << "  " << p.name << "\n      " << p.help << "\n";
+    if (remaining_ != nullptr) out << "  " << remaining_name_ << " ...\n      " << remaining_help_ << "\n";
   }
   out << "\noptions:\n  -h, --help\n      show this help and exit\n";
   for (const auto& o : options_) {

@@ -136,6 +136,16 @@ std::string Verdict::message() const {
 
 std::string format_value(double v) {
   char buf[32];
+  for (int precision = 1; precision < 17; ++precision) {  // the shortest text that reads back as v
+    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+    if (std::strtod(buf, nullptr) != v) continue;
+    const double magnitude = std::abs(v);
+    if (magnitude >= 1.0 && magnitude < 1e16) {  // whole digits without an exponent: 2500, not 2.5e+03
+      const int digits = static_cast<int>(std::floor(std::log10(magnitude))) + 1;
+      std::snprintf(buf, sizeof buf, "%.*g", std::max(precision, digits), v);
+    }
+    return buf;
+  }
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }

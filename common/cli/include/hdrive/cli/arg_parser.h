@@ -40,6 +40,8 @@ class ArgParser {
   /// A positional argument, in declaration order.
   void positional(const std::string& name, std::string* out, const std::string& help,
                   bool required = true);
+  /// Every positional argument after the declared ones, in order (at most one such list).
+  void remaining(const std::string& name, std::vector<std::string>* out, const std::string& help);
   /// Free text appended to --help (examples, environment variables).
   void epilog(const std::string& text);
 
@@ -70,6 +72,8 @@ class ArgParser {
   std::string epilog_;
   std::vector<Option> options_;
   std::vector<Positional> positionals_;
+  std::vector<std::string>* remaining_ = nullptr;
+  std::string remaining_name_, remaining_help_;
 };
 
 }  // namespace hdrive::cli

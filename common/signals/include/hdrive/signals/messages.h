@@ -181,6 +181,7 @@ using u32 = std::uint32_t;
   F(u32, client_id, "", "the request's")                              \
   F(Text31, service, "", "service name")                              \
   F(bool, accepted, "", "false: refused")                             \
+  F(bool, in_force, "", "false: a set validated, not applied yet")    \
   F(Text31, rule, "", "ok or the refusal rule")                       \
   F(u32, index, "", "answer number from 0")                           \
   F(u32, count, "", "answers to this request")                        \

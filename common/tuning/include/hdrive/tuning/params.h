@@ -194,7 +194,7 @@ struct ScheduledRequest {
 /// sample merged into one request in the order given.
 [[nodiscard]] std::vector<ScheduledRequest> group_schedule(std::span<const ScheduledSet> schedule);
 
-/// "%.17g": the text form of a value everywhere (round-trips exactly).
+/// The shortest "%g" text that reads back as exactly v: the text form of a value everywhere.
 [[nodiscard]] std::string format_value(double v);
 
 }  // namespace hdrive::tuning
