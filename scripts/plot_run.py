@@ -109,11 +109,37 @@ class RunLog:
         return data
 
 
+    def changes(self):
+        """Live parameter changes (parameter_change, docs/parameters.md) as (t, text), one per
+        time (the changes of one instant on separate lines), by time."""
+        if not self.has("parameter_change"):
+            return []
+        rows = self.db.execute("SELECT t, service, name, old_value, new_value FROM parameter_change ORDER BY t, rowid")
+        marks = []
+        for t, service, name, old, new in rows:
+            text = "%s.%s %g -> %g" % (service, name, old, new)
+            if marks and marks[-1][0] == t:
+                marks[-1] = (t, marks[-1][1] + "\n" + text)
+            else:
+                marks.append((t, text))
+        return marks
+
+
+def mark_changes(axes, changes):
+    """A dashed vertical line on every axis at each parameter change, its text on the first axis."""
+    for t, text in changes:
+        for ax in axes:
+            ax.axvline(t, color="tab:red", linestyle="--", linewidth=0.8, alpha=0.7)
+        axes[0].annotate(text, xy=(t, 1.0), xycoords=("data", "axes fraction"), rotation=90, fontsize="x-small",
+                         color="tab:red", va="top", ha="right")
+
+
 def label(name, units):
     return "%s [%s]" % (name, units.get(name, "-"))
 
 
-def finish(plt, fig, axes, path, title):
+def finish(plt, fig, axes, path, title, changes=()):
+    mark_changes(axes, changes)
     for ax in axes:
         ax.grid(True, alpha=0.3)
         ax.legend(loc="best", fontsize="small")
@@ -125,7 +151,7 @@ def finish(plt, fig, axes, path, title):
     plt.close(fig)
 
 
-def plot_states(plt, plant, sup, units, path):
+def plot_states(plt, plant, sup, units, path, changes=()):
     fig, grid = plt.subplots(3, 2, figsize=(11, 8.5), sharex=True)
     rows = [("r_x", "r_x_ref"), ("r_y", "r_y_ref"), ("r_x_dot", "r_x_ref_dot"),
             ("r_y_dot", "r_y_ref_dot"), ("theta", None), ("theta_dot", None)]
@@ -135,10 +161,10 @@ def plot_states(plt, plant, sup, units, path):
         if ref is not None:
             ax.plot(sup["t"], sup[ref], ":", color="k", label=ref)
         ax.set_ylabel(label(state, units))
-    finish(plt, fig, axes, path, "States (reference dotted)")
+    finish(plt, fig, axes, path, "States (reference dotted)", changes)
 
 
-def plot_errors_currents(plt, plant, sup, units, path):
+def plot_errors_currents(plt, plant, sup, units, path, changes=()):
     fig, grid = plt.subplots(2, 2, figsize=(11, 6.5), sharex=True)
     axes = list(grid.flat)
     for ax, name in zip(axes[:2], ("e_r_x", "e_r_y")):
@@ -149,16 +175,16 @@ def plot_errors_currents(plt, plant, sup, units, path):
     for name in ("i_y1", "i_y2"):
         axes[3].plot(plant["t"], plant[name], "-", label=name)
     axes[3].set_ylabel("i_y1, i_y2 [%s]" % units.get("i_y1", "-"))
-    finish(plt, fig, axes, path, "Tracking errors (measured - reference) and currents")
+    finish(plt, fig, axes, path, "Tracking errors (measured - reference) and currents", changes)
 
 
-def plot_servo_errors(plt, servo, units, path):
+def plot_servo_errors(plt, servo, units, path, changes=()):
     fig, grid = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
     axes = list(grid.flat)
     for ax, name in zip(axes, ("e_x", "e_y1", "e_y2")):
         ax.plot(servo["t"], servo[name], "-", label=name)
         ax.set_ylabel(label(name, units))
-    finish(plt, fig, axes, path, "Servo errors (set-point - measured)")
+    finish(plt, fig, axes, path, "Servo errors (set-point - measured)", changes)
 
 
 def read_spectrum(path):
@@ -217,7 +243,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(
         description="Plot an hdrive run log (SQLite, docs/log-format.md) as PNG figures: "
                     "states.png, errors_currents.png and, if servo_telemetry is logged, "
-                    "servo_errors.png.",
+                    "servo_errors.png; live parameter changes (parameter_change) are marked "
+                    "with dashed red lines.",
         epilog="Exit codes: 0 done, 2 bad input or arguments, 3 matplotlib missing "
                "(Debian package python3-matplotlib).")
     parser.add_argument("file", metavar="FILE", help="run log written by hdrive (SQLite)")
@@ -232,6 +259,7 @@ def main(argv=None):
         plant = log.read(*PLANT)
         sup = log.read(*SUPERVISOR)
         servo = log.read(*SERVO) if log.has(SERVO[0]) else None
+        changes = log.changes()
         spectrum = read_spectrum(args.spectrum) if args.spectrum else None
     except InputError as error:
         sys.stderr.write("plot_run.py: %s\n" % error)
@@ -242,11 +270,11 @@ def main(argv=None):
     units = log.units(PLANT[0])
     units.update(log.units(SUPERVISOR[0]))
     written = [os.path.join(args.out, "states.png"), os.path.join(args.out, "errors_currents.png")]
-    plot_states(plt, plant, sup, units, written[0])
-    plot_errors_currents(plt, plant, sup, units, written[1])
+    plot_states(plt, plant, sup, units, written[0], changes)
+    plot_errors_currents(plt, plant, sup, units, written[1], changes)
     if servo is not None:
         written.append(os.path.join(args.out, "servo_errors.png"))
-        plot_servo_errors(plt, servo, log.units(SERVO[0]), written[-1])
+        plot_servo_errors(plt, servo, log.units(SERVO[0]), written[-1], changes)
     if spectrum is not None:
         written.append(os.path.join(args.out, "spectrum.png"))
         spectrum_units = dict(units)

@@ -48,11 +48,13 @@ std::string expected_idl_type() {
   if constexpr (std::is_same_v<Field, std::uint32_t>) return "unsigned long";
   if constexpr (std::is_same_v<Field, Text31>) return "string<31>";
   if constexpr (std::is_same_v<Field, Text127>) return "string<127>";
+  if constexpr (std::is_same_v<Field, Text255>) return "string<255>";
   if constexpr (std::is_same_v<Field, PlantSource>) return "PlantSource";
   if constexpr (std::is_same_v<Field, Lifecycle>) return "Lifecycle";
   if constexpr (std::is_same_v<Field, SupervisorState>) return "SupervisorState";
   if constexpr (std::is_same_v<Field, CommandKind>) return "CommandKind";
   if constexpr (std::is_same_v<Field, Severity>) return "Severity";
+  if constexpr (std::is_same_v<Field, ParameterOp>) return "ParameterOp";
   return "?";
 }
 
@@ -75,7 +77,7 @@ TEST(Messages, EveryStructMatchesTheIdl) {
     EXPECT_EQ(i, fields.size()) << "fields missing in the C++ list";
     ++checked;
   });
-  EXPECT_EQ(checked, 14u);  // every message of HDRIVE_MESSAGES
+  EXPECT_EQ(checked, 17u);  // every message of HDRIVE_MESSAGES
   EXPECT_GE(idl.size(), checked);
 }
 

@@ -325,6 +325,21 @@ class BadInput(unittest.TestCase):
         self.expect_error(["analyze", "tracking-dynamics", "--accel", "1,0", "--bogus"], 2, "--bogus")
         self.expect_error(["log", "export", self.db, "--topic", "plant_truth", "--bogus"], 2, "--bogus")
 
+    def test_bad_set_at_and_param(self):
+        # A scheduled change is validated before the run, by the rules of docs/parameters.md.
+        out = os.path.join(self.dir, "set-at.db")
+        for spec, mention in (("10:supervisor.k0=0", "not_hurwitz"), ("10:servo.current_limit=6", "above_hardware_limit"),
+                              ("10:servo.current_limit=nan", "not_finite"), ("10:servo.gain=1", "unknown_name"),
+                              ("10:supervisor.circle_radius=0.1", "not_while_running"),
+                              ("10:telemetry.rate=50", "unknown_service"), ("10servo.k0", "K:SERVICE.NAME=VALUE")):
+            self.expect_error(["simulate", "--duration", "0.01", "--out", out, "--set-at", spec], 2, mention)
+            self.assertFalse(os.path.exists(out), spec)
+        self.expect_error(["param", "set", "servo", "crossover_hz"], 2, "NAME VALUE")
+        self.expect_error(["param", "set", "servo", "crossover_hz", "abc"], 2, "wrong_type")
+        self.expect_error(["param", "get", "nobody", "x"], 2, "nobody")
+        self.expect_error(["param", "frob", "servo"], 2, "frob")
+        self.expect_error(["param", "set", "servo", "current_limit", "4", "--at-sample", "-3"], 2, "-3")
+
     def test_bad_choice(self):
         self.expect_error(["simulate", "--plant", "flexible"], 2, "flexible")
         self.expect_error(["simulate", "--controller", "pid"], 2, "pid")
@@ -466,7 +481,7 @@ class Help(unittest.TestCase):
                      ["analyze", "controllability", "--help"], ["analyze", "tracking-dynamics", "--help"],
                      ["log", "--help"], ["log", "topics", "--help"], ["log", "export", "--help"],
                      ["log", "plot", "--help"], ["log", "quality", "--help"], ["log", "spectrum", "--help"],
-                     ["simulate", "-h"]):
+                     ["simulate", "-h"], ["param", "--help"], ["analyze", "servo-design", "--help"]):
             p = run(*args)
             self.assertEqual(p.returncode, 0, args)
             self.assertIn("usage", p.stdout.lower(), args)

@@ -59,8 +59,9 @@ TEST(PubSub, EveryTopicCanBeCreated) {
   create_endpoints<hdrive_msg_MeasuredState, hdrive_msg_CurrentCommand, hdrive_msg_ServoSetpoint, hdrive_msg_ServoTelemetry,
                    hdrive_msg_SupervisorTelemetry, hdrive_msg_PlantTruth, hdrive_msg_ServiceStatus, hdrive_msg_OperatorCommand,
                    hdrive_msg_CommandAck, hdrive_msg_ParameterUpdate, hdrive_msg_Event, hdrive_msg_Telemetry,
-                   hdrive_msg_PlantSelection, hdrive_msg_LoggerProgress>(p);
-  static_assert(kTopics.size() == 14, "list every topic above");
+                   hdrive_msg_PlantSelection, hdrive_msg_LoggerProgress, hdrive_msg_ParameterRequest,
+                   hdrive_msg_ParameterAnswer, hdrive_msg_ParameterChange>(p);
+  static_assert(kTopics.size() == 17, "list every topic above");
 }
 
 TEST(PubSub, FallbackLoansAreLimitedAndReturned) {

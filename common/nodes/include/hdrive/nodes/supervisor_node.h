@@ -7,9 +7,13 @@
 // idle and fault: set-points disable the amplifiers. hold: the position latched on entering
 // hold (valid, zero feed-forward). running: the experiment's reference through (3.11), the IO
 // law and the virtual internal model, seeded from the measured state at the start (no jump).
-// Faults: a non-finite or out-of-travel measured state while enabled, a missing sample, the
-// controller reporting invalid input, or (hardware source only) a sample flagged with a latched
-// bridge interlock (amp_fault, limit_switch, watchdog) while enabled.
+// Faults: a non-finite or out-of-travel measured state while enabled, a tracking error beyond
+// tracking_error_limit while running, a missing sample, the controller reporting invalid input,
+// or (hardware source only) a sample flagged with a latched bridge interlock (amp_fault,
+// limit_switch, watchdog) while enabled.
+// Live tuning (issue 13, docs/parameters.md): apply() takes a parameter set prepared off the loop
+// at a cycle boundary; gains and limits act from the next sample, the experiment parameters at
+// the next start.
 //
 // Timing (docs/control.md, "Two hops per cycle"): the set-point computed from sample k is for
 // sample k + setpoint_lead(feedback) and says so in measured_seq: k+1 with virtual_model
