@@ -14,22 +14,32 @@
 #include "launcher.h"
 #include "operator_client.h"
 #include "subcommands.h"
+#include "tool_transport.h"
 
 namespace hdrive::tool {
-namespace {
 
 using namespace std::chrono;
 
-constexpr const char* kTransportHelp =
+const char* const kTransportHelp =
     "Transport flags: --domain N  --peer ADDR (repeatable)  --multicast on|off  --interface IF\n"
     "  --partition P  --shm on|off|auto  --transport-config FILE (its transport: section);\n"
     "  or HDRIVE_DOMAIN, HDRIVE_PEERS, ... (docs/transport.md).";
+
+transport::TransportConfig tool_transport(int argc, const char* const* argv, std::vector<std::string>& rest) {
+  transport::TransportConfig c = transport::transport_config_from_args(argc, argv, &rest);
+  bool shm_given = std::getenv("HDRIVE_SHM") != nullptr;
+  for (int i = 0; i < argc; ++i) shm_given = shm_given || std::string_view(argv[i]).rfind("--shm", 0) == 0;
+  if (!shm_given) c.shm = transport::ShmMode::off;
+  return c;
+}
 
 cli::ParseOutcome parse_rest(cli::ArgParser& p, const std::vector<std::string>& rest) {
   std::vector<const char*> v{p.program().c_str()};
   for (const auto& a : rest) v.push_back(a.c_str());
   return p.parse(static_cast<int>(v.size()), v.data());
 }
+
+namespace {
 
 const char* lifecycle_name(signals::Lifecycle l) {
   switch (l) {

@@ -22,6 +22,7 @@
 #include "hdrive/signals/log_rows.h"
 #include "operator_client.h"
 #include "subcommands.h"
+#include "tool_transport.h"
 
 namespace hdrive::tool {
 namespace {

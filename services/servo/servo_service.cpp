@@ -1,16 +1,19 @@
 #include "servo_service.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
 #include "hdrive/nodes/servo_node.h"
 #include "hdrive/nodes/setpoint_ring.h"
+#include "hdrive/nodes/tuning_schedule.h"
 #include "hdrive/runtime/loop_stats.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/graph_wiring.h"
 #include "hdrive/service/measured_intake.h"
+#include "hdrive/service/param_server.h"
 #include "hdrive/sim/closed_loop.h"
 
 namespace hdrive::services {
@@ -19,11 +22,12 @@ namespace {
 using namespace std::chrono;
 
 struct ServoIo {
-  explicit ServoIo(transport::Participant& p) : measured(p), setpoints(p), commands(p), telemetry(p) {}
+  explicit ServoIo(transport::Participant& p) : measured(p), setpoints(p), commands(p), telemetry(p), changes(p) {}
   service::Subscriber<signals::MeasuredState> measured;
   service::Subscriber<signals::ServoSetpoint> setpoints;
   service::Publisher<signals::CurrentCommand> commands;
   service::Publisher<signals::ServoTelemetry> telemetry;
+  service::Publisher<signals::ParameterChange> changes;
 };
 
 /// The servo follows one supervisor: set-points of any other writer are refused (docs/safety.md).
@@ -73,7 +77,27 @@ int run_servo(service::ServiceContext& ctx) {
   const service::DeploymentConfig& d = ctx.deployment;
   const bool lockstep = d.timing == service::Timing::lockstep;
   const double period = 1.0 / d.simulation.rate;
-  nodes::ServoNode node(sim::servo_node_config(d.simulation));
+  const nodes::ServoNodeConfig node_config = sim::servo_node_config(d.simulation);
+  nodes::ServoNode node(node_config);
+  // The amplifier limit the current limit may never exceed: the plant source's (the simulated
+  // amplifier's; with the bridge, the servo's configured limit, equal to the bridge's clamp in deploy/).
+  const double hardware_current_limit = sim::sim_node_config(d.simulation).current_limit;
+  // Scheduled changes (graph.set_at), applied before the sample they name as sim::ClosedLoop does.
+  nodes::ScheduleCursor<nodes::ServoTuning> schedule(nodes::prepare_servo_schedule(
+      node_config, hardware_current_limit, tuning::group_schedule(d.simulation.schedule)));
+  std::array<signals::ParameterChange, tuning::kMaxParams> change_rows{};
+  // Live tuning from the wire (hdrive param): prepared on the server's thread, taken below at a
+  // cycle boundary.
+  const tuning::Context tuning_context = nodes::servo_context(node_config, hardware_current_limit);
+  service::ParamServer<nodes::ServoTuning> param_server(
+      *ctx.participant, tuning::servo_table(), node.params(),
+      [&](const tuning::ParamValues& in_force, std::span<const tuning::NamedValue> request, bool running,
+          nodes::ServoTuning& out) {
+        tuning::Context c = tuning_context;
+        c.running = running;
+        return nodes::prepare_servo_tuning(node_config, in_force, request, c, out);
+      });
+  auto apply_tuning = [&](const nodes::ServoTuning& t, std::uint64_t seq, double time) { return node.apply(t, seq, time); };
   const nodes::SupervisorNodeConfig limits = sim::supervisor_node_config(d.simulation);
   ServoIo io(*ctx.participant);
   const bool with_supervisor = service::lists(d, "supervisor");
@@ -109,6 +133,12 @@ int run_servo(service::ServiceContext& ctx) {
       ctx.status->post_event(signals::Severity::error, 3, "set-point outside the travel limit refused: holding", m.t);
     }
     refusing = refuse;
+    schedule.apply_due(node, m.seq, m.t, [&](const tuning::Applied& a) {
+      const std::size_t n = nodes::change_messages(tuning::servo_table(), a, sim::kScheduleWho, change_rows);
+      for (std::size_t i = 0; i < n; ++i) io.changes.publish(change_rows[i]);
+      param_server.values_changed(node.params());
+    });
+    param_server.at_boundary(m.seq, m.t, node.params(), apply_tuning);
     const auto out = node.on_sample(m, sp != nullptr ? &used : nullptr);
     if (!node.faulted()) measured.accepted(m, from, start);
     last_command_seq = out.command.seq;
@@ -126,6 +156,8 @@ int run_servo(service::ServiceContext& ctx) {
     }
   };
   while (!ctx.stop_requested()) {
+    // Between samples: a set for the next boundary is taken even while no sample comes.
+    param_server.at_boundary(seen_sample ? m.seq + 1 : 0, m.t, node.params(), apply_tuning, true);
     bool got = false;
     double start = 0.0;
     if (io.measured.wait(seen_sample ? sample_timeout : nanoseconds(milliseconds(100)))) {

@@ -67,3 +67,35 @@ TEST(ArgParser, HelpExitsZeroAndListsOptions) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ArgParser, RepeatedOptionKeepsEveryValueInOrder) {
+  std::vector<std::string> sets;
+  hdrive::cli::ArgParser p("prog", "test");
+  p.repeated("set-at", &sets, "K:S.N=V", "a change");
+  const char* argv[] = {"prog", "--set-at", "1:a.b=2", "--set-at=5:c.d=6"};
+  ASSERT_TRUE(p.parse(4, argv).run);
+  EXPECT_EQ(sets, (std::vector<std::string>{"1:a.b=2", "5:c.d=6"}));
+  const char* missing[] = {"prog", "--set-at"};
+  EXPECT_EQ(p.parse(2, missing).exit_code, 2);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(ArgParser, RemainingCollectsTheExtraPositionals) {
+  std::string action;
+  std::vector<std::string> rest;
+  hdrive::cli::ArgParser p("prog", "test");
+  p.positional("ACTION", &action, "what");
+  p.remaining("ARG", &rest, "the rest");
+  const char* argv[] = {"prog", "set", "k0", "-0.5", "k1", "3"};
+  ASSERT_TRUE(p.parse(6, argv).run);
+  EXPECT_EQ(action, "set");
+  EXPECT_EQ(rest, (std::vector<std::string>{"k0", "-0.5", "k1", "3"}));
+  EXPECT_NE(p.help().find("[ARG ...]"), std::string::npos);
+}
+
+}  // namespace

@@ -27,6 +27,8 @@ set(_tests
     "constant_lockstep 31 180"
     "chained_lockstep 45 180"
     "twin_lockstep 46 180"
+    "tuning_schedule_lockstep 47 180"
+    "live_tuning 48 300"
     "repeatable_under_load 32 150"
     "kill_supervisor_and_restart 33 90"
     "kill_servo 34 90"
@@ -38,7 +40,7 @@ set(_tests
     "impostor_inputs 42 150"
     "logger_disk_full 43 120"
     "roudi_killed 44 150"
-    "roudi_stuck 48 150"
+    "roudi_stuck 51 150"
     "secured_graph 50 180 security"
     "lockstep_waits_for_logger 40 150"
     "realtime_2min_no_gaps 39 300 long open")

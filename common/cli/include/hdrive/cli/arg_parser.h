@@ -31,12 +31,17 @@ class ArgParser {
   /// --name VALUE, parsed as an integer in [min, max].
   void option(const std::string& name, int* out, const std::string& metavar,
               const std::string& help, std::optional<int> min = {}, std::optional<int> max = {});
+  /// --name VALUE, repeatable: every VALUE appended to *out in command-line order.
+  void repeated(const std::string& name, std::vector<std::string>* out, const std::string& metavar,
+                const std::string& help);
   /// --name VALUE where VALUE is one of `choices`.
   void choice(const std::string& name, std::string* out, std::vector<std::string> choices,
               const std::string& help);
   /// A positional argument, in declaration order.
   void positional(const std::string& name, std::string* out, const std::string& help,
                   bool required = true);
+  /// Every positional argument after the declared ones, in order (at most one such list).
+  void remaining(const std::string& name, std::vector<std::string>* out, const std::string& help);
   /// Free text appended to --help (examples, environment variables).
   void epilog(const std::string& text);
 
@@ -67,6 +72,8 @@ class ArgParser {
   std::string epilog_;
   std::vector<Option> options_;
   std::vector<Positional> positionals_;
+  std::vector<std::string>* remaining_ = nullptr;
+  std::string remaining_name_, remaining_help_;
 };
 
 }  // namespace hdrive::cli
