@@ -1,10 +1,11 @@
 #include "servo_service.h"
 
-#include <array>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
+#include "hdrive/bridge/bridge_config.h"
 #include "hdrive/nodes/servo_node.h"
 #include "hdrive/nodes/setpoint_ring.h"
 #include "hdrive/nodes/tuning_schedule.h"
@@ -22,12 +23,11 @@ namespace {
 using namespace std::chrono;
 
 struct ServoIo {
-  explicit ServoIo(transport::Participant& p) : measured(p), setpoints(p), commands(p), telemetry(p), changes(p) {}
+  explicit ServoIo(transport::Participant& p) : measured(p), setpoints(p), commands(p), telemetry(p) {}
   service::Subscriber<signals::MeasuredState> measured;
   service::Subscriber<signals::ServoSetpoint> setpoints;
   service::Publisher<signals::CurrentCommand> commands;
   service::Publisher<signals::ServoTelemetry> telemetry;
-  service::Publisher<signals::ParameterChange> changes;
 };
 
 /// The servo follows one supervisor: set-points of any other writer are refused (docs/safety.md).
@@ -71,6 +71,17 @@ bool within_travel(const signals::ServoSetpoint& s, const nodes::SupervisorNodeC
   return inside(s.x_pos, g.x_centre) && inside(s.y1_pos, g.y_centre) && inside(s.y2_pos, g.y_centre);
 }
 
+/// The limit the servo's current limit may never exceed (tuning rule above_hardware_limit): the
+/// simulated amplifier's when the graph has the simulator, the bridge configuration's clamp
+/// (safety.current_limit) when it has the bridge, the lower of both when it has both.
+double amplifier_limit(const service::DeploymentConfig& d) {
+  const bool sim = service::lists(d, "sim"), bridge = service::lists(d, "bridge") && !d.bridge_config.empty();
+  const double simulated = sim::sim_node_config(d.simulation).current_limit;
+  if (!bridge) return simulated;
+  const double clamp = bridge::load_bridge_config(d.bridge_config).safety.current_limit;
+  return sim ? std::min(simulated, clamp) : clamp;
+}
+
 }  // namespace
 
 int run_servo(service::ServiceContext& ctx) {
@@ -79,13 +90,10 @@ int run_servo(service::ServiceContext& ctx) {
   const double period = 1.0 / d.simulation.rate;
   const nodes::ServoNodeConfig node_config = sim::servo_node_config(d.simulation);
   nodes::ServoNode node(node_config);
-  // The amplifier limit the current limit may never exceed: the plant source's (the simulated
-  // amplifier's; with the bridge, the servo's configured limit, equal to the bridge's clamp in deploy/).
-  const double hardware_current_limit = sim::sim_node_config(d.simulation).current_limit;
+  const double hardware_current_limit = amplifier_limit(d);
   // Scheduled changes (graph.set_at), applied before the sample they name as sim::ClosedLoop does.
   nodes::ScheduleCursor<nodes::ServoTuning> schedule(nodes::prepare_servo_schedule(
       node_config, hardware_current_limit, tuning::group_schedule(d.simulation.schedule)));
-  std::array<signals::ParameterChange, tuning::kMaxParams> change_rows{};
   // Live tuning from the wire (hdrive param): prepared on the server's thread, taken below at a
   // cycle boundary.
   const tuning::Context tuning_context = nodes::servo_context(node_config, hardware_current_limit);
@@ -133,11 +141,7 @@ int run_servo(service::ServiceContext& ctx) {
       ctx.status->post_event(signals::Severity::error, 3, "set-point outside the travel limit refused: holding", m.t);
     }
     refusing = refuse;
-    schedule.apply_due(node, m.seq, m.t, [&](const tuning::Applied& a) {
-      const std::size_t n = nodes::change_messages(tuning::servo_table(), a, sim::kScheduleWho, change_rows);
-      for (std::size_t i = 0; i < n; ++i) io.changes.publish(change_rows[i]);
-      param_server.values_changed(node.params());
-    });
+    schedule.apply_due(node, m.seq, m.t, [&](const tuning::Applied& a) { param_server.scheduled(a); });
     param_server.at_boundary(m.seq, m.t, node.params(), apply_tuning);
     const auto out = node.on_sample(m, sp != nullptr ? &used : nullptr);
     if (!node.faulted()) measured.accepted(m, from, start);

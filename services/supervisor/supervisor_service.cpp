@@ -21,14 +21,13 @@ using namespace std::chrono;
 
 struct SupervisorIo {
   explicit SupervisorIo(transport::Participant& p)
-      : measured(p), commands(p), setpoints(p), telemetry(p), acks(p), selection(p), changes(p) {}
+      : measured(p), commands(p), setpoints(p), telemetry(p), acks(p), selection(p) {}
   service::Subscriber<signals::MeasuredState> measured;
   service::Subscriber<signals::OperatorCommand> commands;
   service::Publisher<signals::ServoSetpoint> setpoints;
   service::Publisher<signals::SupervisorTelemetry> telemetry;
   service::Publisher<signals::CommandAck> acks;
   service::Publisher<signals::PlantSelection> selection;
-  service::Publisher<signals::ParameterChange> changes;
 };
 
 /// [s] the selection is republished at least this often (sources time it out after 0.5 s).
@@ -109,7 +108,6 @@ int run_supervisor(service::ServiceContext& ctx) {
   // Scheduled changes (graph.set_at), applied before the sample they name as sim::ClosedLoop does.
   nodes::ScheduleCursor<nodes::SupervisorTuning> schedule(
       nodes::prepare_supervisor_schedule(config, tuning::group_schedule(d.simulation.schedule)));
-  std::array<signals::ParameterChange, tuning::kMaxParams> change_rows{};
   // Live tuning from the wire (hdrive param): prepared on the server's thread, taken below at a
   // cycle boundary.
   service::ParamServer<nodes::SupervisorTuning> param_server(
@@ -164,11 +162,7 @@ int run_supervisor(service::ServiceContext& ctx) {
     bool got = false;
     const double start = runtime::monotonic_now();
     auto serve = [&] {
-      schedule.apply_due(node, m.seq, m.t, [&](const tuning::Applied& a) {
-        const std::size_t n = nodes::change_messages(tuning::supervisor_table(), a, sim::kScheduleWho, change_rows);
-        for (std::size_t i = 0; i < n; ++i) io.changes.publish(change_rows[i]);
-        param_server.values_changed(node.params());
-      });
+      schedule.apply_due(node, m.seq, m.t, [&](const tuning::Applied& a) { param_server.scheduled(a); });
       param_server.at_boundary(m.seq, m.t, node.params(), apply_tuning);
       const auto out = node.on_sample(m);
       param_server.set_running(node.running());

@@ -10,10 +10,12 @@ target_link_libraries(hdrive-graph-injector PRIVATE hdrive_service)
 set_target_properties(hdrive-graph-injector PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
 hdrive_gtest(test_graph_wiring SOURCES test_graph_wiring.cpp LIBS hdrive_service LABELS nodes)
+# The parameter protocol's service side over the in-memory backend (the test is client and loop).
+hdrive_gtest(test_param_server SOURCES test_param_server.cpp LIBS hdrive_service LABELS "nodes;memory")
 # The servo's service loop in-process over the in-memory transport backend (no RouDi, no DDS):
 # compiled from the service's own source, so the test runs exactly the loop hdrive-servo runs.
 hdrive_gtest(test_servo_loop_memory SOURCES test_servo_loop_memory.cpp ${PROJECT_SOURCE_DIR}/services/servo/servo_service.cpp
-             LIBS hdrive_service LABELS "nodes;memory")
+             LIBS hdrive_service hdrive_bridge LABELS "nodes;memory")
 target_include_directories(test_servo_loop_memory PRIVATE ${PROJECT_SOURCE_DIR}/services/servo)
 hdrive_gtest(test_supervisor_loop_memory SOURCES test_supervisor_loop_memory.cpp
              ${PROJECT_SOURCE_DIR}/services/supervisor/supervisor_service.cpp LIBS hdrive_service LABELS "nodes;memory")

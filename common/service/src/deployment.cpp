@@ -9,6 +9,11 @@
 namespace hdrive::service {
 namespace {
 
+/// The declaration of a live parameter (its bounds and default bound the configured value too).
+const tuning::ParamDecl& declared(const tuning::ServiceTable& table, std::string_view name) {
+  return table.params[*table.find(name)];
+}
+
 runtime::RealtimeConfig parse_realtime(ConfigSection s) {
   runtime::RealtimeConfig rt;
   const std::string policy = s.choice("policy", "other", {"other", "fifo", "rr"});
@@ -264,7 +269,13 @@ DeploymentConfig load_deployment(const std::string& path) {
   ConfigSection servo = services.section("servo");
   c.controller = *sim::controller_by_name(
       servo.choice("controller", "vimfc", {sim::kControllerNames.begin(), sim::kControllerNames.end()}));
-  c.current_limit = servo.number("current_limit", 0.0, 0.0, 1000.0);
+  // The configured values of live parameters keep to their declared bounds (docs/parameters.md);
+  // 0 keeps its meaning "the servo's default" (5 A; none for ideal).
+  c.current_limit = servo.number("current_limit", 0.0, 0.0, declared(tuning::servo_table(), "current_limit").max);
+  if (c.current_limit > 0.0 && c.current_limit < declared(tuning::servo_table(), "current_limit").min) {
+    servo.fail("current_limit", "out_of_bounds: below " + tuning::format_value(declared(tuning::servo_table(), "current_limit").min) +
+                                    " A (docs/parameters.md); 0 for the default");
+  }
   d.sample_timeout_periods = servo.integer("sample_timeout", 20, 1, 100000);
   settings_of(servo, "servo");
   servo.finish();
@@ -289,7 +300,8 @@ DeploymentConfig load_deployment(const std::string& path) {
   bridge.finish();
 
   ConfigSection telemetry = services.section("telemetry");
-  d.telemetry_rate = telemetry.number("rate", 100.0, 0.1, 1000.0);
+  const tuning::ParamDecl& rate = declared(tuning::telemetry_table(), "rate");
+  d.telemetry_rate = telemetry.number("rate", rate.default_value, rate.min, rate.max);
   settings_of(telemetry, "telemetry");
   telemetry.finish();
 

@@ -134,7 +134,7 @@ bool ClosedLoop::step(SampleRecord& out) {
   auto record = [&](const tuning::ServiceTable& table) {
     return [&](const tuning::Applied& a) {
       std::array<signals::ParameterChange, tuning::kMaxParams> rows;
-      const std::size_t n = nodes::change_messages(table, a, kScheduleWho, rows);
+      const std::size_t n = nodes::change_messages(table, a, nodes::kScheduleWho, rows);
       for (std::size_t i = 0; i < n && changes_n_ < changes_.size(); ++i) changes_[changes_n_++] = rows[i];
     };
   };

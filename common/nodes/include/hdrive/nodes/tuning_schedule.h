@@ -17,6 +17,10 @@
 
 namespace hdrive::nodes {
 
+/// The `who` of a scheduled change in the log: the same in `hdrive simulate` and a graph, so both
+/// logs' parameter_change tables are identical.
+inline constexpr const char* kScheduleWho = "schedule";
+
 template <class Tuning>
 struct ScheduledTuning {
   std::uint64_t sample = 0;

@@ -76,6 +76,7 @@ class ParamServer {
   ~ParamServer() {
     stop_.store(true);
     thread_.join();
+    publish_scheduled();  // a change of the last samples still reaches the log
   }
   ParamServer(const ParamServer&) = delete;
   ParamServer& operator=(const ParamServer&) = delete;
@@ -104,8 +105,21 @@ class ParamServer {
     }
     box_.answer(a);
   }
-  /// Loop thread: the values in force changed outside a request (a scheduled change).
-  void values_changed(const tuning::ParamValues& v) noexcept { in_force_.store(v); }
+  /// Loop thread: a change applied outside a request (a scheduled one, graph.set_at). Its values
+  /// are the ones in force from now on; its hdrive/parameter_change messages (who: `schedule`)
+  /// are published from the server's thread, not the loop's. No allocation, lock or throw.
+  void scheduled(const tuning::Applied& a) noexcept {
+    in_force_.store(a.after);
+    const std::size_t head = head_.load(std::memory_order_relaxed);
+    if (head - tail_.load(std::memory_order_acquire) >= ring_.size()) {
+      dropped_.fetch_add(1, std::memory_order_relaxed);  // 16 boundaries' changes unpublished: never in practice
+      return;
+    }
+    ring_[head % ring_.size()] = a;
+    head_.store(head + 1, std::memory_order_release);
+  }
+  /// Scheduled changes whose messages were lost to a full ring.
+  [[nodiscard]] std::uint64_t dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
   /// Loop thread: whether the service runs (idle-only parameters refused).
   void set_running(bool running) noexcept { running_.store(running, std::memory_order_relaxed); }
 
@@ -211,7 +225,7 @@ class ParamServer {
       std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
     if (a->rule != tuning::Rule::ok) {
-      refuse(r, tuning::Verdict{a->rule, "",
+      refuse(r, tuning::Verdict{a->rule, names.front(),  // the answer carries its value, still in force
                                 a->rule == tuning::Rule::too_late
                                     ? "sample " + std::to_string(r.at_sample) + " was served already (now " +
                                           std::to_string(a->sample) + ")"
@@ -245,10 +259,20 @@ class ParamServer {
     }
   }
 
+  void publish_scheduled() {
+    for (std::size_t tail = tail_.load(std::memory_order_relaxed); tail != head_.load(std::memory_order_acquire);
+         tail_.store(++tail, std::memory_order_release)) {
+      std::array<signals::ParameterChange, tuning::kMaxParams> rows;
+      const std::size_t n = nodes::change_messages(table_, ring_[tail % ring_.size()], nodes::kScheduleWho, rows);
+      for (std::size_t i = 0; i < n; ++i) changes_.publish(rows[i]);
+    }
+  }
+
   void run() {
     std::vector<signals::ParameterRequest> batch;
     while (!stop_.load()) {
-      if (!requests_.wait(std::chrono::milliseconds(50))) continue;
+      publish_scheduled();
+      if (!requests_.wait(std::chrono::milliseconds(10))) continue;
       batch.clear();
       requests_.take_each([&](const signals::ParameterRequest& r) {
         if (r.service.view() == table_.service) batch.push_back(r);
@@ -265,6 +289,10 @@ class ParamServer {
   Prepare prepare_;
   tuning::Mailbox<Posted, tuning::Applied> box_;
   std::atomic<bool> running_{false};
+  // Scheduled changes from the loop (single producer, single consumer).
+  std::array<tuning::Applied, 16> ring_{};
+  std::atomic<std::size_t> head_{0}, tail_{0};
+  std::atomic<std::uint64_t> dropped_{0};
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };

@@ -58,8 +58,6 @@ struct SimulationConfig {
   std::vector<tuning::ScheduledSet> schedule;
 };
 
-/// The `who` of a scheduled change in the log (the same for `hdrive simulate` and a graph).
-inline constexpr const char* kScheduleWho = "schedule";
 
 /// Everything one sample produced, as the graph's topics carry it.
 struct SampleRecord {
