@@ -119,3 +119,31 @@ TEST(DeploymentHosts, ClearErrors) {
 
 }  // namespace
 }  // namespace hdrive::service
+
+namespace hdrive::service {
+namespace {
+
+// graph.set_at (issue 13): parsed as hdrive simulate --set-at, validated once the whole file is
+// read (here: the ideal controller's servo, whose limit no IO-law current reaches), refusals
+// naming the key and the rule; configured live parameters keep to the tables' bounds.
+TEST(DeploymentTuning, SetAtScheduleAndLiveParameterBounds) {
+  const std::string base = "services:\n  sim: {}\n  servo: {controller: ideal}\n  supervisor: {}\n";
+  const auto d = load_deployment(write("set-at", "graph: {set_at: ['2000:supervisor.k0=80', '10:servo.current_limit=20']}\n" + base));
+  ASSERT_EQ(d.simulation.schedule.size(), 2u);
+  EXPECT_EQ(d.simulation.schedule[0].sample, 2000u);
+  EXPECT_EQ(d.simulation.schedule[0].name, "k0");
+  EXPECT_EQ(d.simulation.schedule[1].value, 20.0);
+  const std::string hurwitz = error_of("set-at-k0", "graph: {set_at: ['2000:supervisor.k0=0']}\n" + base);
+  EXPECT_NE(hurwitz.find("graph.set_at"), std::string::npos) << hurwitz;
+  EXPECT_NE(hurwitz.find("not_hurwitz"), std::string::npos) << hurwitz;
+  const std::string vimfc = error_of("set-at-limit", "graph: {set_at: ['10:servo.current_limit=20']}\n"
+                                                     "services:\n  sim: {}\n  servo: {current_limit: 5}\n");
+  EXPECT_NE(vimfc.find("above_hardware_limit"), std::string::npos) << vimfc;
+  EXPECT_NE(error_of("set-at-form", "graph: {set_at: ['2000supervisor.k0']}\n" + base).find("K:SERVICE.NAME=VALUE"),
+            std::string::npos);
+  EXPECT_NE(error_of("limit", "services:\n  servo: {current_limit: 60}\n").find("current_limit"), std::string::npos);
+  EXPECT_NE(error_of("rate", "services:\n  telemetry: {rate: 0.5}\n").find("rate"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hdrive::service

@@ -208,11 +208,6 @@ DeploymentConfig load_deployment(const std::string& path) {
       graph.fail("set_at", e.what());
     }
   }
-  try {  // refused before any process starts, by the rules the services apply
-    sim::validate_schedule(c);
-  } catch (const std::invalid_argument& e) {
-    graph.fail("set_at", e.what());
-  }
   graph.finish();
 
   if (top.has("hosts")) d.hosts = parse_hosts(top.section("hosts"));
@@ -305,6 +300,13 @@ DeploymentConfig load_deployment(const std::string& path) {
   settings_of(telemetry, "telemetry");
   telemetry.finish();
 
+  // The schedule once the whole file is read (controller, current limit): refused before any
+  // process starts, by the rules the services apply.
+  try {
+    sim::validate_schedule(c);
+  } catch (const std::invalid_argument& e) {
+    graph.fail("set_at", e.what());
+  }
   check_placement(d, services);
   check_secured_vendor(d);
   top.finish();
