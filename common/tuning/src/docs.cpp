@@ -12,9 +12,10 @@ constexpr const char* kIntro = R"(# Live parameters
 
 Every service declares its tunables in one table (`common/tuning`, issue 13): name, SI unit,
 type, bounds, default, whether it may change while the service runs, and meaning. The same
-table validates every write (a service's own configuration schedule, `hdrive simulate --set-at`,
-`graph.set_at` and the wire), feeds `hdrive param` and this page, and names the columns of the
-log's `parameter_change` table (docs/log-format.md).
+table validates every change (`graph.set_at` in the deployment file, `hdrive simulate --set-at`
+and the wire; the configured `services.servo.current_limit` and `services.telemetry.rate` keep
+to its bounds), feeds `hdrive param` and this page, and names the parameters in the log's
+`parameter_change` table (docs/log-format.md).
 
 ```sh
 hdrive param list servo
