@@ -9,6 +9,11 @@
 namespace hdrive::service {
 namespace {
 
+/// The declaration of a live parameter (its bounds and default bound the configured value too).
+const tuning::ParamDecl& declared(const tuning::ServiceTable& table, std::string_view name) {
+  return table.params[*table.find(name)];
+}
+
 runtime::RealtimeConfig parse_realtime(ConfigSection s) {
   runtime::RealtimeConfig rt;
   const std::string policy = s.choice("policy", "other", {"other", "fifo", "rr"});
@@ -203,11 +208,6 @@ DeploymentConfig load_deployment(const std::string& path) {
       graph.fail("set_at", e.what());
     }
   }
-  try {  // refused before any process starts, by the rules the services apply
-    sim::validate_schedule(c);
-  } catch (const std::invalid_argument& e) {
-    graph.fail("set_at", e.what());
-  }
   graph.finish();
 
   if (top.has("hosts")) d.hosts = parse_hosts(top.section("hosts"));
@@ -264,7 +264,13 @@ DeploymentConfig load_deployment(const std::string& path) {
   ConfigSection servo = services.section("servo");
   c.controller = *sim::controller_by_name(
       servo.choice("controller", "vimfc", {sim::kControllerNames.begin(), sim::kControllerNames.end()}));
-  c.current_limit = servo.number("current_limit", 0.0, 0.0, 1000.0);
+  // The configured values of live parameters keep to their declared bounds (docs/parameters.md);
+  // 0 keeps its meaning "the servo's default" (5 A; none for ideal).
+  c.current_limit = servo.number("current_limit", 0.0, 0.0, declared(tuning::servo_table(), "current_limit").max);
+  if (c.current_limit > 0.0 && c.current_limit < declared(tuning::servo_table(), "current_limit").min) {
+    servo.fail("current_limit", "out_of_bounds: below " + tuning::format_value(declared(tuning::servo_table(), "current_limit").min) +
+                                    " A (docs/parameters.md); 0 for the default");
+  }
   d.sample_timeout_periods = servo.integer("sample_timeout", 20, 1, 100000);
   settings_of(servo, "servo");
   servo.finish();
@@ -289,10 +295,18 @@ DeploymentConfig load_deployment(const std::string& path) {
   bridge.finish();
 
   ConfigSection telemetry = services.section("telemetry");
-  d.telemetry_rate = telemetry.number("rate", 100.0, 0.1, 1000.0);
+  const tuning::ParamDecl& rate = declared(tuning::telemetry_table(), "rate");
+  d.telemetry_rate = telemetry.number("rate", rate.default_value, rate.min, rate.max);
   settings_of(telemetry, "telemetry");
   telemetry.finish();
 
+  // The schedule once the whole file is read (controller, current limit): refused before any
+  // process starts, by the rules the services apply.
+  try {
+    sim::validate_schedule(c);
+  } catch (const std::invalid_argument& e) {
+    graph.fail("set_at", e.what());
+  }
   check_placement(d, services);
   check_secured_vendor(d);
   top.finish();
