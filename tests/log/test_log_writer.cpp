@@ -62,17 +62,20 @@ std::string query_one(const std::string& path, const std::string& sql) {
   return result;
 }
 
-// batch_rows changes how rows reach the file, not what the file holds: the same random rows
-// (NaN payloads, signed zeros, both append overloads) give the same cells, types included, and
-// counts say every row is committed once.
+// batch_rows and write_once change how rows reach the file, not what the file holds: the same
+// random rows (NaN payloads, signed zeros, both append overloads) give the same cells, types
+// included, and counts say every row is committed once.
 TEST(LogWriter, BatchedInsertsStoreTheSameCells) {
   TempDir dir;
-  std::string paths[2];
-  for (const std::size_t batch : {std::size_t{1}, std::size_t{16}}) {
-    const std::string path = dir.file("batch-" + std::to_string(batch) + ".db");
-    paths[batch == 1 ? 0 : 1] = path;
+  const WriterOptions variants[] = {{.commit_rows = 97, .batch_rows = 1},
+                                    {.commit_rows = 97, .batch_rows = 16},
+                                    {.commit_rows = 97, .batch_rows = 16, .write_once = true}};
+  std::string paths[3];
+  for (std::size_t v = 0; v < 3; ++v) {
+    const std::string path = dir.file("variant-" + std::to_string(v) + ".db");
+    paths[v] = path;
     std::mt19937_64 rng(7);
-    LogWriter writer(path, {.commit_rows = 97, .batch_rows = batch});
+    LogWriter writer(path, variants[v]);
     const TableHandle a = writer.add_table(numeric_spec());
     TableSpec other = numeric_spec();
     other.name = "measured_state";
@@ -96,18 +99,21 @@ TEST(LogWriter, BatchedInsertsStoreTheSameCells) {
     // Storage classes (and values as quote() prints them); the bits are compared below.
     const std::string sql = std::string("SELECT group_concat(typeof(t)||typeof(seq)||typeof(r_x)||typeof(r_y)||typeof(theta)||"
                                         "quote(t)||quote(seq)||quote(r_x)||quote(r_y)||quote(theta), ';') FROM ") + table;
-    const std::string one = query_one(paths[0], sql), batched = query_one(paths[1], sql);
+    const std::string one = query_one(paths[0], sql);
     EXPECT_FALSE(one.empty());
-    EXPECT_EQ(one, batched) << table;
+    for (std::size_t v = 1; v < 3; ++v) EXPECT_EQ(query_one(paths[v], sql), one) << table << " variant " << v;
   }
-  for (const char* table : {"plant_truth", "measured_state"}) {
-    const LogReader ra(paths[0]), rb(paths[1]);
-    const TableData da = ra.read(table), db = rb.read(table);
-    ASSERT_EQ(da.rows(), 1001U);
-    ASSERT_EQ(db.rows(), da.rows());
-    for (std::size_t c = 0; c < da.columns.size(); ++c) {
-      for (std::size_t r = 0; r < da.rows(); ++r) {
-        expect_same_bits(da.columns[c].values[r], db.columns[c].values[r], std::string(table) + " row " + std::to_string(r));
+  for (std::size_t v = 1; v < 3; ++v) {
+    for (const char* table : {"plant_truth", "measured_state"}) {
+      const LogReader ra(paths[0]), rb(paths[v]);
+      const TableData da = ra.read(table), db = rb.read(table);
+      ASSERT_EQ(da.rows(), 1001U);
+      ASSERT_EQ(db.rows(), da.rows());
+      for (std::size_t c = 0; c < da.columns.size(); ++c) {
+        for (std::size_t r = 0; r < da.rows(); ++r) {
+          expect_same_bits(da.columns[c].values[r], db.columns[c].values[r],
+                           std::string(table) + " variant " + std::to_string(v) + " row " + std::to_string(r));
+        }
       }
     }
   }
@@ -237,6 +243,23 @@ TEST(LogWriter, UsesWalJournal) {
   // Closed: the WAL was folded into the file, which stands alone.
   EXPECT_FALSE(std::filesystem::exists(path + "-wal"));
   EXPECT_EQ(query_one(path, "PRAGMA journal_mode"), "wal");
+}
+
+// write_once: no WAL beside the file while it is written, a rollback-journal file afterwards.
+TEST(LogWriter, WriteOnceWritesNoWal) {
+  TempDir dir;
+  const std::string path = dir.file("run.db");
+  {
+    LogWriter writer(path, {.write_once = true});
+    const TableHandle a = writer.add_table(numeric_spec());
+    const double row[] = {0.0, 1.0, 2.0, 3.0, 4.0};
+    writer.append(a, row);
+    writer.flush();
+    EXPECT_FALSE(std::filesystem::exists(path + "-wal"));
+    EXPECT_FALSE(std::filesystem::exists(path + "-journal"));  // the journal is in memory
+  }
+  EXPECT_EQ(query_one(path, "PRAGMA journal_mode"), "delete");
+  EXPECT_EQ(query_one(path, "SELECT count(*) FROM plant_truth"), "1");
 }
 
 TEST(LogWriter, CommitsEveryNRows) {

@@ -246,8 +246,8 @@ struct LogWriter::Impl {
 LogWriter::LogWriter(const std::string& path, WriterOptions options)
     : impl_(Impl::create(path, options)) {
   detail::Db& db = impl_->db;
-  db.exec("PRAGMA journal_mode=WAL");
-  db.exec("PRAGMA synchronous=NORMAL");
+  db.exec(options.write_once ? "PRAGMA journal_mode=MEMORY" : "PRAGMA journal_mode=WAL");
+  db.exec(options.write_once ? "PRAGMA synchronous=OFF" : "PRAGMA synchronous=NORMAL");
   db.exec("CREATE TABLE _meta(key TEXT PRIMARY KEY, value TEXT)");
   db.exec("CREATE TABLE _columns(topic TEXT, name TEXT, type TEXT, unit TEXT, description TEXT)");
   db.exec("CREATE TABLE _gaps(topic TEXT, t REAL, expected_seq INTEGER, received_seq INTEGER)");

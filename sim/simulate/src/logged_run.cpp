@@ -12,6 +12,7 @@ LoggedRun run_logged(const SimulationConfig& config, const std::string& path, co
   log::WriterOptions writer_options;
   writer_options.overwrite = options.overwrite;
   writer_options.batch_rows = kSimulationBatchRows;
+  writer_options.write_once = true;  // a failed run is run again
   log::LogWriter writer(path, writer_options);
   for (const auto& [key, value] : options.meta) writer.set_meta(key, value);
   RunLog runlog(writer, options.log);

@@ -21,7 +21,8 @@ namespace hdrive::log {
 
 /// When appended rows are committed. A transaction is open from the first uncommitted row until
 /// commit_rows rows were appended or commit_interval passed since it opened (checked on append),
-/// or flush()/close(). Committed rows survive a crash of the process (WAL, synchronous=NORMAL).
+/// or flush()/close(). Committed rows survive a crash of the process (WAL, synchronous=NORMAL)
+/// unless write_once is set.
 struct WriterOptions {
   std::size_t commit_rows = 10000;
   std::chrono::duration<double> commit_interval{1.0};  // [s]
@@ -31,6 +32,12 @@ struct WriterOptions {
   /// The table's rows, their order and rowids are the same for every batch_rows; a batch costs
   /// one statement execution instead of batch_rows (hdrive simulate: 64; 1: a statement per row).
   std::size_t batch_rows = 1;
+  /// A file written once by a process that can simply run again (hdrive simulate, studies):
+  /// rollback journal in memory, synchronous=OFF, so every page is written once and never
+  /// synced; WAL writes it twice (log, then checkpoint). A crash of the process or the machine
+  /// before close() may leave the file unreadable; a storage failure still rolls back the open
+  /// transaction (the journal is in memory). The rows and their values are those of the default.
+  bool write_once = false;
 };
 
 /// Why the file stopped growing: SQLite reported SQLITE_FULL (disk or quota full, or the journal
