@@ -393,5 +393,35 @@ TEST(LogReader, TopicsInCreationOrderWithoutInternalTables) {
             (std::vector<std::string>{"servo_telemetry", "plant_truth", "event"}));
 }
 
+
+// A read of some columns gives those columns of the full read, in the order named, bit for bit.
+TEST(LogReader, ReadsTheNamedColumnsAsTheFullReadHasThem) {
+  TempDir dir;
+  const std::string path = dir.file("run.db");
+  {
+    LogWriter writer(path);
+    const TableHandle a = writer.add_table(numeric_spec());
+    std::mt19937_64 rng(11);
+    for (int r = 0; r < 300; ++r) {
+      const Value row[] = {std::bit_cast<double>(rng()), static_cast<std::int64_t>(r), std::bit_cast<double>(rng()),
+                           std::nan(""), std::bit_cast<double>(rng())};
+      writer.append(a, row);
+    }
+  }
+  const LogReader reader(path);
+  const TableData all = reader.read("plant_truth");
+  constexpr std::string_view names[] = {"theta", "t", "r_y"};
+  const TableData some = reader.read("plant_truth", names);
+  ASSERT_EQ(some.columns.size(), 3U);
+  ASSERT_EQ(some.rows(), 300U);
+  for (std::size_t c = 0; c < 3; ++c) {
+    EXPECT_EQ(some.columns[c].spec.name, names[c]);
+    const auto& full = all.column(names[c]).values;
+    for (std::size_t r = 0; r < full.size(); ++r) expect_same_bits(full[r], some.columns[c].values[r], std::string(names[c]));
+  }
+  constexpr std::string_view unknown[] = {"t", "omega"};
+  expect_throw_mentioning([&] { (void)reader.read("plant_truth", unknown); }, "omega");
+}
+
 }  // namespace
 }  // namespace hdrive::log

@@ -1,5 +1,6 @@
 #include "hdrive/log/log_reader.h"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -76,10 +77,25 @@ std::vector<ColumnSpec> LogReader::columns(std::string_view topic) const {
   return specs;
 }
 
-TableData LogReader::read(std::string_view topic) const {
+TableData LogReader::read(std::string_view topic) const { return read_columns(topic, columns(topic)); }
+
+TableData LogReader::read(std::string_view topic, std::span<const std::string_view> names) const {
+  const std::vector<ColumnSpec> all = columns(topic);
+  std::vector<ColumnSpec> chosen;
+  for (const std::string_view name : names) {
+    const auto it = std::find_if(all.begin(), all.end(), [&](const ColumnSpec& c) { return c.name == name; });
+    if (it == all.end()) {
+      throw std::out_of_range("hdrive::log: table '" + std::string(topic) + "' has no column '" + std::string(name) + "'");
+    }
+    chosen.push_back(*it);
+  }
+  return read_columns(topic, std::move(chosen));
+}
+
+TableData LogReader::read_columns(std::string_view topic, std::vector<ColumnSpec> specs) const {
   TableData table{std::string(topic), {}};
   std::string select = "SELECT ";
-  for (ColumnSpec& spec : columns(topic)) {
+  for (ColumnSpec& spec : specs) {
     select += (table.columns.empty() ? "" : ", ") + detail::quote(spec.name);
     table.columns.push_back({std::move(spec), {}, {}});
   }

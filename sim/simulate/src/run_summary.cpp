@@ -8,9 +8,13 @@
 namespace hdrive::sim {
 
 RunSummary summarize(const log::LogReader& reader, double transient) {
-  const auto truth = reader.read("plant_truth");
-  const auto sup = reader.read("supervisor_telemetry");
-  const auto servo = reader.read("servo_telemetry");
+  // Only the columns used: reading every column of a full log took longer than the run.
+  constexpr std::string_view kTruth[] = {"t", "theta", "theta_dot", "i_x", "i_y1", "i_y2"};
+  constexpr std::string_view kSupervisor[] = {"t", "state", "e_r_x", "e_r_y"};
+  constexpr std::string_view kServo[] = {"t", "e_x", "e_y1", "e_y2"};
+  const auto truth = reader.read("plant_truth", kTruth);
+  const auto sup = reader.read("supervisor_telemetry", kSupervisor);
+  const auto servo = reader.read("servo_telemetry", kServo);
   RunSummary s;
   s.samples = truth.rows();
   if (s.samples == 0) throw std::runtime_error(reader.path() + ": plant_truth has no rows");

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -54,6 +55,10 @@ class LogReader {
   std::vector<ColumnSpec> columns(std::string_view topic) const;
   /// Every row of topic; throws like columns() for an unknown topic.
   TableData read(std::string_view topic) const;
+  /// Every row of the named columns of topic, in the order named: the same values as read()
+  /// gives for them, for less work when a few of many columns are needed. Throws like columns()
+  /// for an unknown topic and std::out_of_range naming an unknown column.
+  TableData read(std::string_view topic, std::span<const std::string_view> names) const;
   /// _meta(key), or nullopt.
   std::optional<std::string> meta(std::string_view key) const;
   /// Every row of _gaps in insertion order.
@@ -62,6 +67,8 @@ class LogReader {
   const std::string& path() const noexcept;
 
  private:
+  TableData read_columns(std::string_view topic, std::vector<ColumnSpec> specs) const;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
