@@ -10,6 +10,9 @@ if(TARGET hdrive_control)
     target_link_libraries(${name} PRIVATE hdrive_model hdrive_control benchmark::benchmark)
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   endforeach()
+  # bench_model also times the twin's plant and hdrive simulate's loop with its log.
+  target_link_libraries(bench_model PRIVATE hdrive_sim hdrive_params)
+  target_compile_definitions(bench_model PRIVATE HDRIVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 # hdrive_bench_program(NAME SOURCE LIBS...): a stand-alone measurement program in build/bench.

@@ -1,11 +1,25 @@
 // Benchmarks of the plant models: one RK4 control step of rigid3 (3.2) and tilt4 (Appendix B),
-// a plant step with sub-steps, and the central-difference linearisations.
+// a plant step with sub-steps, the central-difference linearisations, the digital twin's step
+// (sim/params/rig.yaml) next to the 2 kHz loop period, and hdrive simulate's closed-loop step
+// without a log, with the full log and with a study's reduced log (issue 16's targets: >= 200x
+// and >= 1000x real time; the counter realtime_x is simulated s per wall s).
 #include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <unistd.h>
 
 #include "hdrive/model/analysis/controllability.h"
 #include "hdrive/model/analysis/linearisation.h"
 #include "hdrive/model/plant.h"
 #include "hdrive/model/rk4.h"
+#include "hdrive/log/log_writer.h"
+#include "hdrive/params/plant_params.h"
+#include "hdrive/sim/closed_loop.h"
+#include "hdrive/sim/logged_run.h"
+#include "hdrive/sim/run_log.h"
+#include "hdrive/twin/twin_plant.h"
 
 namespace {
 
@@ -68,6 +82,75 @@ void BM_Tilt4LinearisationAndRank(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Tilt4LinearisationAndRank);
+
+constexpr double kLoopPeriod = 5e-4;  // [s] the graph's 2 kHz
+
+/// The twin as the simulator service builds it from sim/params/rig.yaml: one control period.
+void BM_TwinPlantStepRig(benchmark::State& state, bool tilt4) {
+  PlantParams rig = load_plant_params(std::string(HDRIVE_SOURCE_DIR) + "/sim/params/rig.yaml");
+  sim::SimulationConfig c;
+  c.plant = tilt4 ? sim::PlantKind::tilt4 : sim::PlantKind::rigid3;
+  c.tilt4 = rig.tilt4;
+  c.twin = rig.effects;
+  auto plant = sim::make_plant(c);
+  plant->reset(LinkState{Vec3{0.16, 0.24, 1.5}, Vec3{0.0, 0.0, 3.0}});
+  const MachineCurrents u{-0.2, 0.3, 0.31};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(plant->step(u, kLoopPeriod));
+  }
+  state.counters["loop_period_us"] = kLoopPeriod * 1e6;
+}
+BENCHMARK_CAPTURE(BM_TwinPlantStepRig, tilt4, true);
+BENCHMARK_CAPTURE(BM_TwinPlantStepRig, rigid3, false);
+
+/// hdrive simulate's loop (Appendix A's chained run at 2 kHz), each step written to a log as
+/// run_logged writes it (`tables` null: no log). The run starts again when it ends (40 s).
+void closed_loop_steps(benchmark::State& state, const std::optional<sim::RunLogOptions>& tables) {
+  sim::SimulationConfig c;
+  c.controller = sim::ControllerKind::chained;
+  c.experiment = "stabilise";
+  const std::string path = (std::filesystem::temp_directory_path() / ("hdrive-bench-loop-" + std::to_string(::getpid()) + ".db")).string();
+  const log::WriterOptions options{.overwrite = true, .batch_rows = sim::kSimulationBatchRows, .write_once = true};
+  std::optional<sim::ClosedLoop> loop;
+  std::optional<log::LogWriter> writer;
+  std::optional<sim::RunLog> runlog;
+  const auto start = [&] {
+    runlog.reset();
+    writer.reset();
+    loop.emplace(c);
+    if (tables) {
+      writer.emplace(path, options);
+      runlog.emplace(*writer, *tables);
+    }
+  };
+  start();
+  sim::SampleRecord r;
+  for (auto _ : state) {
+    if (!loop->step(r)) {
+      state.PauseTiming();
+      start();
+      state.ResumeTiming();
+      (void)loop->step(r);
+    }
+    if (runlog) runlog->write(r);
+  }
+  if (writer) writer->close();  // the last rows' inserts, outside the figure (a small share)
+  std::filesystem::remove(path);
+  state.counters["realtime_x"] = benchmark::Counter(static_cast<double>(state.iterations()) * loop->period(), benchmark::Counter::kIsRate);
+}
+
+void BM_ClosedLoopStepChainedNoLog(benchmark::State& state) { closed_loop_steps(state, std::nullopt); }
+BENCHMARK(BM_ClosedLoopStepChainedNoLog);
+void BM_ClosedLoopStepChainedFullLog(benchmark::State& state) { closed_loop_steps(state, sim::RunLogOptions{}); }
+BENCHMARK(BM_ClosedLoopStepChainedFullLog);
+void BM_ClosedLoopStepChainedStudyLog(benchmark::State& state) {
+  closed_loop_steps(state, sim::RunLogOptions{.tables = {"current_command", "plant_truth"}, .every = 1});
+}
+BENCHMARK(BM_ClosedLoopStepChainedStudyLog);
+void BM_ClosedLoopStepChainedTruthEvery100(benchmark::State& state) {
+  closed_loop_steps(state, sim::RunLogOptions{.tables = {"plant_truth"}, .every = 100});
+}
+BENCHMARK(BM_ClosedLoopStepChainedTruthEvery100);
 
 }  // namespace
 
