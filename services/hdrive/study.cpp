@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "hdrive/cli/arg_parser.h"
+#include "hdrive/params/plant_params.h"
 #include "hdrive/sim/study.h"
 #include "subcommands.h"
 
@@ -47,7 +48,7 @@ void write_file(const std::string& path, const std::string& text) {
 }  // namespace
 
 int study(int argc, const char* const* argv) {
-  std::string experiment = "stabilise", out = "study", handover = "off", params, log_tables = "current_command,plant_truth", at = "switch-off";
+  std::string experiment = "stabilise", out = "study", handover = "off", params, plant_file, log_tables = "current_command,plant_truth", at = "switch-off";
   double theta_d_deg = 0.0, alpha = ChainedFormConfig{}.alpha, duration = 0.0;
   double sigma_pos_cm = 1.0, sigma_angle_deg = 2.0;
   int runs = 10, seed = 1, jobs = 0, log_every = 1;
@@ -66,6 +67,8 @@ int study(int argc, const char* const* argv) {
   p.option("sigma-angle", &sigma_angle_deg, "DEG", "std of the theta offset at t = 0 (default 2)", 0.0, 30.0);
   p.option("perturb-params", &params, "LIST",
            "plant parameters scaled by 1 + s N(0,1) per run, as NAME=s,... (k_m, m_x, m_y, m_3, I, l, c_s, c_v)");
+  p.option("params", &plant_file, "FILE",
+           "rigid3 plant parameter file (default Table 4.1; sim/params/rigid3-tilted.yaml: the tilted platform of Tables A.4-A.9)");
   p.option("theta-d", &theta_d_deg, "DEG", "reference link angle (default 0)", -55.0, 55.0);
   p.option("alpha", &alpha, "X", "switch-off threshold (A.1), SI units (default 0.005)", 1e-6, 1.0);
   p.choice("handover", &handover, {"off", "hold"}, "after the switch-off: amplifiers off (default) or hold");
@@ -76,7 +79,8 @@ int study(int argc, const char* const* argv) {
   p.option("log-every", &log_every, "N", "log samples with seq % N == 0 and the last (default 1)", 1, 1000000);
   p.flag("full-log", &full_log, "log every table of every sample, as hdrive simulate does");
   p.option("out", &out, "DIR", "output directory (default study)");
-  p.epilog("Example: hdrive study --experiment stabilise-mirrored --runs 8 --seed 2 --out study-a2");
+  p.epilog("Example: hdrive study --experiment stabilise-mirrored --runs 8 --seed 2 --out study-a2\n"
+           "Tilted platform, Table A.7: hdrive study --params sim/params/rigid3-tilted.yaml --theta-d -5 --experiment stabilise-mirrored --runs 10");
   if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
 
   sim::StudyConfig c;
@@ -95,9 +99,15 @@ int study(int argc, const char* const* argv) {
   c.log.tables = full_log ? std::vector<std::string>{} : split_list(log_tables);
   c.log.every = full_log ? 1 : static_cast<std::uint64_t>(log_every);
   try {
+    if (!plant_file.empty()) {
+      const PlantParams loaded = load_plant_params(plant_file);
+      if (loaded.model != ModelKind::rigid3) throw std::invalid_argument(plant_file + " holds a tilt4 parameter set; studies run rigid3");
+      c.base.rigid3 = loaded.rigid3;
+      c.base.twin = loaded.effects;
+    }
     c.param_sigma = parse_param_sigmas(params);
     for (int i = 0; i < runs; ++i) (void)sim::study_run_config(c, i);  // names checked before any run
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::exception& e) {  // also load_plant_params' runtime_error for a bad file
     std::cerr << "hdrive study: " << e.what() << "\n";
     return 2;
   }
@@ -108,7 +118,10 @@ int study(int argc, const char* const* argv) {
     std::cerr << "hdrive study: --log-tables must include plant_truth (and current_command for --at switch-off)\n";
     return 2;
   }
-  c.meta = {{"command_line", command_line(argc, argv)}, {"controller", "chained"}, {"rate_hz", std::to_string(c.base.rate)}};
+  c.meta = {{"command_line", command_line(argc, argv)},
+            {"controller", "chained"},
+            {"rate_hz", std::to_string(c.base.rate)},
+            {"plant_params", to_yaml(c.base.rigid3) + effects_yaml(c.base.twin)}};  // before the per-run perturbation
 
   const auto wall0 = std::chrono::steady_clock::now();
   const std::vector<std::string> logs = sim::run_study(c);

@@ -32,6 +32,37 @@ StudyConfig small_study(const std::string& name, std::uint64_t seed) {
   return c;
 }
 
+// The tilted platform (sim/params/rigid3-tilted.yaml: tau_g = T_g sin(psi - theta), psi = 185
+// degrees, zero at theta = 5 degrees, as the report reads its Tables A.6-A.9). The chained law does
+// not know the torque, so where it is not zero at the target it shifts the state the law settles
+// in, in the torque's direction and the more the larger it is: |tau_g(-5 deg)| = T_g sin 10 deg >
+// |tau_g(0)| = T_g sin 5 deg, both negative. At theta_d = 5 degrees the torque vanishes at the
+// target and the run meets (A.1) as on the levelled platform.
+TEST(Study, TiltedPlatformShiftsTheLinkTowardsItsEquilibrium) {
+  const double deg = std::numbers::pi / 180.0;
+  const auto run = [&](double theta_d_deg) {
+    StudyConfig c = small_study("tilted", 1);
+    c.base.duration = 0.0;  // the experiment's 40 s
+    c.base.twin.gravity = {5.136e-4, 185.0 * deg};
+    c.base.chained.target = Vec3{0.0, 0.0, theta_d_deg * deg};
+    c.param_sigma.clear();
+    c.runs = 1;
+    const auto logs = run_study(c);
+    const StudyRow row = study_table(logs, StudyErrorAt::switch_off).rows.at(0);
+    fs::remove_all(fs::path(c.dir).parent_path());
+    return row;
+  };
+  const double alpha = ChainedFormConfig{}.alpha;
+  const StudyRow plus5 = run(5.0), zero = run(0.0), minus5 = run(-5.0);
+  EXPECT_LT(plus5.t, 39.0);  // switched off
+  EXPECT_LE(std::abs(plus5.e_r_x), 100.0 * alpha);
+  EXPECT_LE(std::abs(plus5.e_r_y), 100.0 * alpha);
+  EXPECT_LE(std::abs(plus5.e_theta), alpha / deg);
+  for (const StudyRow& r : {zero, minus5}) EXPECT_GT(r.t, 39.9) << "no switch-off: the law settles off the target";
+  EXPECT_LT(zero.e_theta, 0.0);
+  EXPECT_LT(minus5.e_theta, zero.e_theta);
+}
+
 TEST(Study, TableComesFromTheRunLogs) {
   const StudyConfig c = small_study("logs", 11);
   const auto logs = run_study(c);
