@@ -69,17 +69,22 @@ gravity_torque: 1.027e-3
 gravity_angle: -0.0332
 
 # Flexible modes (Appendix A.5, Figure A.9) [report]: 85 Hz seen in r_x, r_y and theta (so on X and
-# on Y), 155 Hz only in r_y and theta (so on X only). Damping 2 % [choice: lightly damped steel
-# structure]. Gains [choice]: each peak a quarter of the rigid-body response at its frequency,
-# g = 0.5 zeta / m with m the mass one motor moves (X: m_X + m_p = 9.16 kg; one Y motor: half the
-# Y-moving mass, 59.48 / 2 = 29.74 kg); Figure A.9's peak heights are not in the text.
+# on Y), 155 Hz only in r_y and theta (r_y moves with the X motor: on X only). Damping 2 % [choice:
+# lightly damped steel structure]. Gains [choice]: each peak 5 times (14 dB) the rigid-body
+# response at its frequency, g = 10 zeta / m with m the mass one motor moves (X: m_X + m_p =
+# 9.16 kg; one Y motor: half the Y-moving mass, 59.48 / 2 = 29.74 kg). Figure A.9's heights are
+# not in the text; the bounds: a peak below the rigid-body response (the earlier choice, a quarter
+# of it) adds at most 25 % to the motion at its frequency and shows no peak in the residual
+# spectrum (docs/twin.md, "Welch spectrum"), and at 10 times the vimfc X loop oscillates at 155 Hz
+# (growing from 0.1 to 0.9 mm within 10 s of the circle): 5 keeps it a gain margin of 2 against
+# the modes, as the rig's servos evidently have.
 mode1_frequency: 85.0
 mode1_damping: 0.02
-mode1_gain_x: 1.09e-3
-mode1_gain_y: 3.36e-4
+mode1_gain_x: 2.183e-2
+mode1_gain_y: 6.725e-3
 mode2_frequency: 155.0
 mode2_damping: 0.02
-mode2_gain_x: 1.09e-3
+mode2_gain_x: 2.183e-2
 mode2_gain_y: 0.0
 
 # Encoders [config]: 1e6 counts/m on X, Y1, Y2 and 8000 counts/rev on the link

@@ -31,15 +31,18 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "hdrive/control/servo_filter.h"
 #include "hdrive/control/servo_loop3.h"
 #include "hdrive/params/plant_params.h"
 #include "hdrive/sim/closed_loop.h"
+#include "hdrive/twin/welch.h"
 
 namespace hdrive::sim {
 namespace {
@@ -203,6 +206,99 @@ TEST(TwinClosedLoop, VimfcTracksBothExperimentsOnTheTwinWithinTheBoundItsEffects
     EXPECT_TRUE(r.always_running);
     EXPECT_LE(r.peak_current, limit);
     EXPECT_LT(r.peak_servo, 0.2);  // as on the nominal plants: the start is 0.165 m from the circle
+  }
+}
+
+/// The largest servo error (any axis) of vimfc on the twin's circle over [t0, t0 + 4 s), one
+/// period of the 0.25 Hz circle.
+double servo_error_over_period(const PlantParams& rig, const twin::TwinEffects& effects, double t0) {
+  SimulationConfig c;
+  c.controller = ControllerKind::vimfc;
+  c.experiment = "periodic";
+  c.plant = PlantKind::tilt4;
+  c.duration = t0 + 4.0;
+  c.tilt4 = rig.tilt4;
+  c.twin = effects;
+  ClosedLoop loop(c);
+  SampleRecord r;
+  double e = 0.0;
+  while (loop.step(r)) {
+    if (r.measured.t >= t0) e = std::max({e, std::abs(r.servo.e_x), std::abs(r.servo.e_y1), std::abs(r.servo.e_y2)});
+  }
+  return e;
+}
+
+// The modes sit in the servo loops (the servo measures them), so their gains are bounded by the
+// loops' stability: under the 4 s-periodic circle a stable loop repeats its error every period
+// (the measurement noise changes it by microns of ~100 um), so the last period of the 20 s
+// experiment is within twice the first steady one (2-6 s). At twice rig.yaml's gains (peaks 10
+// times the rigid-body response) the X loop oscillates at 155 Hz and the error grows past that:
+// rig.yaml's gains keep a gain margin of about 2 against the modes.
+TEST(TwinClosedLoop, TheServoLoopsStayStableWithTheModes) {
+  const PlantParams rig = load_plant_params(std::string(HDRIVE_SOURCE_DIR) + "/sim/params/rig.yaml");
+  EXPECT_LE(servo_error_over_period(rig, rig.effects, 16.0), 2.0 * servo_error_over_period(rig, rig.effects, 2.0));
+  twin::TwinEffects doubled = rig.effects;
+  for (auto& m : doubled.modes) {
+    m.gain_x *= 2.0;
+    m.gain_y *= 2.0;
+  }
+  EXPECT_GT(servo_error_over_period(rig, doubled, 16.0), 2.0 * servo_error_over_period(rig, doubled, 2.0));
+}
+
+/// The measured X motor position of Appendix A.5's run on the twin (chained form without the
+/// switch-off, tilt4 with rig.yaml's effects, `modes` replacing rig.yaml's), from 20 s of 40 s,
+/// as its Welch spectrum (Hann, 1024 samples, 512 overlap: A.5's, docs/twin.md).
+twin::Spectrum residual_x_spectrum(const PlantParams& rig, const std::array<twin::FlexibleMode, 2>& modes) {
+  SimulationConfig c;
+  c.controller = ControllerKind::chained;
+  c.experiment = "stabilise";
+  c.chained.switch_off = false;
+  c.duration = 40.0;
+  c.plant = PlantKind::tilt4;
+  c.tilt4 = rig.tilt4;
+  c.twin = rig.effects;
+  c.twin.modes = modes;
+  ClosedLoop loop(c);
+  SampleRecord r;
+  std::vector<double> x;
+  while (loop.step(r)) {
+    if (r.measured.t >= 20.0) x.push_back(r.measured.x);
+  }
+  return twin::welch(x, c.rate, 1024, 512);
+}
+
+/// Whether the spectrum peaks at f0: the largest density within 15 Hz of f0 lies within one bin of
+/// it and is at least `prominence` times the densities 15 Hz either side.
+bool peaks_at(const twin::Spectrum& s, double f0, double prominence) {
+  const double df = s.frequency[1] - s.frequency[0];
+  const auto bin = [&](double f) { return static_cast<std::size_t>(std::lround(f / df)); };
+  std::size_t best = bin(f0 - 15.0);
+  for (std::size_t j = bin(f0 - 15.0); j <= bin(f0 + 15.0); ++j) {
+    if (s.power[j] > s.power[best]) best = j;
+  }
+  const double edge = std::max(s.power[bin(f0 - 15.0)], s.power[bin(f0 + 15.0)]);
+  return std::abs(s.frequency[best] - f0) <= df && s.power[best] >= prominence * edge;
+}
+
+// Figure A.9's resonances in the residual motion (issue 17: "the residual motion's power spectrum
+// shows peaks at the configured resonances"), on the X motor, which both modes drive and the
+// link encoder's quantisation excites: the law's r_y / theta feedback turns its steps into a
+// broadband X force (the Y force near 85 Hz is about 400 times weaker, so Y1's 85 Hz mode stays
+// below its encoder's floor, and theta's own floor is its quantisation, 7.9e-4 rad).
+// Prominence 3: rig.yaml puts each peak at 5 times the rigid-body response; 15 Hz away the mode's
+// own response is zeta f0 / 15 Hz of its peak (0.11 at 85 Hz, 0.21 at 155 Hz), so for a flat force
+// spectrum the density falls by (1 + 5)^2 / (1 + 5 * 0.21)^2 = 8.6 or more; 3 leaves room for the
+// force's and the rigid-body line's slopes across the 30 Hz. With the modes off the same run has
+// neither peak, so the check is not met by the rest of the spectrum.
+TEST(TwinClosedLoop, ResidualMotionSpectrumPeaksAtTheFlexibleModes) {
+  const PlantParams rig = load_plant_params(std::string(HDRIVE_SOURCE_DIR) + "/sim/params/rig.yaml");
+  const auto& modes = rig.effects.modes;
+  ASSERT_TRUE(modes[0].gain_x > 0.0 && modes[1].gain_x > 0.0);
+  const twin::Spectrum with = residual_x_spectrum(rig, modes);
+  const twin::Spectrum without = residual_x_spectrum(rig, {});
+  for (const auto& m : modes) {
+    EXPECT_TRUE(peaks_at(with, m.frequency, 3.0)) << m.frequency << " Hz";
+    EXPECT_FALSE(peaks_at(without, m.frequency, 3.0)) << m.frequency << " Hz without the modes";
   }
 }
 
