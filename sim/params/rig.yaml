@@ -18,6 +18,14 @@ k_m: 74.4         # [N/A] motor constant
 c_s: 0.0          # [N m] arctan bearing friction off: the LuGre bearing below replaces it
 c_v: 0.0          # [N m s/rad]
 varphi: 0.0       # [s/rad]
+# Beam joints (issue 17's extension of Appendix B; tilt4.h joint_stiffness, joint_damping): left
+# off (Appendix B's free tilt) until they are identified; nothing on the rig measures them. A
+# guess of a 20 Hz tilt mode with 5 % damping (k_phi = (2 pi 20)^2 M22 = 4.112e4 N m/rad,
+# d_phi = 32.72 N m s/rad, M22 = I_b + (m_Y1 + m_Y2) D^2 = 2.604 kg m^2) changes documented results:
+# in A.5's chained run (equal Y currents, no Y1/Y2 loops) the free beam drifts to a 2.3 degree
+# tilt and the jointed one stays within 3e-5 rad, and the X current's broadband part, which
+# excites the flexible modes, falls tenfold, so the 155 Hz peak sinks to 1.9 times its
+# surroundings (docs/twin.md).
 
 # Axis friction (guides, cable chains, seals) [choice]: the report assumes it compensated by the
 # servos (3.1) and measures currents "significantly larger" than simulated (4.2, 4.4) without

@@ -6,6 +6,8 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <numbers>
+#include <vector>
 
 #include "hdrive/model/rk4.h"
 #include "hdrive/model/tilt4_coordinates.h"
@@ -239,6 +241,85 @@ TEST(Tilt4, UntiltedAtBeamCentreEqualsRigid3) {
     const Vec3 expected = rigid3_accel(r, xr, Vec2{i_y, i_x});
     EXPECT_LT((link_acc.q_dot - expected).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + expected.norm()))
         << link_acc.q_dot.transpose() << " vs " << expected.transpose();
+  }
+}
+
+/// Beam joints with a 20 Hz undamped tilt frequency at the symmetric point and damping ratio zeta.
+Tilt4Params jointed(double zeta, double& omega) {
+  Tilt4Params p;
+  const double m22 = tilt4_mass_matrix(p, Vec4{0.0, 0.0, p.D, 0.0})(1, 1);
+  omega = 2.0 * std::numbers::pi * 20.0;
+  p.joint_stiffness = omega * omega * m22;
+  p.joint_damping = 2.0 * zeta * std::sqrt(p.joint_stiffness * m22);
+  return p;
+}
+
+// A released tilt rings at sqrt(k_phi / M22) sqrt(1 - zeta^2) and decays by e^{-zeta omega T_d}
+// per period: at the symmetric point (x = D, theta = 0, equal Y masses) phi is decoupled from y, x
+// and theta in M, and at 1e-4 rad the velocity terms are 1e-8 of the spring's.
+TEST(Tilt4, BeamJointsRingAtTheirFrequencyWithTheirDamping) {
+  double omega = 0.0;
+  const Tilt4Params p = jointed(0.05, omega);
+  const auto f = [&p](const Tilt4State& x, const Vec3& u) { return tilt4_derivative(p, x, u); };
+  Tilt4State x = Tilt4State::Zero();
+  x(1) = 1e-4;
+  x(2) = p.D;
+  const double h = 1e-5;
+  std::vector<double> up_crossings, peaks;  // [s] phi crossing zero upwards; phi at its maxima
+  double prev = x(1), prev_rate = 0.0;
+  for (int k = 1; k <= 50000; ++k) {
+    x = rk4_step(f, x, Vec3(Vec3::Zero()), h);
+    if (prev < 0.0 && x(1) >= 0.0) up_crossings.push_back((k - 1 + prev / (prev - x(1))) * h);
+    if (prev_rate > 0.0 && x(5) <= 0.0) peaks.push_back(x(1));
+    prev = x(1);
+    prev_rate = x(5);
+  }
+  const double zeta = 0.05, wd = omega * std::sqrt(1.0 - zeta * zeta), period = 2.0 * std::numbers::pi / wd;
+  ASSERT_GE(up_crossings.size(), 8u);
+  EXPECT_NEAR((up_crossings.back() - up_crossings.front()) / static_cast<double>(up_crossings.size() - 1), period, 1e-6 * period);
+  ASSERT_GE(peaks.size(), 3u);
+  // The sampled maxima lie within h of the true ones: phi changes there by (wd h)^2 / 2 = 8e-6.
+  EXPECT_NEAR(peaks[2] / peaks[1], std::exp(-zeta * omega * period), 2e-5);
+  EXPECT_NEAR(x(0), 0.0, 1e-12);  // y and x stay: no coupling at the symmetric point
+  EXPECT_NEAR(x(2), p.D, 1e-12);
+}
+
+// Opposite Y currents (no net force) tilt the beam until the joints' torque k_phi phi equals the
+// motors' D cos(phi) k_m (i_Y1 - i_Y2) (tau(q)'s phi row); without joints the beam keeps turning.
+TEST(Tilt4, UnequalYForcesTiltTheBeamAgainstTheJoints) {
+  double omega = 0.0;
+  const Tilt4Params p = jointed(0.7, omega);
+  const auto f = [&p](const Tilt4State& x, const Vec3& u) { return tilt4_derivative(p, x, u); };
+  Tilt4State x = Tilt4State::Zero();
+  x(2) = p.D;
+  const Vec3 u{0.1, -0.1, 0.0};
+  for (int k = 0; k < 20000; ++k) x = rk4_step(f, x, u, 1e-4);  // 2 s: e^{-0.7 omega 2} = e^-176
+  const double torque = (tilt4_input_matrix(p, x.head<4>()) * u)(1);
+  EXPECT_NEAR(p.joint_stiffness * x(1), torque, 1e-9 * std::abs(torque));
+  EXPECT_NEAR(x(1), p.D * p.k_m * (u(0) - u(1)) / p.joint_stiffness, 1e-6 * std::abs(x(1)));
+  EXPECT_NEAR(x(5), 0.0, 1e-12);
+  Tilt4Params free = p;
+  free.joint_stiffness = free.joint_damping = 0.0;
+  Tilt4State y = Tilt4State::Zero();
+  y(2) = p.D;
+  for (int k = 0; k < 20000; ++k) y = rk4_step([&free](const Tilt4State& s, const Vec3& v) { return tilt4_derivative(free, s, v); }, y, u, 1e-4);
+  EXPECT_GT(std::abs(y(1)), 100.0 * std::abs(x(1)));
+}
+
+// With the default (zero) joints tilt4 is Appendix B's model bit for bit.
+TEST(Tilt4, NoJointsIsAppendixBBitForBit) {
+  Rng rng(5);
+  Tilt4Params p = asymmetric_params(), zero = p;
+  zero.joint_stiffness = 0.0;
+  zero.joint_damping = 0.0;
+  for (int n = 0; n < 100; ++n) {
+    Tilt4State x;
+    x << random_q(rng, p), rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-5, 5);
+    const Vec3 u{rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)};
+    Tilt4Params stiff = p;
+    stiff.joint_stiffness = 1e4;
+    EXPECT_EQ(tilt4_derivative(p, x, u), tilt4_derivative(zero, x, u));
+    EXPECT_NE(tilt4_derivative(stiff, x, u), tilt4_derivative(p, x, u));
   }
 }
 

@@ -79,6 +79,21 @@ TEST(PlantParams, ToYamlRoundTrips) {
   expect_equal(back.tilt4, t);
 }
 
+// The beam joints (tilt4.h) are optional tilt4 keys: absent = 0 (Appendix B, and to_yaml then
+// writes nothing new), set = read and written back.
+TEST(PlantParams, BeamJointsAreOptionalTilt4Keys) {
+  const Tilt4Params plain = load_tilt4_params(params_file("tilt4-appendix-b.yaml"));
+  EXPECT_EQ(plain.joint_stiffness, 0.0);
+  EXPECT_EQ(plain.joint_damping, 0.0);
+  EXPECT_EQ(to_yaml(plain).find("joint_"), std::string::npos);
+  Tilt4Params t = plain;
+  t.joint_stiffness = 4.112e4;
+  t.joint_damping = 1.0 / 3.0;
+  const Tilt4Params back = parse_plant_params(to_yaml(t), "log").tilt4;
+  EXPECT_EQ(back.joint_stiffness, t.joint_stiffness);
+  EXPECT_EQ(back.joint_damping, t.joint_damping);
+}
+
 class PlantParamsErrors : public ::testing::Test {
  protected:
   /// Copy a shipped file with the line starting with `from` replaced by `to` (appended when
@@ -126,6 +141,12 @@ TEST_F(PlantParamsErrors, UnknownKey) {
   expect_message(error_for("rigid3-table-4-1.yaml", "", "m_z: 3.0"), "'m_z'", "unknown key");
   // A tilt4 key in a rigid3 file is unknown too.
   expect_message(error_for("rigid3-table-4-1.yaml", "", "m_b: 3.0"), "'m_b'", "unknown key");
+}
+
+TEST_F(PlantParamsErrors, BeamJointsBelongToTilt4AndAreNonNegative) {
+  expect_message(error_for("rigid3-table-4-1.yaml", "", "joint_stiffness: 1.0"), "'joint_stiffness'", "unknown key");
+  expect_message(error_for("tilt4-appendix-b.yaml", "", "joint_damping: -1.0"), "'joint_damping'", "must be >= 0");
+  expect_message(error_for("tilt4-appendix-b.yaml", "", "joint_stiffness: stiff"), "'joint_stiffness'", "expected a number");
 }
 
 TEST_F(PlantParamsErrors, WrongType) {

@@ -92,6 +92,13 @@ Mat43 tilt4_input_matrix(const Tilt4Params& p, const Vec4& q) {
   return p.k_m * t;
 }
 
+namespace {
+
+// Without joints the right-hand side is Appendix B's, not that plus zeros (bit for bit, -0 too).
+bool has_joints(const Tilt4Params& p) { return p.joint_stiffness != 0.0 || p.joint_damping != 0.0; }
+
+}  // namespace
+
 Vec4 tilt4_friction_force(const Tilt4Params& p, const Vec4& q_dot) {
   const double tau = p.friction.torque(q_dot(3) - q_dot(1));
   return Vec4{0.0, tau, 0.0, -tau};
@@ -104,7 +111,8 @@ double tilt4_kinetic_energy(const Tilt4Params& p, const Vec4& q, const Vec4& q_d
 Vec4 tilt4_accel(const Tilt4Params& p, const Tilt4State& x, const Vec3& u) {
   const Vec4 q = x.head<4>();
   const Vec4 qd = x.tail<4>();
-  const Vec4 rhs = tilt4_input_matrix(p, q) * u + tilt4_friction_force(p, qd) - tilt4_bias(p, q, qd);
+  Vec4 rhs = tilt4_input_matrix(p, q) * u + tilt4_friction_force(p, qd) - tilt4_bias(p, q, qd);
+  if (has_joints(p)) rhs += tilt4_joint_force(p, q, qd);
   return tilt4_mass_matrix(p, q).llt().solve(rhs);
 }
 
@@ -118,7 +126,8 @@ Tilt4State tilt4_derivative(const Tilt4Params& p, const Tilt4State& x, const Vec
 Tilt4State tilt4_derivative(const Tilt4Params& p, const Tilt4State& x, const Vec3& u, const Vec4& q_e) {
   const Vec4 q = x.head<4>();
   const Vec4 qd = x.tail<4>();
-  const Vec4 rhs = tilt4_input_matrix(p, q) * u + tilt4_friction_force(p, qd) - tilt4_bias(p, q, qd) + q_e;
+  Vec4 rhs = tilt4_input_matrix(p, q) * u + tilt4_friction_force(p, qd) - tilt4_bias(p, q, qd) + q_e;
+  if (has_joints(p)) rhs += tilt4_joint_force(p, q, qd);
   Tilt4State dx;
   dx.head<4>() = qd;
   dx.tail<4>() = tilt4_mass_matrix(p, q).llt().solve(rhs);

@@ -12,6 +12,7 @@
 #include <numbers>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 namespace hdrive {
 
@@ -57,6 +58,12 @@ const std::array<Field<T>, 13> kTilt4Fields{{
     {"c_s", [](T& p) -> double& { return p.friction.c_s; }, Bound::non_negative, "[N m] Coulomb friction level"},
     {"c_v", [](T& p) -> double& { return p.friction.c_v; }, Bound::non_negative, "[N m s/rad] viscous friction"},
     {"varphi", [](T& p) -> double& { return p.friction.varphi; }, Bound::non_negative, "[s/rad] arctan sharpness"},
+}};
+
+// Optional tilt4 keys, absent = 0 (Appendix B's free tilt); written by to_yaml only when set.
+const std::array<Field<T>, 2> kTilt4OptionalFields{{
+    {"joint_stiffness", [](T& p) -> double& { return p.joint_stiffness; }, Bound::non_negative, "[N m/rad] beam joints' tilt stiffness k_phi"},
+    {"joint_damping", [](T& p) -> double& { return p.joint_damping; }, Bound::non_negative, "[N m s/rad] beam joints' tilt damping d_phi"},
 }};
 
 // The twin's effects (twin_effects.h): optional keys of either model, absent = the default (off).
@@ -156,6 +163,9 @@ P parse_fields(const std::array<Field<P>, N>& fields, const YAML::Node& root, co
   }
   for (const Field<E>& f : kEffectFields) known.insert(f.key);
   for (const IntField& f : kEffectInts) known.insert(f.key);
+  if constexpr (std::is_same_v<P, T>) {
+    for (const Field<T>& f : kTilt4OptionalFields) known.insert(f.key);
+  }
   for (const auto& kv : root) {
     // A list or map as a key would escape as YAML::BadConversion, without the file's name.
     if (!kv.first.IsScalar()) fail(source, "a key is not a name (a list or map) for model " + std::string(model));
@@ -183,18 +193,24 @@ P parse_fields(const std::array<Field<P>, N>& fields, const YAML::Node& root, co
 }
 
 /// The optional effect keys present in root (the others keep their defaults).
-E parse_effects(const YAML::Node& root, const std::string& source) {
-  E e{};
-  for (const Field<E>& f : kEffectFields) {
+/// The optional keys present in root, into p.
+template <typename P, std::size_t N>
+void parse_optional(const std::array<Field<P>, N>& fields, const YAML::Node& root, P& p, const std::string& source) {
+  for (const Field<P>& f : fields) {
     const YAML::Node node = root[f.key];
     if (!node) continue;
     if (!node.IsScalar()) fail(source, std::string("key '") + f.key + "': expected a number");
     try {
-      f.ref(e) = node.as<double>();
+      f.ref(p) = node.as<double>();
     } catch (const YAML::Exception&) {
       fail(source, std::string("key '") + f.key + "': expected a number, got '" + node.Scalar() + "'");
     }
   }
+}
+
+E parse_effects(const YAML::Node& root, const std::string& source) {
+  E e{};
+  parse_optional(kEffectFields, root, e, source);
   for (const IntField& f : kEffectInts) {
     const YAML::Node node = root[f.key];
     if (!node) continue;
@@ -266,6 +282,7 @@ void validate(const Rigid3Params& p, const std::string& source) {
 
 void validate(const Tilt4Params& p, const std::string& source) {
   check_bounds(kTilt4Fields, p, source);
+  check_bounds(kTilt4OptionalFields, p, source);
   const Vec4 rest{0.0, 0.0, p.D, 0.0};
   const Eigen::SelfAdjointEigenSolver<Mat4> eig(tilt4_mass_matrix(p, rest), Eigen::EigenvaluesOnly);
   const double lo = eig.eigenvalues()(0);
@@ -301,6 +318,7 @@ PlantParams parse_plant_params(const std::string& yaml, const std::string& sourc
   } else if (name == "tilt4") {
     out.model = ModelKind::tilt4;
     out.tilt4 = parse_fields(kTilt4Fields, root, "tilt4", source);
+    parse_optional(kTilt4OptionalFields, root, out.tilt4, source);
     validate(out.tilt4, source);
     out.effects = parse_effects(root, source);
     validate(out.effects, source);
@@ -334,6 +352,13 @@ Rigid3Params load_rigid3_params(const std::string& path) { return load_expecting
 Tilt4Params load_tilt4_params(const std::string& path) { return load_expecting(path, ModelKind::tilt4).tilt4; }
 
 std::string to_yaml(const Rigid3Params& p) { return emit(kRigid3Fields, p, "rigid3"); }
-std::string to_yaml(const Tilt4Params& p) { return emit(kTilt4Fields, p, "tilt4"); }
+std::string to_yaml(const Tilt4Params& p) {
+  std::string yaml = emit(kTilt4Fields, p, "tilt4");
+  T copy = p;
+  for (const Field<T>& f : kTilt4OptionalFields) {
+    if (f.ref(copy) != 0.0) yaml += std::string(f.key) + ": " + number(f.ref(copy)) + "  # " + f.doc + "\n";
+  }
+  return yaml;
+}
 
 }  // namespace hdrive

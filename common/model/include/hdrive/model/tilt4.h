@@ -19,6 +19,14 @@
 // the X carriage, which turns with the beam, so it acts on the relative rate w = theta' - phi':
 //   Q_f = (0, +tau_f(w), 0, -tau_f(w))   (torque -tau_f on the link, reaction +tau_f on the beam).
 //
+// Elastic beam joints (an addition, issue 17; zero by default = exactly Appendix B): the joints
+// between the beam and the Y carriages resist the beam's tilt against the carriages, whose linear
+// guides keep them from turning: a torque on phi
+//   Q_j = (0, -k_phi phi - d_phi phi', 0, 0).
+// Unequal Y1/Y2 forces (D cos(phi) k_m (i_Y1 - i_Y2) on phi, tau(q)'s second row) then tilt the
+// beam by the static deflection their torque over k_phi gives, and a released tilt rings at
+// sqrt(k_phi / M22) with damping ratio d_phi / (2 sqrt(k_phi M22)) (M22 at the symmetric point).
+//
 // Sign convention versus rigid3 (3.2): e1 = machine +Y, e2 = machine +X, while rigid3 has
 // r_y = x_centre - X; hence rigid3's theta = -tilt4's theta. tilt4_coordinates.h has the mapping.
 #pragma once
@@ -42,6 +50,8 @@ struct Tilt4Params {
   double I_b = 0.9624;                ///< beam inertia about its centre, m_b D^2/3 in (B.5) [kg m^2] (decimal as in the YAML)
   double k_m = 74.4;                  ///< motor constant [N/A]
   BearingFriction friction{};         ///< link bearing friction on theta' - phi' (zero = Appendix B)
+  double joint_stiffness = 0.0;       ///< k_phi of the beam joints [N m/rad] (zero = Appendix B's free tilt)
+  double joint_damping = 0.0;         ///< d_phi of the beam joints [N m s/rad]
 };
 
 /// State (q, q') = (y, phi, x, theta, y', phi', x', theta'), ordered as (B.8).
@@ -58,6 +68,10 @@ using Mat43 = Eigen::Matrix<double, 4, 3>;
 [[nodiscard]] Mat43 tilt4_input_matrix(const Tilt4Params& p, const Vec4& q);
 /// Generalized bearing-friction force Q_f(q') (zero with the default friction).
 [[nodiscard]] Vec4 tilt4_friction_force(const Tilt4Params& p, const Vec4& q_dot);
+/// Generalized force Q_j(q, q') of the elastic beam joints (zero with the default parameters).
+[[nodiscard]] inline Vec4 tilt4_joint_force(const Tilt4Params& p, const Vec4& q, const Vec4& q_dot) {
+  return Vec4{0.0, -p.joint_stiffness * q(1) - p.joint_damping * q_dot(1), 0.0, 0.0};
+}
 /// Kinetic energy (B.2) [J].
 [[nodiscard]] double tilt4_kinetic_energy(const Tilt4Params& p, const Vec4& q, const Vec4& q_dot);
 /// q'' for inputs u = (i_Y1, i_Y2, i_X), (B.9).
