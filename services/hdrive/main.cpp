@@ -24,6 +24,7 @@ constexpr Subcommand kSubcommands[] = {
     {"status", hdrive::tool::status, "list the running services and their loop statistics"},
     {"echo", hdrive::tool::echo, "print a topic's samples as text"},
     {"cmd", hdrive::tool::cmd, "send an operator command to the supervisor"},
+    {"dashboard", hdrive::tool::dashboard, "a web page: live plots, services, events, operator commands"},
     {"demo", hdrive::tool::demo, "the main job: the graph on the simulator runs the periodic experiment"},
     {"security", hdrive::tool::security, "init: the lab's DDS Security CAs, identities and signed documents"},
 };

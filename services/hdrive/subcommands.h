@@ -25,6 +25,8 @@ int echo(int argc, const char* const* argv);
 int cmd(int argc, const char* const* argv);
 int demo(int argc, const char* const* argv);
 int security(int argc, const char* const* argv);
+/// `hdrive dashboard` (dashboard.cpp).
+int dashboard(int argc, const char* const* argv);
 /// `hdrive log play` (log_play.cpp).
 int play(int argc, const char* const* argv);
 
