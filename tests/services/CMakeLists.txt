@@ -74,3 +74,11 @@ add_test(NAME services.log_play
          COMMAND ${HDRIVE_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_log_play.py $<TARGET_FILE_DIR:hdrive>
                  ${CMAKE_CURRENT_BINARY_DIR}/work-log_play 49)
 set_tests_properties(services.log_play PROPERTIES LABELS graph TIMEOUT 180)
+
+# Issue 14: hdrive dashboard in Debian's Chromium (headless, puppeteer-core from tests/js) against
+# a realtime graph over UDP; commands checked in the run log.
+find_program(HDRIVE_NODE node)
+add_test(NAME services.dashboard
+         COMMAND ${HDRIVE_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_dashboard.py $<TARGET_FILE_DIR:hdrive> ${HDRIVE_NODE}
+                 ${PROJECT_SOURCE_DIR}/tests/js/dashboard_browser.mjs ${CMAKE_CURRENT_BINARY_DIR}/work-dashboard 57)
+set_tests_properties(services.dashboard PROPERTIES LABELS graph TIMEOUT 720 RUN_SERIAL TRUE)

@@ -108,8 +108,12 @@ function windowData(spec, widthPx) {
   return [xs, ...ys];
 }
 
-function draw() {
-  if (state.dirty && !state.paused && state.cols) {
+// At most 10 redraws per second: smooth enough to watch, and it leaves the lab PC's CPU alone.
+const DRAW_MS = 100;
+let lastDraw = 0;
+function draw(now) {
+  if (state.dirty && !state.paused && state.cols && now - lastDraw >= DRAW_MS) {
+    lastDraw = now;
     let shown = 0;
     for (const p of plots) {
       const data = windowData(p.spec, p.plot.bbox.width / devicePixelRatio || 600);
