@@ -176,8 +176,11 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   void run(Request req) {
     beast::get_lowest_layer(ws_).expires_never();
     beast::get_lowest_layer(ws_).socket().set_option(tcp::no_delay(true));
-    // Pings when idle; a peer that answers nothing for the suggested 300 s is closed.
-    ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    // A page sends nothing unless a command: ping it at half the idle time (browsers answer),
+    // and close a peer that has answered nothing for 300 s.
+    auto timeout = websocket::stream_base::timeout::suggested(beast::role_type::server);
+    timeout.keep_alive_pings = true;
+    ws_.set_option(timeout);
     ws_.auto_fragment(false);  // one frame per message
     ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
       res.set(http::field::server, "hdrive dashboard");

@@ -57,6 +57,14 @@ try {
   await page.waitForFunction((t0) => window.hdriveDashboard.cols[window.hdriveDashboard.index.t].at(-1) > t0 + 3,
     { timeout: 90000 }, out.later.t);
   out.running = await seen();
+  // The longest window: more samples than pixels, drawn as min/max pairs per pixel.
+  out.step = "10 min window";
+  await page.select("#window", "600");
+  await page.waitForFunction(() => window.hdrivePlots.every((p) => p.shown > 0 && p.shown < window.hdriveDashboard.cols[0].length),
+    { timeout: 90000 });
+  out.long = await page.evaluate(() => ({ samples: window.hdriveDashboard.cols[0].length,
+    plots: window.hdrivePlots.map((p) => ({ shown: p.shown, width: p.plot.bbox.width / devicePixelRatio })) }));
+  await page.select("#window", "10");
   out.state = await page.$eval("#state", (e) => e.textContent);
 } catch (e) {
   out.errors.push(out.step + ": " + String(e));

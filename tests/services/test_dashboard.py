@@ -98,6 +98,9 @@ def main():
         series = sum(len(p["series"]) for p in plots)
         c.check(series >= 8 and all(p["shown"] > 0 for p in plots),
                 "%d series in %d plots, each drawing points (%s)" % (series, len(plots), [p["shown"] for p in plots]))
+        long = seen.get("long", {"samples": 0, "plots": []})
+        c.check(long["plots"] != [] and all(0 < p["shown"] <= 2 * p["width"] + 2 < long["samples"] for p in long["plots"]),
+                "10 min window: %d samples drawn as at most 2 points per pixel (%s)" % (long["samples"], long["plots"]))
         names = sorted(row[0] for row in seen.get("services", []))
         c.check(names == sorted(SERVICES), "the service table lists the five services (%s)" % names)
         rows = seen.get("services", [])
