@@ -22,6 +22,7 @@
 #include "hdrive/service/endpoints.h"
 #include "hdrive/signals/reflect.h"
 #include "operator_client.h"
+#include "tool_transport.h"
 #include "subcommands.h"
 
 namespace hdrive::tool {
