@@ -96,6 +96,10 @@ int simulate(int argc, const char* const* argv) {
       return 2;
     }
   }
+  if (const auto r = sim::configured_refusal(c)) {  // the options through the rules a live set obeys
+    std::cerr << "hdrive simulate: " << r->service << ": " << r->message << "\n";
+    return 2;
+  }
   try {  // validated before anything runs: a refused change is a usage error
     sim::validate_schedule(c);
   } catch (const std::invalid_argument& e) {

@@ -145,5 +145,17 @@ TEST(DeploymentTuning, SetAtScheduleAndLiveParameterBounds) {
   EXPECT_NE(error_of("rate", "services:\n  telemetry: {rate: 0.5}\n").find("rate"), std::string::npos);
 }
 
+// The configuration through the rules a live set obeys, not only the bounds (issue 13): at
+// 500 Hz no servo design meets the default 30 Hz crossover (fs/20), so the file is refused at
+// load, naming the servo and the rule, before a servo process would fail its design at start.
+// The ideal controller runs no servo loop: the same rate is accepted for it.
+TEST(DeploymentTuning, ConfiguredValuesObeyTheRulesOfALiveSet) {
+  const std::string e = error_of("design-rate", "graph: {rate: 500}\nservices:\n  sim: {}\n  servo: {}\n  supervisor: {}\n");
+  EXPECT_NE(e.find("services.servo"), std::string::npos) << e;
+  EXPECT_NE(e.find("no_servo_design"), std::string::npos) << e;
+  EXPECT_EQ(error_of("design-rate-ideal", "graph: {rate: 500}\nservices:\n  sim: {}\n  servo: {controller: ideal}\n  supervisor: {}\n"), "");
+  EXPECT_EQ(error_of("design-rate-ok", "graph: {rate: 1000}\nservices:\n  sim: {}\n  servo: {}\n  supervisor: {}\n"), "");
+}
+
 }  // namespace
 }  // namespace hdrive::service

@@ -300,8 +300,9 @@ DeploymentConfig load_deployment(const std::string& path) {
   settings_of(telemetry, "telemetry");
   telemetry.finish();
 
-  // The schedule once the whole file is read (controller, current limit): refused before any
-  // process starts, by the rules the services apply.
+  // The configured tunables and the schedule once the whole file is read (controller, current
+  // limit): refused before any process starts, by the rules a live set obeys.
+  if (const auto r = sim::configured_refusal(c)) services.fail(r->service, r->message);
   try {
     sim::validate_schedule(c);
   } catch (const std::invalid_argument& e) {

@@ -101,6 +101,31 @@ nodes::SupervisorNodeConfig supervisor_node_config(const SimulationConfig& c) {
   return s;
 }
 
+namespace {
+
+/// One table's configured values as one request against its defaults, the service idle.
+std::optional<ConfiguredRefusal> refusal_of(const tuning::ServiceTable& table, const tuning::ParamValues& configured,
+                                            const tuning::Context& context) {
+  std::vector<tuning::NamedValue> request;
+  for (std::size_t i = 0; i < table.params.size(); ++i) request.push_back({std::string(table.params[i].name), configured[i]});
+  tuning::ParamValues out;
+  const tuning::Verdict v = tuning::validate(table, table.defaults(), request, context, out);
+  if (v.ok()) return std::nullopt;
+  return ConfiguredRefusal{std::string(table.service), v.message()};
+}
+
+}  // namespace
+
+std::optional<ConfiguredRefusal> configured_refusal(const SimulationConfig& c) {
+  const nodes::SupervisorNodeConfig sup = supervisor_node_config(c);
+  tuning::Context sup_context;
+  sup_context.sample_period = sup.controller.sample_period;
+  if (auto r = refusal_of(tuning::supervisor_table(), nodes::supervisor_params(sup), sup_context)) return r;
+  if (c.controller != ControllerKind::vimfc) return std::nullopt;  // the servo's tunables act only in its loops
+  const nodes::ServoNodeConfig servo = servo_node_config(c);
+  return refusal_of(tuning::servo_table(), nodes::servo_params(servo), nodes::servo_context(servo, sim_node_config(c).current_limit));
+}
+
 void validate_schedule(const SimulationConfig& c) {
   const auto g = schedule_of(c);
   (void)nodes::prepare_supervisor_schedule(supervisor_node_config(c), g);

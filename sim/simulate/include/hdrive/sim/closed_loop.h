@@ -77,6 +77,16 @@ struct SampleRecord {
 [[nodiscard]] nodes::ServoNodeConfig servo_node_config(const SimulationConfig& config);
 [[nodiscard]] nodes::SupervisorNodeConfig supervisor_node_config(const SimulationConfig& config);
 
+/// A configured tunable a live set would be refused (issue 13: configuration and wire, one
+/// validation): the service and the verdict ("refused (not_hurwitz): k1: ...").
+struct ConfiguredRefusal {
+  std::string service;
+  std::string message;
+};
+/// The supervisor's and the servo's configured values through the rules of a live set, as one
+/// request against the table's defaults with the service idle; nullopt when they pass.
+[[nodiscard]] std::optional<ConfiguredRefusal> configured_refusal(const SimulationConfig& config);
+
 /// Validates config.schedule as ClosedLoop will (throws std::invalid_argument with the first
 /// refusal: rule and reason).
 void validate_schedule(const SimulationConfig& config);
