@@ -155,6 +155,9 @@ TEST(DeploymentTuning, ConfiguredValuesObeyTheRulesOfALiveSet) {
   EXPECT_NE(e.find("no_servo_design"), std::string::npos) << e;
   EXPECT_EQ(error_of("design-rate-ideal", "graph: {rate: 500}\nservices:\n  sim: {}\n  servo: {controller: ideal}\n  supervisor: {}\n"), "");
   EXPECT_EQ(error_of("design-rate-ok", "graph: {rate: 1000}\nservices:\n  sim: {}\n  servo: {}\n  supervisor: {}\n"), "");
+  const std::string t = error_of("telemetry-rate", "graph: {rate: 500}\nservices:\n  sim: {}\n  telemetry: {rate: 800}\n");
+  EXPECT_NE(t.find("services.telemetry.rate"), std::string::npos) << t;
+  EXPECT_NE(t.find("above_loop_rate"), std::string::npos) << t;
 }
 
 }  // namespace

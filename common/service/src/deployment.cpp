@@ -302,7 +302,16 @@ DeploymentConfig load_deployment(const std::string& path) {
 
   // The configured tunables and the schedule once the whole file is read (controller, current
   // limit): refused before any process starts, by the rules a live set obeys.
-  if (const auto r = sim::configured_refusal(c)) services.fail(r->service, r->message);
+  if (const auto r = sim::configured_refusal(c, lists_in(d.services, "supervisor"), lists_in(d.services, "servo")))
+    services.fail(r->service, r->message);
+  {
+    tuning::ParamValues v = tuning::telemetry_table().defaults();
+    v[tuning::telemetry_param::rate] = d.telemetry_rate;
+    tuning::Context loop;
+    loop.sample_period = 1.0 / d.simulation.rate;
+    if (const tuning::Verdict r = tuning::validate_configured(tuning::telemetry_table(), v, loop); !r.ok())
+      telemetry.fail("rate", r.message());
+  }
   try {
     sim::validate_schedule(c);
   } catch (const std::invalid_argument& e) {

@@ -245,6 +245,13 @@ bool changes_idle_only(const ServiceTable& table, const ParamValues& a, const Pa
   return false;
 }
 
+Verdict validate_configured(const ServiceTable& table, const ParamValues& configured, const Context& context) {
+  std::vector<NamedValue> request;
+  for (std::size_t i = 0; i < table.params.size(); ++i) request.push_back({std::string(table.params[i].name), configured[i]});
+  ParamValues out;
+  return validate(table, table.defaults(), request, context, out);
+}
+
 Verdict validate(const ServiceTable& table, const ParamValues& current, std::span<const NamedValue> request,
                  const Context& context, ParamValues& out) {
   ParamValues candidate = current;

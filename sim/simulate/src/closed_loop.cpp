@@ -103,25 +103,24 @@ nodes::SupervisorNodeConfig supervisor_node_config(const SimulationConfig& c) {
 
 namespace {
 
-/// One table's configured values as one request against its defaults, the service idle.
 std::optional<ConfiguredRefusal> refusal_of(const tuning::ServiceTable& table, const tuning::ParamValues& configured,
                                             const tuning::Context& context) {
-  std::vector<tuning::NamedValue> request;
-  for (std::size_t i = 0; i < table.params.size(); ++i) request.push_back({std::string(table.params[i].name), configured[i]});
-  tuning::ParamValues out;
-  const tuning::Verdict v = tuning::validate(table, table.defaults(), request, context, out);
+  const tuning::Verdict v = tuning::validate_configured(table, configured, context);
   if (v.ok()) return std::nullopt;
   return ConfiguredRefusal{std::string(table.service), v.message()};
 }
 
 }  // namespace
 
-std::optional<ConfiguredRefusal> configured_refusal(const SimulationConfig& c) {
+std::optional<ConfiguredRefusal> configured_refusal(const SimulationConfig& c, bool supervisor, bool servo_loops) {
   const nodes::SupervisorNodeConfig sup = supervisor_node_config(c);
   tuning::Context sup_context;
   sup_context.sample_period = sup.controller.sample_period;
-  if (auto r = refusal_of(tuning::supervisor_table(), nodes::supervisor_params(sup), sup_context)) return r;
-  if (c.controller != ControllerKind::vimfc) return std::nullopt;  // the servo's tunables act only in its loops
+  if (supervisor) {
+    if (auto r = refusal_of(tuning::supervisor_table(), nodes::supervisor_params(sup), sup_context)) return r;
+  }
+  // The servo's tunables act only in its loops.
+  if (!servo_loops || c.controller != ControllerKind::vimfc) return std::nullopt;
   const nodes::ServoNodeConfig servo = servo_node_config(c);
   return refusal_of(tuning::servo_table(), nodes::servo_params(servo), nodes::servo_context(servo, sim_node_config(c).current_limit));
 }

@@ -145,6 +145,10 @@ enum : std::size_t { rate, count };
 [[nodiscard]] Verdict validate(const ServiceTable& table, const ParamValues& current,
                                std::span<const NamedValue> request, const Context& context, ParamValues& out);
 
+/// A service's configured values (every parameter of `table`, table order) as one request
+/// against the table's defaults: the rules a live set obeys apply to the configuration too.
+[[nodiscard]] Verdict validate_configured(const ServiceTable& table, const ParamValues& configured, const Context& context);
+
 /// True when any idle-only parameter differs between a and b.
 [[nodiscard]] bool changes_idle_only(const ServiceTable& table, const ParamValues& a, const ParamValues& b);
 

@@ -83,9 +83,11 @@ struct ConfiguredRefusal {
   std::string service;
   std::string message;
 };
-/// The supervisor's and the servo's configured values through the rules of a live set, as one
-/// request against the table's defaults with the service idle; nullopt when they pass.
-[[nodiscard]] std::optional<ConfiguredRefusal> configured_refusal(const SimulationConfig& config);
+/// The supervisor's and (vimfc) the servo's configured values through the rules of a live set,
+/// as one request against the table's defaults with the service idle; nullopt when they pass.
+/// `supervisor`, `servo`: whether that service runs (a graph may list only some).
+[[nodiscard]] std::optional<ConfiguredRefusal> configured_refusal(const SimulationConfig& config, bool supervisor = true,
+                                                                  bool servo = true);
 
 /// Validates config.schedule as ClosedLoop will (throws std::invalid_argument with the first
 /// refusal: rule and reason).
