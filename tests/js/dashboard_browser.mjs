@@ -60,7 +60,9 @@ try {
   // The longest window: more samples than pixels, drawn as min/max pairs per pixel.
   out.step = "10 min window";
   await page.select("#window", "600");
-  await page.waitForFunction(() => window.hdrivePlots.every((p) => p.shown > 0 && p.shown < window.hdriveDashboard.cols[0].length),
+  // Wait for more than two samples per pixel (a loaded machine may not have them yet).
+  await page.waitForFunction(() => window.hdrivePlots.every((p) => p.shown > 0 && p.shown < window.hdriveDashboard.cols[0].length &&
+                                                                 2 * p.plot.bbox.width / devicePixelRatio + 2 < window.hdriveDashboard.cols[0].length),
     { timeout: 90000 });
   out.long = await page.evaluate(() => ({ samples: window.hdriveDashboard.cols[0].length,
     plots: window.hdrivePlots.map((p) => ({ shown: p.shown, width: p.plot.bbox.width / devicePixelRatio })) }));

@@ -235,7 +235,9 @@ def live_tuning(g, c):
     happened at the boundary before S, nowhere else) and an unchanged run up to S-1; and at S each
     motor's current differs from the unchanged run's by no more than |D_new - D_old| |e_S - e_S-1|
     (ServoFilter::retune; D, the direct feed-through, from `hdrive analyze servo-design`)."""
-    duration = 90.0  # lockstep runs ~2x real time here: the dozen hdrive param calls fit well inside
+    # Lockstep runs 5-12x real time here since the logger paces it with a window of 198 samples
+    # (docs/transport.md): 400 simulated s leave the dozen hdrive param calls 30 s or more.
+    duration = 400.0
     hdrive = os.path.join(g.bin, "hdrive")
     db = os.path.join(g.work, "live.db")
     cfg = write_config(os.path.join(g.work, "live.yaml"), g.domain, "lockstep", "periodic", duration, db)
