@@ -283,8 +283,12 @@ def live_tuning(g, c):
     c.check([(r[1], r[2], r[3], r[4], r[5]) for r in rows] == [(S, "servo", "crossover_hz", 30.0, 40.0),
                                                               (S, "servo", "phase_margin_deg", 40.0, 45.0)],
             "the log has the two changes at sample %d and nothing of the refused sets (%s)" % (S, rows))
+    # A set taken at the boundary between samples S-1 and S (the loop idle between them) carries
+    # the t of S-1, one taken on S's arrival the t of S: either is the boundary before S.
     t_S = log.one("SELECT t FROM measured_state WHERE seq = ?", S)
-    c.check(all(r[0] == t_S and r[6].startswith("hdrive param") for r in rows), "stamped with t of sample %d and who asked" % S)
+    t_before = log.one("SELECT t FROM measured_state WHERE seq = ?", S - 1)
+    c.check(all(r[0] in (t_before, t_S) and r[6].startswith("hdrive param") for r in rows),
+            "stamped with the t of the boundary before sample %d (%s or %s) and who asked" % (S, t_before, t_S))
     args = ["--set-at", "%d:servo.crossover_hz=40" % S, "--set-at", "%d:servo.phase_margin_deg=45" % S]
     same_tables(c, log, simulate(g, "live-set-at", "periodic", duration, args=args), "graph vs hdrive simulate --set-at S")
     plain = simulate(g, "live-plain", "periodic", duration)
