@@ -141,11 +141,7 @@ int dashboard(int argc, const char* const* argv) {
       "Transport flags: --domain N  --peer ADDR (repeatable)  --multicast on|off  --interface IF\n"
       "  --partition P  --shm on|off|auto  --transport-config FILE; or HDRIVE_DOMAIN, ... (docs/transport.md).\n"
       "docs/dashboard.md describes the page and its protocol.");
-  {
-    std::vector<const char*> v{p.program().c_str()};
-    for (const auto& a : rest) v.push_back(a.c_str());
-    if (const auto r = p.parse(static_cast<int>(v.size()), v.data()); !r.run) return r.exit_code;
-  }
+  if (const auto r = parse_rest(p, rest); !r.run) return r.exit_code;
   if (!is_loopback_address(bind) && token.empty()) {
     std::fprintf(stderr, "hdrive dashboard: --bind %s is reachable from other hosts: give --token T\n", bind.c_str());
     return 2;

@@ -104,9 +104,7 @@ int play(int argc, const char* const* argv) {
   p.flag("quiet", &quiet, "no progress line");
   p.epilog("Example: hdrive log play run.db --speed 4 --topics measured_state,plant_truth --domain 7\n"
            "Transport flags as for hdrive echo (--domain N, --shm on|off|auto, ...).");
-  std::vector<const char*> v{"hdrive log play"};
-  for (const auto& a : rest) v.push_back(a.c_str());
-  if (const auto r = p.parse(static_cast<int>(v.size()), v.data()); !r.run) return r.exit_code;
+  if (const auto r = parse_rest(p, rest); !r.run) return r.exit_code;
 
   const log::LogReader reader(file);
   const std::vector<std::string> wanted = split_list(topics);
