@@ -104,7 +104,8 @@ int run_servo(service::ServiceContext& ctx) {
         tuning::Context c = tuning_context;
         c.running = running;
         return nodes::prepare_servo_tuning(node_config, in_force, request, c, out);
-      });
+      },
+      service::schedule_horizon(d.simulation.rate));
   auto apply_tuning = [&](const nodes::ServoTuning& t, std::uint64_t seq, double time) { return node.apply(t, seq, time); };
   const nodes::SupervisorNodeConfig limits = sim::supervisor_node_config(d.simulation);
   ServoIo io(*ctx.participant);

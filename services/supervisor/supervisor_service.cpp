@@ -118,7 +118,8 @@ int run_supervisor(service::ServiceContext& ctx) {
         c.running = running;
         c.sample_period = period;
         return nodes::prepare_supervisor_tuning(in_force, request, c, out);
-      });
+      },
+      service::schedule_horizon(d.simulation.rate));
   auto apply_tuning = [&](const nodes::SupervisorTuning& t, std::uint64_t seq, double time) {
     return node.apply(t, seq, time);
   };
@@ -208,7 +209,10 @@ int run_supervisor(service::ServiceContext& ctx) {
       ctx.status->set_detail(nodes::state_name(last_state));
       if (last_state == signals::SupervisorState::fault) {
         ctx.status->set_fault(1, "supervisor fault latched (see hdrive/event); send reset");
-        ctx.status->post_event(signals::Severity::error, 1, "fault latched", m.t);
+        // The cause in the event itself: the log of a run that faulted must say why.
+        char message[160];
+        std::snprintf(message, sizeof message, "fault latched: %s", node.fault_reason().c_str());
+        ctx.status->post_event(signals::Severity::error, 1, message, m.t);
       } else {
         ctx.status->set_fault(0, nodes::state_name(last_state));
       }

@@ -48,7 +48,8 @@ int run_telemetry(service::ServiceContext& ctx) {
         c.running = running;
         c.sample_period = loop_period;
         return tuning::validate(tuning::telemetry_table(), now, request, c, out.values);
-      });
+      },
+      service::schedule_horizon(d.simulation.rate));
   std::uint64_t last_seq = 0;
   double last_t = 0.0;
   auto apply_rate = [&](const RateTuning& t, std::uint64_t seq, double time) {

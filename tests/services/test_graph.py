@@ -730,7 +730,7 @@ def intruder_checks(c, log, mode, sim_out):
         c.check(held == 0, "%s: no current held after the trip at t = %.4f (%d samples)" % (mode, t, held))
         flagged = log.one("SELECT COUNT(*) FROM measured_state WHERE t > ? + 0.001 AND (flags & 32) = 0", t)
         c.check(flagged == 0, "%s: measured_state flags the tripped gate after t = %.4f (%d samples without)" % (mode, t, flagged))
-        sup = log.one("SELECT COUNT(*) FROM event WHERE message = 'supervisor: fault latched' AND t >= ?", t)
+        sup = log.one("SELECT COUNT(*) FROM event WHERE message LIKE 'supervisor: fault latched:%' AND t >= ?", t)
         c.check(sup >= 1, "%s: the supervisor latched a fault after the trip" % mode)
     tally = [line for line in sim_out.splitlines() if "current commands:" in line]
     c.check(len(tally) == 1 and " 0 foreign_writer" not in tally[0] and "TRIPPED" in tally[0],

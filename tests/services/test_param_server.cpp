@@ -40,7 +40,8 @@ struct Rig {
         tuning::Context c = nodes::servo_context(config, 5.0);
         c.running = running;
         return nodes::prepare_servo_tuning(config, in_force, request, c, out);
-      }};
+      },
+      service::schedule_horizon(2000.0)};
   transport::Participant client_side{d.transport};
   transport::Writer<Wire<signals::ParameterRequest>> requests{client_side};
   transport::Reader<Wire<signals::ParameterAnswer>> answers{client_side};
@@ -63,6 +64,15 @@ struct Rig {
     r.value0 = v0;
     r.value1 = v1;
     r.at_sample = at_sample;
+    test::send(requests, r);
+    return r;
+  }
+  signals::ParameterRequest get(const std::string& names, std::uint64_t request_id) {
+    signals::ParameterRequest r;
+    r.request_id = request_id;
+    r.service.assign("servo");
+    r.op = signals::ParameterOp::get;
+    r.names.assign(names);
     test::send(requests, r);
     return r;
   }
@@ -168,12 +178,7 @@ TEST(ParamServer, RefusalsAnswerAtOnceAndGetAnswersTheValuesInForce) {
   ASSERT_TRUE(a);
   EXPECT_FALSE(a->accepted);
   EXPECT_EQ(std::string(a->rule.view()), "above_hardware_limit");
-  signals::ParameterRequest get;
-  get.request_id = 99;
-  get.service.assign("servo");
-  get.op = signals::ParameterOp::get;
-  get.names.assign("current_limit,setpoint_timeout");
-  test::send(rig.requests, get);
+  signals::ParameterRequest get = rig.get("current_limit,setpoint_timeout", 99);
   const auto g1 = test::next<signals::ParameterAnswer>(rig.answers);
   const auto g2 = test::next<signals::ParameterAnswer>(rig.answers);
   ASSERT_TRUE(g1 && g2);
@@ -186,6 +191,52 @@ TEST(ParamServer, RefusalsAnswerAtOnceAndGetAnswersTheValuesInForce) {
   const auto bad = test::next<signals::ParameterAnswer>(rig.answers);
   ASSERT_TRUE(bad);
   EXPECT_EQ(std::string(bad->rule.view()), "unknown_name");
+}
+
+// Hostile numbering on the parameter topic (issue 12): before, a set for a far-off sample held the
+// server's thread until the loop got there, so no get or set of that service was ever answered
+// again. Now the thread goes on while a set waits, and a set further ahead than the horizon is
+// refused at once.
+TEST(ParamServer, ASetForAFarSampleIsRefusedAndAWaitingSetBlocksNothingButSets) {
+  Rig rig;
+  rig.server.at_boundary(1000, 0.5, rig.node.params(), [&](const nodes::ServoTuning& t, std::uint64_t s, double time) {
+    return rig.node.apply(t, s, time);
+  });
+  const std::uint64_t horizon = service::schedule_horizon(2000.0);
+  for (const std::uint64_t at : {std::uint64_t{1000} + horizon + 1, std::uint64_t{1} << 63, ~std::uint64_t{0}}) {
+    const auto req = rig.set("current_limit", 3.0, 0.0, at);
+    const auto a = test::next<signals::ParameterAnswer>(rig.answers);
+    ASSERT_TRUE(a) << at;
+    EXPECT_EQ(a->request_id, req.request_id);
+    EXPECT_FALSE(a->accepted);
+    EXPECT_EQ(std::string(a->rule.view()), "too_far_ahead") << at;
+    EXPECT_EQ(a->value, 5.0) << "the answer carries the value in force";
+  }
+  // At the horizon itself: accepted, and it waits for its sample.
+  const auto waiting = rig.set("current_limit", 3.0, 0.0, 1000 + horizon);
+  const auto validated = test::next<signals::ParameterAnswer>(rig.answers);
+  ASSERT_TRUE(validated);
+  EXPECT_TRUE(validated->accepted);
+  EXPECT_FALSE(validated->in_force);
+  // Meanwhile a get is answered and another set is busy, naming the one it waits behind.
+  (void)rig.get("current_limit", 500);
+  const auto g = test::next<signals::ParameterAnswer>(rig.answers);
+  ASSERT_TRUE(g) << "a get is answered while a set waits";
+  EXPECT_EQ(g->request_id, 500u);
+  EXPECT_EQ(g->value, 5.0);
+  (void)rig.set("current_limit", 4.0);
+  const auto busy = test::next<signals::ParameterAnswer>(rig.answers);
+  ASSERT_TRUE(busy);
+  EXPECT_EQ(std::string(busy->rule.view()), "busy");
+  EXPECT_NE(std::string(busy->detail.view()).find("request " + std::to_string(waiting.request_id)), std::string::npos)
+      << busy->detail.view();
+  // The waiting one is applied when the loop reaches its sample.
+  const auto applied = rig.boundary_until_answer(1000 + horizon);
+  ASSERT_TRUE(applied);
+  EXPECT_TRUE(applied->accepted);
+  EXPECT_TRUE(applied->in_force);
+  EXPECT_EQ(applied->request_id, waiting.request_id);
+  EXPECT_EQ(rig.node.params()[tuning::servo_param::current_limit], 3.0);
 }
 
 }  // namespace

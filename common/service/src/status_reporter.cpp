@@ -54,7 +54,11 @@ void StatusReporter::post_event(signals::Severity severity, std::uint32_t code, 
     events_dropped_.fetch_add(1);
     return;
   }
-  ring_[head % kEvents] = {severity, code, message, t};
+  PendingEvent& e = ring_[head % kEvents];
+  e.severity = severity;
+  e.code = code;
+  e.t = t;
+  std::snprintf(e.message.data(), e.message.size(), "%s", message);
   head_.store(head + 1, std::memory_order_release);
 }
 
@@ -69,7 +73,7 @@ void StatusReporter::drain_events() {
     ev.service_id = id_;
     ev.severity = e.severity;
     ev.code = e.code;
-    ev.message.assign(std::string(name_) + ": " + e.message);
+    ev.message.assign(std::string(name_) + ": " + e.message.data());
     events_.publish(ev);
   }
 }

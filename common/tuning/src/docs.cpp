@@ -70,6 +70,7 @@ constexpr const char* kRules = R"(
 | `above_loop_rate` | telemetry faster than the loop |
 | `too_late` | `at_sample` names a sample already served |
 | `busy` | another set of this service is pending, or the values changed since it was validated |
+| `too_far_ahead` | `at_sample` more than an hour of samples after the last one served |
 )";
 
 std::string cell(std::string_view s) {

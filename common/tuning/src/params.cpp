@@ -110,10 +110,11 @@ Verdict check_telemetry(const ParamValues& c, const Context& ctx) {
   return {};
 }
 
-constexpr std::array<const char*, 15> kRuleNames{
+constexpr std::array<const char*, 16> kRuleNames{
     "ok",           "unknown_service", "unknown_name",   "repeated_name",        "not_finite",
     "wrong_type",   "out_of_bounds",   "not_while_running", "not_hurwitz",       "outside_travel",
-    "above_hardware_limit", "no_servo_design", "above_loop_rate", "too_late",    "busy"};
+    "above_hardware_limit", "no_servo_design", "above_loop_rate", "too_late",    "busy",
+    "too_far_ahead"};
 
 }  // namespace
 

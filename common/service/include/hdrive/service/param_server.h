@@ -8,7 +8,10 @@
 //        goes to hdrive/parameter_change (the log's parameter_change table).
 // The set is applied only if the values in force are still the ones it was validated against
 // (a scheduled change in between: refused as busy), so a set is never applied half or on top of
-// values it did not see.
+// values it did not see. The thread never waits for the loop: while a set is pending it goes on
+// answering list and get (and refuses other sets as busy), and a set for a sample further ahead
+// than `max_ahead` samples of the last one served is refused at once (too_far_ahead), so no
+// request, however numbered, can leave the service's parameters unanswerable for long.
 #pragma once
 
 #include <array>
@@ -16,6 +19,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <thread>
@@ -33,6 +37,11 @@ namespace hdrive::service {
 /// The i-th value of a request (value0..value7).
 [[nodiscard]] double request_value(const signals::ParameterRequest& r, std::size_t i);
 inline constexpr std::size_t kMaxRequestValues = 8;
+/// How far ahead a set may be scheduled: an hour of samples at `rate_hz` (the longest runs, soaks,
+/// are an hour; a larger at_sample is a mistake or an attack, refused as too_far_ahead).
+[[nodiscard]] constexpr std::uint64_t schedule_horizon(double rate_hz) noexcept {
+  return static_cast<std::uint64_t>(3600.0 * rate_hz);
+}
 
 /// Values written by one thread (the loop) and read by another without locks (a seqlock over
 /// atomics: the reader retries while a write is under way).
@@ -68,9 +77,12 @@ class ParamServer {
   using Prepare = std::function<tuning::Verdict(const tuning::ParamValues&, std::span<const tuning::NamedValue>,
                                                 bool running, Tuning& out)>;
 
+  /// `max_ahead`: the furthest a set's at_sample may lie beyond the last sample served
+  /// (schedule_horizon(rate)).
   ParamServer(transport::Participant& p, const tuning::ServiceTable& table, const tuning::ParamValues& initial,
-              Prepare prepare)
-      : requests_(p), answers_(p), changes_(p), table_(table), in_force_(initial), prepare_(std::move(prepare)) {
+              Prepare prepare, std::uint64_t max_ahead)
+      : requests_(p), answers_(p), changes_(p), table_(table), in_force_(initial), prepare_(std::move(prepare)),
+        max_ahead_(max_ahead) {
     thread_ = std::thread([this] { run(); });
   }
   ~ParamServer() {
@@ -88,6 +100,7 @@ class ParamServer {
   template <class Apply>
   void at_boundary(std::uint64_t seq, double t, const tuning::ParamValues& current, Apply&& apply,
                    bool immediate_only = false) noexcept {
+    if (seq > last_seq_.load(std::memory_order_relaxed)) last_seq_.store(seq, std::memory_order_relaxed);
     const Posted* p = box_.pending();
     if (p == nullptr) return;
     if (p->at_sample != 0 && (immediate_only || seq < p->at_sample)) return;
@@ -128,6 +141,11 @@ class ParamServer {
     Tuning tuning{};
     tuning::ParamValues base{};
     std::uint64_t at_sample = 0;
+  };
+  /// The set whose Posted waits in the mailbox for the loop.
+  struct Waiting {
+    signals::ParameterRequest request;
+    std::vector<std::string> names;
   };
 
   signals::ParameterAnswer answer_for(const signals::ParameterRequest& r, std::size_t index, std::uint32_t count,
@@ -193,6 +211,22 @@ class ParamServer {
     }
     std::vector<tuning::NamedValue> items;
     for (std::size_t i = 0; i < names.size(); ++i) items.push_back({names[i], request_value(r, i)});
+    const std::uint64_t last = last_seq_.load(std::memory_order_relaxed);
+    if (r.at_sample > last && r.at_sample - last > max_ahead_) {
+      refuse(r, tuning::Verdict{tuning::Rule::too_far_ahead, names.front(),
+                                "sample " + std::to_string(r.at_sample) + " is more than " + std::to_string(max_ahead_) +
+                                    " samples after the last one served (" + std::to_string(last) + ")"});
+      return;
+    }
+    if (waiting_) {
+      refuse(r, tuning::Verdict{tuning::Rule::busy, "",
+                                "request " + std::to_string(waiting_->request.request_id) + " of '" +
+                                    std::string(waiting_->request.client.view()) + "' is pending" +
+                                    (waiting_->request.at_sample != 0
+                                         ? " (for sample " + std::to_string(waiting_->request.at_sample) + ")"
+                                         : std::string())});
+      return;
+    }
     Posted posted;
     posted.base = in_force_.load();
     posted.at_sample = r.at_sample;
@@ -219,11 +253,19 @@ class ParamServer {
       ans.detail.assign("validated; applied at the next cycle boundary (or before sample at_sample)");
       answers_.publish(ans);
     }
-    std::optional<tuning::Applied> a;
-    while (!(a = box_.take_answer())) {
-      if (stop_.load()) return;  // the loop is gone; the request stays unanswered
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
-    }
+    waiting_ = Waiting{r, names};
+  }
+
+  /// The loop's answer to the waiting set, once it gave one: the values in force (or the
+  /// refusal) for the client, the change messages for the log.
+  void finish_waiting() {
+    if (!waiting_) return;
+    const std::optional<tuning::Applied> a = box_.take_answer();
+    if (!a) return;
+    const Waiting w = std::move(*waiting_);
+    waiting_.reset();
+    const signals::ParameterRequest& r = w.request;
+    const std::vector<std::string>& names = w.names;
     if (a->rule != tuning::Rule::ok) {
       refuse(r, tuning::Verdict{a->rule, names.front(),  // the answer carries its value, still in force
                                 a->rule == tuning::Rule::too_late
@@ -233,6 +275,7 @@ class ParamServer {
                                                                 : "an idle-only parameter while the service runs"});
       return;
     }
+    const auto count = static_cast<std::uint32_t>(names.size());
     for (std::size_t i = 0; i < names.size(); ++i) {
       signals::ParameterAnswer ans = answer_for(r, *table_.find(names[i]), count, a->after);
       ans.index = static_cast<std::uint32_t>(i);
@@ -272,7 +315,9 @@ class ParamServer {
     std::vector<signals::ParameterRequest> batch;
     while (!stop_.load()) {
       publish_scheduled();
-      if (!requests_.wait(std::chrono::milliseconds(10))) continue;
+      finish_waiting();
+      // While a set waits for the loop, poll its answer every 200 us (a boundary is a sample away).
+      if (!requests_.wait(waiting_ ? std::chrono::microseconds(200) : std::chrono::microseconds(10000))) continue;
       batch.clear();
       requests_.take_each([&](const signals::ParameterRequest& r) {
         if (r.service.view() == table_.service) batch.push_back(r);
@@ -287,6 +332,9 @@ class ParamServer {
   const tuning::ServiceTable& table_;
   SharedValues in_force_;
   Prepare prepare_;
+  const std::uint64_t max_ahead_;
+  std::atomic<std::uint64_t> last_seq_{0};  // the last sample the loop reached a boundary of
+  std::optional<Waiting> waiting_;          // the server thread's own
   tuning::Mailbox<Posted, tuning::Applied> box_;
   std::atomic<bool> running_{false};
   // Scheduled changes from the loop (single producer, single consumer).

@@ -52,7 +52,8 @@ class StatusReporter {
   void set_fault(std::uint32_t code, const char* detail) noexcept;
   void set_detail(const char* detail) noexcept { detail_.store(detail); }
   void publish_stats(const runtime::LoopStatsSnapshot& s) noexcept;
-  /// Queues an event; `message` must be a string literal. Dropped (and counted) when full.
+  /// Queues an event; `message` is copied (up to 127 bytes), so it may be a local buffer.
+  /// Dropped (and counted) when full.
   void post_event(signals::Severity severity, std::uint32_t code, const char* message, double t) noexcept;
 
   /// Publishes once more (final lifecycle) and stops the thread.
@@ -63,8 +64,8 @@ class StatusReporter {
   struct PendingEvent {
     signals::Severity severity;
     std::uint32_t code;
-    const char* message;
     double t;
+    std::array<char, 128> message;  // copied: the loop may format the cause into a buffer of its own
   };
   struct EndpointWatch {
     double first_seen = 0.0;

@@ -74,6 +74,7 @@ enum class Rule : std::uint8_t {
   above_loop_rate,
   too_late,  ///< "at sample k" with k already served
   busy,      ///< another request is still pending for this service
+  too_far_ahead,  ///< "at sample k" more than an hour of samples after the last one served
 };
 
 /// "out_of_bounds", ...: the rule's stable name (wire, CLI, tests).
