@@ -1,27 +1,35 @@
 // hdrive dashboard: attaches to the graph on a DDS domain like hdrive echo and serves one page
 // (services/hdrive/dashboard/) with live plots of hdrive/telemetry, the service table, the event
-// list and the operator commands. Three threads of its own, none in the graph's loops:
+// list, the operator commands and the parameter panel; on the same port it speaks the Foxglove
+// WebSocket protocol (foxglove_channels.h). Four threads of its own, none in the graph's loops:
 //   main:     polls the DDS readers every 5 ms and posts what it took to the I/O thread;
 //   I/O:      the HTTP + WebSocket server (dashboard_server.h): state, JSON, per-client queues;
 //   command:  sends queued operator commands through OperatorClient (as hdrive cmd) and posts
-//             each answer back, so a command waiting for its ack never stalls the plots.
-// It only reads DDS and sends operator commands; the supervisor checks them as it checks hdrive cmd.
+//             each answer back, so a command waiting for its ack never stalls the plots;
+//   param:    runs parameter requests through ParamClient (as hdrive param) and posts the answers.
+// It only reads DDS, sends operator commands and parameter requests; the supervisor and the
+// services check them as they check hdrive cmd and hdrive param.
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
+#include <future>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <unistd.h>
 
+#include "dashboard_foxglove.h"
 #include "dashboard_server.h"
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/log/stop_signal.h"
 #include "hdrive/nodes/supervisor_node.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/signals/reflect.h"
+#include "hdrive/tuning/params.h"
 #include "operator_client.h"
+#include "param_client.h"
 #include "tool_transport.h"
 #include "subcommands.h"
 
@@ -31,24 +39,6 @@ namespace {
 using namespace std::chrono;
 using nlohmann::json;
 
-template <typename Field>
-json field_json(const Field& f) {
-  if constexpr (signals::is_text_v<Field>) {
-    return std::string(f.view());
-  } else if constexpr (std::is_enum_v<Field>) {
-    return static_cast<int>(f);
-  } else {
-    return f;
-  }
-}
-
-template <typename T>
-json object_json(const T& msg) {
-  json o = json::object();
-  signals::Reflect<T>::visit(msg, [&](const char* name, const char*, const char*, const auto& f) { o[name] = field_json(f); });
-  return o;
-}
-
 /// A telemetry sample as an array in field order (the page gets the names once, in hello).
 json row_json(const signals::Telemetry& msg) {
   json a = json::array();
@@ -56,7 +46,7 @@ json row_json(const signals::Telemetry& msg) {
   return a;
 }
 
-Message text(const json& j) { return std::make_shared<const std::string>(j.dump()); }
+Message text(const json& j) { return text_frame(j.dump()); }
 
 struct CommandRequest {
   std::uint64_t client = 0;
@@ -65,10 +55,11 @@ struct CommandRequest {
   std::string name, argument;
 };
 
-/// The command thread: one command at a time, in order, like a person at hdrive cmd.
-class CommandQueue {
+/// The command and param threads' work: one item at a time, in order, like a person at a terminal.
+template <class Item>
+class WorkQueue {
  public:
-  void push(CommandRequest r) {
+  void push(Item r) {
     {
       const std::lock_guard lock(mutex_);
       queue_.push_back(std::move(r));
@@ -76,11 +67,11 @@ class CommandQueue {
     cv_.notify_one();
   }
   /// Waits up to `timeout` for a request; nullopt on timeout or once closed.
-  std::optional<CommandRequest> pop(milliseconds timeout) {
+  std::optional<Item> pop(milliseconds timeout) {
     std::unique_lock lock(mutex_);
     cv_.wait_for(lock, timeout, [&] { return closed_ || !queue_.empty(); });
     if (closed_ || queue_.empty()) return std::nullopt;
-    CommandRequest r = std::move(queue_.front());
+    Item r = std::move(queue_.front());
     queue_.pop_front();
     return r;
   }
@@ -99,7 +90,7 @@ class CommandQueue {
  private:
   std::mutex mutex_;
   std::condition_variable cv_;
-  std::deque<CommandRequest> queue_;
+  std::deque<Item> queue_;
   bool closed_ = false;
 };
 
@@ -109,7 +100,7 @@ struct View {
   std::size_t history_max = 0;
   std::map<std::uint32_t, signals::ServiceStatus> services;
   std::deque<json> events, acks;
-  std::uint64_t telemetry_samples = 0, events_seen = 0;
+  std::uint64_t telemetry_samples = 0, events_seen = 0, telemetry_batches = 0;
 };
 
 constexpr std::size_t kEventsKept = 200;
@@ -121,22 +112,27 @@ int dashboard(int argc, const char* const* argv) {
   std::vector<std::string> rest;
   const auto tc = tool_transport(argc, argv, rest);
   std::string bind = "127.0.0.1", token, web = HDRIVE_DASHBOARD_DIR;
-  int port = 8080, queue = 256;
+  int port = 8080, queue = 256, sndbuf = 0;
   double history = 30.0, ack_timeout = 5.0;
   bool read_only = false;
   cli::ArgParser p("hdrive dashboard",
                    "Serves a web page showing the graph on this domain live: plots of hdrive/telemetry, the\n"
-                   "service table, the events, and buttons for the operator commands (sent as hdrive cmd sends\n"
-                   "them, checked by the supervisor). Binds 127.0.0.1 unless --bind says otherwise; any other\n"
-                   "address needs --token, which every request then carries (?token=T once, then a cookie).");
+                   "service table, the events, buttons for the operator commands (sent as hdrive cmd sends\n"
+                   "them, checked by the supervisor) and the live parameters (set as hdrive param sets them).\n"
+                   "Foxglove and Lichtblick connect to ws://HOST:PORT/ (Foxglove WebSocket protocol).\n"
+                   "Binds 127.0.0.1 unless --bind says otherwise; any other address needs --token, which\n"
+                   "every request then carries (?token=T once, then a cookie; Foxglove: ws://HOST:PORT/?token=T).");
   p.option("port", &port, "N", "TCP port (default 8080; 0: any free port, printed)", 0, 65535);
   p.option("bind", &bind, "ADDR", "address to listen on (default 127.0.0.1)");
   p.option("token", &token, "T", "secret every request must carry (required off localhost)");
   p.option("web", &web, "DIR", "the page's files (default: the source tree's services/hdrive/dashboard)");
   p.option("history", &history, "S", "telemetry a newly opened page gets at once (default 30 s)", 0.0, 600.0);
   p.option("client-queue", &queue, "N", "messages queued per browser before its new ones are dropped (default 256)", 4, 100000);
+  p.option("client-sndbuf", &sndbuf, "BYTES",
+           "kernel send buffer of each WebSocket (default 0: the system's, which grows to megabytes); small, a client "
+           "that stops reading fills it, and then its queue, within seconds (tests)", 0, 64 << 20);
   p.option("ack-timeout", &ack_timeout, "S", "how long a command waits for the supervisor's ack (default 5 s)", 0.1, 600.0);
-  p.flag("read-only", &read_only, "no operator commands from the page");
+  p.flag("read-only", &read_only, "no operator commands and no parameter sets (page and Foxglove)");
   p.epilog(
       "Transport flags: --domain N  --peer ADDR (repeatable)  --multicast on|off  --interface IF\n"
       "  --partition P  --shm on|off|auto  --transport-config FILE; or HDRIVE_DOMAIN, ... (docs/transport.md).\n"
@@ -156,7 +152,8 @@ int dashboard(int argc, const char* const* argv) {
   signals::Reflect<signals::Telemetry>::visit(none, [&](const char* name, const char* unit, const char* what, const auto&) {
     fields.push_back({{"name", name}, {"unit", unit}, {"description", what}});
   });
-  CommandQueue commands;
+  WorkQueue<CommandRequest> commands;
+  WorkQueue<std::function<void(ParamClient& page, ParamClient& foxglove)>> param_work;
   std::unique_ptr<DashboardServer> server;
   auto status_json = [&] {
     json services = json::array();
@@ -164,28 +161,81 @@ int dashboard(int argc, const char* const* argv) {
     return json{{"type", "status"}, {"services", services}, {"telemetry_samples", view.telemetry_samples}};
   };
   DashboardServer::Handlers handlers;
-  std::function<void(std::uint64_t, const std::string&)> handle_command;
-  handlers.on_connect = [&] {
+  std::function<void(std::uint64_t, const std::string&)> handle_message;
+  std::unique_ptr<FoxgloveBridge> foxglove;
+  handlers.on_connect = [&](std::uint64_t client, WsProtocol protocol) {
+    if (protocol == WsProtocol::foxglove) return foxglove->on_connect(client);
     json rows = json::array();
     for (const auto& s : view.history) rows.push_back(row_json(s));
     json hello{{"type", "hello"},
                {"domain", tc.domain},
+               {"client", client},
                {"commands", !read_only},
+               {"parameters", !read_only},
                {"telemetry_fields", fields},
+               {"telemetry_batch", view.telemetry_batches},
                {"history", rows},
                {"events", json(view.events)},
                {"acks", json(view.acks)}};
     return std::vector<Message>{text(hello), text(status_json())};
   };
-  handlers.on_message = [&](std::uint64_t client, const std::string& body) {
+  handlers.on_message = [&](std::uint64_t client, WsProtocol protocol, const std::string& body) {
+    if (protocol == WsProtocol::foxglove) return foxglove->on_message(client, body);
     try {
-      handle_command(client, body);
-    } catch (const json::exception&) {  // a field of the wrong type: not a command
+      handle_message(client, body);
+    } catch (const json::exception&) {  // a field of the wrong type: not a request
     }
   };
-  handle_command = [&](std::uint64_t client, const std::string& body) {
+  handlers.on_close = [&](std::uint64_t client) { foxglove->on_close(client); };
+  // The page's parameter panel: {"type": "param", "id", "op": list|get|set, "service", "names", "values"}.
+  auto handle_param = [&](std::uint64_t client, const json& m) {
+    const json id = m.contains("id") ? m["id"] : json();
+    ParamCall call;
+    call.service = m.value("service", "");
+    const std::string op = m.value("op", "");
+    call.op = op == "set" ? signals::ParameterOp::set : op == "get" ? signals::ParameterOp::get : signals::ParameterOp::list;
+    if (m.contains("names")) call.names = m["names"].get<std::vector<std::string>>();
+    if (m.contains("values")) call.values = m["values"].get<std::vector<double>>();
+    json reply{{"type", "param"}, {"id", id}, {"client", client}, {"op", op}, {"service", call.service}};
+    auto refuse_here = [&](const std::string& why) {
+      reply["accepted"] = false;
+      reply["message"] = why;
+      server->send_to(client, text(reply));
+    };
+    if (op != "list" && op != "get" && op != "set") return refuse_here("unknown op '" + op + "' (list, get, set)");
+    if (call.op == signals::ParameterOp::set && read_only) return refuse_here("the dashboard runs --read-only");
+    param_work.push([&, client, call, reply](ParamClient& pc, ParamClient&) mutable {
+      const ParamOutcome r = pc.call(call, duration_cast<milliseconds>(duration<double>(ack_timeout)));
+      reply["accepted"] = r.status == ParamOutcome::Status::answered;
+      reply["message"] = r.status == ParamOutcome::Status::answered ? "ok" : r.error;
+      if (r.status == ParamOutcome::Status::refused) {
+        reply["rule"] = std::string(r.refusal.rule.view());
+        reply["name"] = std::string(r.refusal.name.view());
+        reply["value_in_force"] = r.refusal.value;
+      }
+      if (call.op == signals::ParameterOp::set) {
+        reply["names"] = call.names;
+        reply["values"] = call.values;
+      }
+      json params = json::array();
+      for (const auto& a : r.answers) {
+        params.push_back({{"name", std::string(a.name.view())}, {"value", a.value}, {"unit", std::string(a.unit.view())},
+                          {"min", a.min}, {"max", a.max}, {"default", a.default_value}, {"live", a.live},
+                          {"sample", a.sample}, {"detail", std::string(a.detail.view())}});
+      }
+      reply["parameters"] = params;
+      server->post([&, client, reply, set = call.op == signals::ParameterOp::set] {
+        // Every open page shows a set's answer (as it shows every command's); list and get go back.
+        if (set) server->broadcast(text(reply));
+        else server->send_to(client, text(reply));
+      });
+    });
+  };
+  handle_message = [&](std::uint64_t client, const std::string& body) {
     const json m = json::parse(body, nullptr, false);
-    if (!m.is_object() || m.value("type", "") != "command") return;
+    if (!m.is_object()) return;
+    if (m.value("type", "") == "param") return handle_param(client, m);
+    if (m.value("type", "") != "command") return;
     const json id = m.contains("id") ? m["id"] : json();
     const std::string name = m.value("command", ""), argument = m.value("argument", "");
     auto refuse = [&](const std::string& why) {
@@ -201,11 +251,14 @@ int dashboard(int argc, const char* const* argv) {
   };
   try {
     server = std::make_unique<DashboardServer>(
-        DashboardServerOptions{bind, static_cast<unsigned short>(port), token, web, static_cast<std::size_t>(queue)}, handlers);
+        DashboardServerOptions{bind, static_cast<unsigned short>(port), token, web, static_cast<std::size_t>(queue), sndbuf}, handlers);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hdrive dashboard: %s\n", e.what());
     return 1;
   }
+  foxglove = std::make_unique<FoxgloveBridge>(*server, tc.domain, read_only, [&](std::function<void(ParamClient&)> work) {
+    param_work.push([work = std::move(work)](ParamClient&, ParamClient& fox) { work(fox); });
+  });
   server->start();
   std::printf("hdrive dashboard: http://%s:%u/ (domain %u)\n", bind.c_str(), server->port(), tc.domain);
   std::fflush(stdout);
@@ -236,6 +289,15 @@ int dashboard(int argc, const char* const* argv) {
     }
   });
 
+  std::thread param_thread([&] {
+    const std::string pid = std::to_string(getpid());
+    ParamClient page(participant, "hdrive dashboard (pid " + pid + ")");
+    ParamClient fox(participant, "foxglove (dashboard " + pid + ")");
+    while (!param_work.closed()) {
+      if (auto work = param_work.pop(milliseconds(200))) (*work)(page, fox);
+    }
+  });
+
   {
     service::Subscriber<signals::Telemetry> telemetry(participant);
     service::Subscriber<signals::ServiceStatus> status(participant);
@@ -252,7 +314,8 @@ int dashboard(int argc, const char* const* argv) {
       const bool status_due = steady_clock::now() >= next_status;
       if (status_due) next_status += milliseconds(500);
       if (samples->empty() && statuses->empty() && new_events->empty() && !status_due) continue;
-      server->post([&, samples, statuses, new_events, status_due] {
+      const auto receive_ns = static_cast<std::uint64_t>(duration_cast<nanoseconds>(system_clock::now().time_since_epoch()).count());
+      server->post([&, samples, statuses, new_events, status_due, receive_ns] {
         if (!samples->empty()) {
           json rows = json::array();
           for (const auto& s : *samples) {
@@ -264,10 +327,16 @@ int dashboard(int argc, const char* const* argv) {
             view.history.pop_front();
           }
           view.telemetry_samples += samples->size();
-          server->broadcast(text({{"type", "telemetry"}, {"rows", rows}}));
+          // batch: consecutive per message, so a page sees any message it was not sent.
+          server->broadcast(text({{"type", "telemetry"}, {"batch", ++view.telemetry_batches}, {"rows", rows}}));
+          foxglove->telemetry(*samples, receive_ns);
         }
-        for (const auto& s : *statuses) view.services[s.service_id] = s;
+        for (const auto& s : *statuses) {
+          view.services[s.service_id] = s;
+          foxglove->status(s, receive_ns);
+        }
         for (const auto& e : *new_events) {
+          foxglove->event(e, receive_ns);
           json j = object_json(e);
           view.events.push_back(j);
           if (view.events.size() > kEventsKept) view.events.pop_front();
@@ -277,6 +346,7 @@ int dashboard(int argc, const char* const* argv) {
         if (status_due) {
           server->broadcast(text(status_json()));
           for (const auto& c : server->clients()) {
+            if (c.protocol != WsProtocol::dashboard) continue;  // a Foxglove client gets only its protocol
             server->send_to(c.id, text({{"type", "client"}, {"id", c.id}, {"sent", c.sent}, {"dropped", c.dropped}, {"queued", c.queued}}));
           }
         }
@@ -284,7 +354,17 @@ int dashboard(int argc, const char* const* argv) {
     }
   }
   commands.close();
+  param_work.close();
   command_thread.join();
+  param_thread.join();
+  // The exit summary: what each connected client was sent and what it lost (its drops alone).
+  std::promise<std::vector<DashboardClientStats>> stats;
+  server->post([&] { stats.set_value(server->clients()); });
+  for (const auto& c : stats.get_future().get()) {
+    std::printf("hdrive dashboard: client %llu %s (%s): %llu sent, %llu dropped, %zu queued\n",
+                static_cast<unsigned long long>(c.id), c.peer.c_str(), c.protocol == WsProtocol::foxglove ? "foxglove" : "page",
+                static_cast<unsigned long long>(c.sent), static_cast<unsigned long long>(c.dropped), c.queued);
+  }
   server->stop();
   return 0;
 }

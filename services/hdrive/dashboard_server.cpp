@@ -136,7 +136,8 @@ struct DashboardServer::Impl : std::enable_shared_from_this<DashboardServer::Imp
     if (path == "/stats") {
       nlohmann::json clients = nlohmann::json::array();
       for (const auto& c : stats()) {
-        clients.push_back({{"id", c.id}, {"peer", c.peer}, {"queued", c.queued}, {"sent", c.sent}, {"dropped", c.dropped}});
+        clients.push_back({{"id", c.id}, {"peer", c.peer}, {"protocol", c.protocol == WsProtocol::foxglove ? "foxglove" : "dashboard"},
+                           {"queued", c.queued}, {"sent", c.sent}, {"dropped", c.dropped}});
       }
       return finish(http::status::ok, nlohmann::json{{"clients", clients}}.dump() + "\n", "application/json");
     }
@@ -153,7 +154,9 @@ struct DashboardServer::Impl : std::enable_shared_from_this<DashboardServer::Imp
 
   std::vector<DashboardClientStats> stats() const;
   void add(const std::shared_ptr<WsSession>& s);
-  void remove(std::uint64_t id) { sessions.erase(id); }
+  void remove(std::uint64_t id) {
+    if (sessions.erase(id) > 0 && handlers.on_close) handlers.on_close(id);
+  }
 
   void accept() {
     acceptor.async_accept([self = shared_from_this()](beast::error_code ec, tcp::socket socket) {
@@ -176,23 +179,52 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   void run(Request req) {
     beast::get_lowest_layer(ws_).expires_never();
     beast::get_lowest_layer(ws_).socket().set_option(tcp::no_delay(true));
+    if (server_.options.client_sndbuf > 0) {
+      boost::system::error_code ignored;  // a hint to the kernel; the queue bounds the rest
+      beast::get_lowest_layer(ws_).socket().set_option(net::socket_base::send_buffer_size(server_.options.client_sndbuf), ignored);
+    }
+    subprotocol_ = chosen_subprotocol(req);
+    if (!subprotocol_.empty()) protocol_ = WsProtocol::foxglove;
     // A page sends nothing unless a command: ping it at half the idle time (browsers answer),
     // and close a peer that has answered nothing for 300 s.
     auto timeout = websocket::stream_base::timeout::suggested(beast::role_type::server);
     timeout.keep_alive_pings = true;
     ws_.set_option(timeout);
     ws_.auto_fragment(false);  // one frame per message
-    ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
+    ws_.set_option(websocket::stream_base::decorator([sub = subprotocol_](websocket::response_type& res) {
       res.set(http::field::server, "hdrive dashboard");
+      if (!sub.empty()) res.set(http::field::sec_websocket_protocol, sub);
     }));
-    // Foxglove WebSocket protocol (issue 14, part 3; not built yet): a request offering the
-    // subprotocols foxglove.sdk.v1 / foxglove.websocket.v1 is to be answered with that protocol
-    // here, and its getParameters / setParameters mapped onto the parameters of issue 13.
     ws_.async_accept(req, [self = shared_from_this()](beast::error_code ec) {
       if (ec) return;
       self->server_.add(self);
     });
   }
+
+  /// The Foxglove subprotocol the client offered that we prefer; "" for the dashboard's own.
+  static std::string chosen_subprotocol(const Request& req) {
+    const auto offered = req.find(http::field::sec_websocket_protocol);
+    if (offered == req.end()) return {};
+    std::vector<std::string> tokens;
+    std::string_view list = offered->value();
+    while (!list.empty()) {
+      const auto comma = list.find(',');
+      std::string_view t = list.substr(0, comma);
+      while (!t.empty() && (t.front() == ' ' || t.front() == '\t')) t.remove_prefix(1);
+      while (!t.empty() && (t.back() == ' ' || t.back() == '\t')) t.remove_suffix(1);
+      tokens.emplace_back(t);
+      if (comma == std::string_view::npos) break;
+      list = list.substr(comma + 1);
+    }
+    for (const char* mine : kFoxgloveSubprotocols) {
+      for (const auto& t : tokens) {
+        if (t == mine) return t;
+      }
+    }
+    return {};
+  }
+
+  [[nodiscard]] WsProtocol protocol() const { return protocol_; }
 
   void start(std::uint64_t id, const std::vector<Message>& first) {
     id_ = id;
@@ -210,7 +242,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     if (queue_.size() == 1) write();
   }
 
-  [[nodiscard]] DashboardClientStats stats() const { return {id_, peer_, queue_.size(), sent_, dropped_}; }
+  [[nodiscard]] DashboardClientStats stats() const { return {id_, peer_, protocol_, queue_.size(), sent_, dropped_}; }
 
  private:
   void read() {
@@ -218,14 +250,16 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       if (ec || self->closed_) return self->close();
       const std::string text = beast::buffers_to_string(self->buffer_.data());
       self->buffer_.consume(self->buffer_.size());
-      if (self->ws_.got_text() && self->server_.handlers.on_message) self->server_.handlers.on_message(self->id_, text);
+      if (self->ws_.got_text() && self->server_.handlers.on_message) {
+        self->server_.handlers.on_message(self->id_, self->protocol_, text);
+      }
       self->read();
     });
   }
   void write() {
-    ws_.text(true);
     const Message m = queue_.front();  // kept alive by the handler even if close() clears the queue
-    ws_.async_write(net::buffer(*m), [self = shared_from_this(), m](beast::error_code ec, std::size_t) {
+    ws_.binary(m->binary);
+    ws_.async_write(net::buffer(m->bytes), [self = shared_from_this(), m](beast::error_code ec, std::size_t) {
       if (self->closed_) return;
       if (ec) return self->close();
       ++self->sent_;
@@ -243,7 +277,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   DashboardServer::Impl& server_;
   beast::flat_buffer buffer_;
   std::deque<Message> queue_;
-  std::string peer_;
+  std::string peer_, subprotocol_;
+  WsProtocol protocol_ = WsProtocol::dashboard;
   std::uint64_t id_ = 0, sent_ = 0, dropped_ = 0;
   bool closed_ = false;
 };
@@ -257,7 +292,7 @@ std::vector<DashboardClientStats> DashboardServer::Impl::stats() const {
 void DashboardServer::Impl::add(const std::shared_ptr<WsSession>& s) {
   const std::uint64_t id = next_id++;
   sessions[id] = s;
-  s->start(id, handlers.on_connect ? handlers.on_connect() : std::vector<Message>{});
+  s->start(id, handlers.on_connect ? handlers.on_connect(id, s->protocol()) : std::vector<Message>{});
 }
 
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
@@ -275,7 +310,9 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
  private:
   void handle() {
     const std::string_view target = req_.target();
-    if (websocket::is_upgrade(req_) && target.substr(0, target.find('?')) == "/ws" &&
+    // The page's WebSocket is /ws; Foxglove and Lichtblick connect to the URL given (/ or /ws).
+    const std::string_view path = target.substr(0, target.find('?'));
+    if (websocket::is_upgrade(req_) && (path == "/ws" || path == "/") &&
         server_.authorize(req_) != DashboardServer::Impl::Auth::refused) {
       std::make_shared<WsSession>(stream_.release_socket(), server_)->run(std::move(req_));
       return;
@@ -336,10 +373,12 @@ void DashboardServer::stop() {
 
 void DashboardServer::post(std::function<void()> f) { net::post(impl_->ioc, std::move(f)); }
 
-void DashboardServer::broadcast(const Message& m) {
+void DashboardServer::broadcast(const Message& m, WsProtocol protocol) {
   // Copy: a failed send may remove a session from the map.
   const auto sessions = impl_->sessions;
-  for (const auto& [id, s] : sessions) s->send(m);
+  for (const auto& [id, s] : sessions) {
+    if (s->protocol() == protocol) s->send(m);
+  }
 }
 
 void DashboardServer::send_to(std::uint64_t id, const Message& m) {

@@ -4,19 +4,16 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <map>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/tuning/docs.h"
 #include "hdrive/tuning/params.h"
-#include "operator_client.h"
+#include "param_client.h"
 #include "subcommands.h"
 #include "tool_transport.h"
 
@@ -91,37 +88,29 @@ int param(int argc, const char* const* argv) {
     std::fprintf(stderr, "hdrive param: --at-sample '%s' is not a whole number\n", at_sample_text.c_str());
     return 2;
   }
-  signals::ParameterRequest req;
-  req.client_id = static_cast<std::uint32_t>(getpid());
-  req.request_id = static_cast<std::uint64_t>(steady_clock::now().time_since_epoch().count());
-  req.client.assign("hdrive param (pid " + std::to_string(getpid()) + ")");
-  req.service.assign(service);
-  req.at_sample = std::strtoull(at_sample_text.c_str(), nullptr, 10);
-  std::string names;
-  std::size_t expected = 0;
+  ParamCall call;
+  call.service = service;
+  call.at_sample = std::strtoull(at_sample_text.c_str(), nullptr, 10);
+  call.wait = wait;
   if (action == "list") {
-    req.op = signals::ParameterOp::list;
+    call.op = signals::ParameterOp::list;
     if (!args.empty()) {
       std::fprintf(stderr, "hdrive param list: takes only SERVICE\n");
       return 2;
     }
-    expected = table->params.size();
   } else if (action == "get") {
-    req.op = signals::ParameterOp::get;
+    call.op = signals::ParameterOp::get;
     if (args.empty()) {
       std::fprintf(stderr, "hdrive param get: name at least one parameter (or use list)\n");
       return 2;
     }
-    for (const std::string& a : args) names += (names.empty() ? "" : ",") + a;
-    expected = args.size();
+    call.names = args;
   } else {
-    req.op = signals::ParameterOp::set;
+    call.op = signals::ParameterOp::set;
     if (args.empty() || args.size() % 2 != 0 || args.size() / 2 > 8) {
       std::fprintf(stderr, "hdrive param set: give 1 to 8 NAME VALUE pairs\n");
       return 2;
     }
-    double* values[] = {&req.value0, &req.value1, &req.value2, &req.value3,
-                        &req.value4, &req.value5, &req.value6, &req.value7};
     for (std::size_t i = 0; i < args.size(); i += 2) {
       char* end = nullptr;
       const double v = std::strtod(args[i + 1].c_str(), &end);
@@ -130,55 +119,29 @@ int param(int argc, const char* const* argv) {
                      args[i + 1].c_str());
         return 2;
       }
-      *values[i / 2] = v;
-      names += (names.empty() ? "" : ",") + args[i];
+      call.names.push_back(args[i]);
+      call.values.push_back(v);
     }
-    expected = args.size() / 2;
   }
-  if (names.size() > 255) {
-    std::fprintf(stderr, "hdrive param: the names are longer than a request holds (255 characters)\n");
-    return 2;
-  }
-  req.names.assign(names);
 
   transport::Participant participant(tc);
-  service::Publisher<signals::ParameterRequest> requests(participant);
-  service::Subscriber<signals::ParameterAnswer> answers(participant);
-  const auto deadline = steady_clock::now() + duration_cast<steady_clock::duration>(duration<double>(timeout));
-  if (!wait_matched_stable(requests, answers, deadline)) {
-    std::fprintf(stderr, "hdrive param: no service on domain %u answered within %.1f s (is the graph running?)\n", tc.domain,
-                 timeout);
-    return 1;
+  ParamClient client(participant, "hdrive param (pid " + std::to_string(getpid()) + ")");
+  if (signals::ParameterRequest req; const auto why = client.build(call, req)) {
+    std::fprintf(stderr, "hdrive param: %s\n", why->c_str());
+    return 2;
   }
-  if (!requests.publish(req)) {
-    std::fprintf(stderr, "hdrive param: the request could not be sent\n");
-    return 1;
-  }
-  // list, get and set --wait: the answers whose value is in force; set: the validated ones.
-  const bool want_in_force = req.op != signals::ParameterOp::set || wait;
-  std::map<std::uint32_t, signals::ParameterAnswer> got;
-  while (got.size() < expected && steady_clock::now() < deadline) {
-    if (!answers.wait(duration_cast<nanoseconds>(deadline - steady_clock::now()))) continue;
-    std::optional<signals::ParameterAnswer> refusal;
-    answers.take_each([&](const signals::ParameterAnswer& a) {
-      if (a.request_id != req.request_id || a.client_id != req.client_id || a.service.view() != service) return;
-      if (!a.accepted) refusal = a;
-      else if (a.in_force == want_in_force) got[a.index] = a;
-    });
-    if (refusal) {
-      const std::string name(refusal->name.view());
-      std::fprintf(stderr, "refused (%s): %s%s%s\n", std::string(refusal->rule.view()).c_str(), name.c_str(),
-                   name.empty() ? "" : ": ", std::string(refusal->detail.view()).c_str());
+  const ParamOutcome r = client.call(call, duration_cast<milliseconds>(duration<double>(timeout)));
+  switch (r.status) {
+    case ParamOutcome::Status::answered: break;
+    case ParamOutcome::Status::refused: std::fprintf(stderr, "%s\n", r.error.c_str()); return 1;
+    case ParamOutcome::Status::no_service:
+      std::fprintf(stderr, "hdrive param: on domain %u %s\n", tc.domain, r.error.c_str());
       return 1;
-    }
+    case ParamOutcome::Status::bad_request: std::fprintf(stderr, "hdrive param: %s\n", r.error.c_str()); return 2;
+    case ParamOutcome::Status::unanswered: std::fprintf(stderr, "hdrive param: %s\n", r.error.c_str()); return 1;
   }
-  if (got.size() < expected) {
-    std::fprintf(stderr, "hdrive param: %zu of %zu answers from %s within %.1f s\n", got.size(), expected, service.c_str(),
-                 timeout);
-    return 1;
-  }
-  if (req.op == signals::ParameterOp::set && !wait) std::printf("validated; applied at the next cycle boundary:\n");
-  for (const auto& [index, a] : got) print_answer(a, req.op == signals::ParameterOp::list);
+  if (call.op == signals::ParameterOp::set && !wait) std::printf("validated; applied at the next cycle boundary:\n");
+  for (const auto& a : r.answers) print_answer(a, call.op == signals::ParameterOp::list);
   return 0;
 }
 

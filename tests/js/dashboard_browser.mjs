@@ -2,11 +2,14 @@
 // puppeteer-core (pinned in package.json; it never downloads a browser).
 //   node dashboard_browser.mjs URL SCREENSHOT.png
 // Opens the page, waits until the plots advance, clicks enable and start periodic, waits for the
-// supervisor's answers on the page, saves a screenshot and prints what it saw as one JSON line.
+// supervisor's answers on the page, changes a gain in the parameter panel while the circle runs
+// (PARAM_OK, accepted) and tries an out-of-bounds value (PARAM_BAD, refused), saves a screenshot
+// and prints what it saw as one JSON line.
+//   PARAM_SERVICE, PARAM_NAME, PARAM_OK, PARAM_BAD: argv[4..7] (default supervisor k0 80 5000)
 // It asserts nothing itself: test_dashboard.py judges the JSON and the run log.
 import puppeteer from "puppeteer-core";
 
-const [url, screenshot] = process.argv.slice(2);
+const [url, screenshot, paramService = "supervisor", paramName = "k0", paramOk = "80", paramBad = "5000"] = process.argv.slice(2);
 const browser = await puppeteer.launch({
   executablePath: process.env.HDRIVE_CHROMIUM || "/usr/bin/chromium",
   headless: true,
@@ -57,6 +60,25 @@ try {
   await page.waitForFunction((t0) => window.hdriveDashboard.cols[window.hdriveDashboard.index.t].at(-1) > t0 + 3,
     { timeout: 90000 }, out.later.t);
   out.running = await seen();
+  // The parameter panel: the service's table from its list answer, then two sets through it.
+  out.step = "parameter table";
+  const row = `#param-tables div[data-service="${paramService}"] tr[data-name="${paramName}"]`;
+  await page.waitForSelector(row, { timeout: 90000 });
+  out.paramRow = await page.$eval(row, (r) => [...r.cells].slice(0, 6).map((c) => c.textContent));
+  const setParam = async (value) => {
+    out.step = "set " + paramName + " " + value;
+    const before = await page.$$eval("#param-answers li", (l) => l.length);
+    await page.$eval(row + " input", (e) => { e.value = ""; });
+    await page.type(row + " input", value);
+    await page.click(row + " button");
+    await page.waitForFunction((n) => document.querySelectorAll("#param-answers li").length > n, { timeout: 90000 }, before);
+    return page.$eval("#param-answers li", (e) => ({ accepted: e.dataset.accepted === "true", service: e.dataset.service,
+      name: e.dataset.name, text: e.textContent }));
+  };
+  out.paramOk = await setParam(paramOk);
+  out.paramOkCell = await page.$eval(row + " td.value", (e) => e.textContent);
+  out.paramBad = await setParam(paramBad);
+  out.paramBadCell = await page.$eval(row + " td.value", (e) => e.textContent);
   // The longest window: more samples than pixels, drawn as min/max pairs per pixel.
   out.step = "10 min window";
   await page.select("#window", "600");

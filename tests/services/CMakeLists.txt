@@ -87,3 +87,9 @@ add_test(NAME services.dashboard
          COMMAND ${HDRIVE_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_dashboard.py $<TARGET_FILE_DIR:hdrive> ${HDRIVE_NODE}
                  ${PROJECT_SOURCE_DIR}/tests/js/dashboard_browser.mjs ${CMAKE_CURRENT_BINARY_DIR}/work-dashboard 57)
 set_tests_properties(services.dashboard PROPERTIES LABELS graph TIMEOUT 720 RUN_SERIAL TRUE)
+# Issue 14: the Foxglove WebSocket protocol (@foxglove/ws-protocol from tests/js) and a client that
+# stops reading (drops for it alone, no gaps for a normal client); parameter sets in the run log.
+add_test(NAME services.foxglove
+         COMMAND ${HDRIVE_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_foxglove.py $<TARGET_FILE_DIR:hdrive> ${HDRIVE_NODE}
+                 ${PROJECT_SOURCE_DIR}/tests/js ${CMAKE_CURRENT_BINARY_DIR}/work-foxglove 52)
+set_tests_properties(services.foxglove PROPERTIES LABELS graph TIMEOUT 720 RUN_SERIAL TRUE)

@@ -6,9 +6,12 @@
 The graph (logger, sim, supervisor, servo, telemetry; DDS over UDP) runs idle; `hdrive dashboard`
 attaches to its domain; tests/js/dashboard_browser.mjs (puppeteer-core on Debian's Chromium)
 opens the page, waits until the plots advance, clicks enable and start periodic and saves
-WORK/dashboard.png. Then the page's answers are judged, and the run log must hold both commands,
-sent by the dashboard's process, and the supervisor's accepting acks. Also: off localhost the
-dashboard refuses to start without --token, and with one refuses every request without it.
+WORK/dashboard.png. While the circle runs, the page's parameter panel sets supervisor k0 to 80
+(accepted) and to 5000 (out of bounds: refused, the rule's message shown). Then the page's
+answers are judged, and the run log must hold both commands, sent by the dashboard's process, the
+supervisor's accepting acks, and the k0 change asked by the dashboard (not the refused value).
+Also: off localhost the dashboard refuses to start without --token, and with one refuses every
+request without it.
 """
 import json
 import os
@@ -24,6 +27,7 @@ from graph_lib import Checks, Graph, Log, wait_until, write_config  # noqa: E402
 from test_graph import REALTIME  # noqa: E402
 
 ENABLE, START = 0, 3  # CommandKind (signals/enums.h)
+PARAM = ("supervisor", "k0", 80.0, 5000.0)  # a live gain; its table's bounds are [0, 1000] 1/s
 SERVICES = ("logger", "sim", "supervisor", "servo", "telemetry")
 # The loops as test_graph.py runs them on this shared machine, with 0.5 s (500 samples) before
 # servo and supervisor treat the measured state as missing: a headless Chromium next to the loops
@@ -48,6 +52,20 @@ def http_status(url, headers=None):
             return r.status
     except urllib.error.HTTPError as e:
         return e.code
+
+
+def start_graph(g, c):
+    """The realtime graph of SERVICES on g's domain, idle, telemetry flowing; returns its log's path."""
+    db = os.path.join(g.work, "rt.db")
+    # 1 kHz (the servo needs fs > 20 x its 30 Hz crossover): the browser shares this loaded machine with the loops (the rate is not under test).
+    cfg = write_config(os.path.join(g.work, "rt.yaml"), g.domain, "realtime", "periodic", 600.0, db, rate=1000,
+                       services=SERVICES, extra=EXTRA)
+    for s in SERVICES:
+        g.service(s, cfg)
+    code, out = g.hdrive("echo", "hdrive/telemetry", "--count", "1", "--timeout", "120", timeout=150)
+    if not c.check(code == 0, "the graph runs: hdrive/telemetry flows (%s)" % out.strip()[-200:]):
+        raise AssertionError("no graph to test the dashboard against")
+    return db
 
 
 def token_checks(g, c):
@@ -75,18 +93,11 @@ def main():
     g = Graph(bin_dir, work, domain)
     c = Checks("dashboard")
     try:
-        db = os.path.join(work, "rt.db")
-        # 1 kHz (the servo needs fs > 20 x its 30 Hz crossover): the browser shares this loaded machine with the loops (the rate is not under test).
-        cfg = write_config(os.path.join(work, "rt.yaml"), domain, "realtime", "periodic", 600.0, db, rate=1000,
-                           services=SERVICES, extra=EXTRA)
-        for s in SERVICES:
-            g.service(s, cfg)
-        code, out = g.hdrive("echo", "hdrive/telemetry", "--count", "1", "--timeout", "120", timeout=150)
-        if not c.check(code == 0, "the graph runs: hdrive/telemetry flows (%s)" % out.strip()[-200:]):
-            raise AssertionError("no graph to test the dashboard against")
+        db = start_graph(g, c)
         hostport, dash = start_dashboard(g, "dashboard")
         png = os.path.join(work, "dashboard.png")
-        r = subprocess.run([node, driver, "http://%s/" % hostport, png], capture_output=True, text=True, timeout=600)
+        r = subprocess.run([node, driver, "http://%s/" % hostport, png, PARAM[0], PARAM[1], "%g" % PARAM[2], "%g" % PARAM[3]],
+                           capture_output=True, text=True, timeout=600)
         print(r.stderr[-2000:])
         seen = json.loads(r.stdout.strip().splitlines()[-1])
         print(json.dumps(seen, indent=1)[:4000])
@@ -109,6 +120,15 @@ def main():
             a = seen.get(what, {})
             c.check(a.get("accepted") is True and "accepted" in a.get("text", ""), "page shows %s accepted (%s)" % (what, a.get("text")))
         c.check(seen.get("state") == "running", "the page shows the supervisor running (%s)" % seen.get("state"))
+        row = seen.get("paramRow") or []
+        c.check(row[0:1] == [PARAM[1]] and row[2:4] == ["1/s", "[0, 1000]"],
+                "the parameter panel shows %s.%s with unit and bounds (%s)" % (PARAM[0], PARAM[1], seen.get("paramRow")))
+        ok, bad = seen.get("paramOk", {}), seen.get("paramBad", {})
+        c.check(ok.get("accepted") is True and "in force" in ok.get("text", "") and seen.get("paramOkCell") == "%g" % PARAM[2],
+                "page: %s = %g accepted, in force, shown as the value (%s; %s)" % (PARAM[1], PARAM[2], ok.get("text"), seen.get("paramOkCell")))
+        c.check(bad.get("accepted") is False and "refused (out_of_bounds): %s" % PARAM[1] in bad.get("text", "") and
+                seen.get("paramBadCell") == "%g" % PARAM[2],
+                "page: %s = %g refused with the rule's message, value unchanged (%s)" % (PARAM[1], PARAM[3], bad.get("text")))
         c.check(os.path.getsize(png) > 10000 if os.path.exists(png) else False, "screenshot saved: %s" % png)
         g.stop("dashboard")
         for s in ("servo", "supervisor", "sim", "telemetry", "logger"):
@@ -123,6 +143,12 @@ def main():
         ok = [acks.get(cid) for cid, *_ in mine]
         c.check(len(mine) == 2 and all(a is not None and a[0] == dash.pid and a[1] == 1 for a in ok),
                 "run log: command_ack accepts both (%s)" % ok)
+        changes = log.rows("SELECT sample, service, name, old_value, new_value, who FROM parameter_change ORDER BY rowid")
+        print("parameter_change:", changes)
+        who = "hdrive dashboard (pid %d)" % dash.pid
+        c.check([x for x in changes if (x[1], x[2], x[4], x[5]) == (PARAM[0], PARAM[1], PARAM[2], who)] != [],
+                "run log: %s.%s changed to %g, asked by '%s'" % (PARAM[0], PARAM[1], PARAM[2], who))
+        c.check(all(x[4] != PARAM[3] for x in changes), "run log: the refused %g is not there" % PARAM[3])
         running_rows = log.one("SELECT COUNT(*) FROM supervisor_telemetry WHERE state = 2")
         c.check(running_rows > 0, "run log: the supervisor ran the experiment (%d running rows)" % running_rows)
         token_checks(g, c)

@@ -1,5 +1,6 @@
 // The page of `hdrive dashboard`: one WebSocket (/ws) carries JSON messages from the server
-// (hello, telemetry, status, client, event, ack; docs/dashboard.md) and the page's commands.
+// (hello, telemetry, status, client, event, ack, param; docs/dashboard.md) and the page's
+// commands and parameter requests.
 "use strict";
 
 const PLOTS = [
@@ -171,6 +172,84 @@ function addAck(a) {
   $("acks").prepend(li);
 }
 
+const PARAM_SERVICES = ["supervisor", "servo", "telemetry"];
+
+function fmtValue(v) { return Number.isInteger(v) ? String(v) : String(Number(v.toPrecision(10))); }
+
+// One table per service from its list answer; each row's input and button send a set.
+function renderParamTable(service, params) {
+  let box = document.querySelector(`#param-tables div[data-service="${service}"]`);
+  if (!box) {
+    box = document.createElement("div");
+    box.dataset.service = service;
+    box.innerHTML = `<h3>${service}</h3><table class="params"><thead><tr><th>name</th><th>value</th><th>unit</th>` +
+      `<th>bounds</th><th>default</th><th></th><th>new value</th></tr></thead><tbody></tbody></table>`;
+    // Keep the services in a fixed order whatever order their answers come in.
+    const boxes = [...$("param-tables").children];
+    const next = boxes.find((b) => PARAM_SERVICES.indexOf(b.dataset.service) > PARAM_SERVICES.indexOf(service));
+    $("param-tables").insertBefore(box, next || null);
+  }
+  const body = box.querySelector("tbody");
+  body.innerHTML = "";
+  for (const p of params) {
+    const tr = body.insertRow();
+    tr.dataset.name = p.name;
+    tr.title = p.detail;
+    for (const v of [p.name, fmtValue(p.value), p.unit, "[" + fmtValue(p.min) + ", " + fmtValue(p.max) + "]",
+      fmtValue(p.default), p.live ? "live" : "idle-only"]) tr.insertCell().textContent = v;
+    tr.cells[1].className = "num value";
+    const td = tr.insertCell();
+    const input = document.createElement("input");
+    input.type = "text";
+    input.size = 8;
+    input.dataset.name = p.name;
+    const button = document.createElement("button");
+    button.textContent = "set";
+    button.disabled = !state.paramsAllowed;
+    const send = () => {
+      const v = Number(input.value);
+      if (input.value.trim() === "" || !Number.isFinite(v)) {
+        addParamAnswer({ service, names: [p.name], values: [input.value], accepted: false,
+          message: "refused (wrong_type): " + p.name + ": '" + input.value + "' is not a number (not sent)" });
+        return;
+      }
+      sendParam({ op: "set", service, names: [p.name], values: [v] });
+    };
+    button.addEventListener("click", send);
+    input.addEventListener("keydown", (e) => { if (e.key === "Enter") send(); });
+    td.append(input, button);
+  }
+}
+
+function updateParamValues(service, params) {
+  for (const p of params) {
+    const cell = document.querySelector(`#param-tables div[data-service="${service}"] tr[data-name="${p.name}"] td.value`);
+    if (cell) cell.textContent = fmtValue(p.value);
+  }
+}
+
+function addParamAnswer(a) {
+  const li = document.createElement("li");
+  li.dataset.service = a.service;
+  li.dataset.name = (a.names || []).join(",");
+  li.dataset.accepted = a.accepted ? "true" : "false";
+  li.className = a.accepted ? "ok" : "bad";
+  const what = a.service + " " + (a.names || []).map((n, i) => n + " = " + a.values[i]).join(", ");
+  if (a.accepted) {
+    const p = (a.parameters || [])[0];
+    li.textContent = what + ": in force" + (p && p.sample ? " from sample " + p.sample : "");
+  } else {
+    li.textContent = what + ": " + a.message;
+  }
+  $("param-answers").prepend(li);
+  while ($("param-answers").children.length > 20) $("param-answers").lastChild.remove();
+}
+
+function sendParam(req) {
+  if (!ws || ws.readyState !== WebSocket.OPEN) return;
+  ws.send(JSON.stringify({ type: "param", id: ++state.requestId, ...req }));
+}
+
 let ws = null;
 function connect() {
   const token = new URLSearchParams(location.search).get("token");
@@ -192,13 +271,35 @@ function connect() {
         state.samples = 0;
         $("domain").textContent = "domain " + m.domain;
         document.querySelectorAll("#commands button").forEach((b) => { b.disabled = !m.commands; });
+        state.paramsAllowed = m.parameters;
+        state.lastBatch = m.telemetry_batch;
+        $("param-answers").innerHTML = "";
+        PARAM_SERVICES.forEach((service) => sendParam({ op: "list", service }));
         $("events").tBodies[0].innerHTML = "";
         $("acks").innerHTML = "";
         m.events.forEach(addEvent);
         m.acks.forEach(addAck);
         addRows(m.history);
         break;
-      case "telemetry": addRows(m.rows); break;
+      case "telemetry":
+        // Consecutive batch numbers: a gap is a message this page was not sent (its queue was full).
+        if (state.lastBatch !== undefined && m.batch !== state.lastBatch + 1) state.batchGaps = (state.batchGaps || 0) + 1;
+        state.lastBatch = m.batch;
+        addRows(m.rows);
+        break;
+      case "param":
+        if (m.op === "set") {
+          addParamAnswer(m);
+          if (m.accepted) updateParamValues(m.service, m.parameters);
+        } else if (m.accepted) {
+          renderParamTable(m.service, m.parameters);
+        } else {
+          const box = document.createElement("p");
+          box.className = "bad";
+          box.textContent = m.service + ": " + m.message;
+          $("param-tables").append(box);
+        }
+        break;
       case "status": {
         const now = performance.now();
         for (const s of m.services) {
