@@ -17,7 +17,8 @@ A realtime graph (logger, sim, supervisor, servo, telemetry; DDS over UDP) runs 
    parameters, sets servo.crossover_hz (accepted: parameterValues carries the value in force) and
    an out-of-bounds value (refused with the rule's message; the value in force unchanged), and
    unsubscribes (nothing arrives after a later round trip).
-3. The run log's parameter_change holds the accepted set, asked by the Foxglove client, and not the
+3. hdrive param (the same client code) reads the value set and is refused the same way; the run
+   log's parameter_change holds the accepted set, asked by the Foxglove client, and not the
    refused value. With --token, a Foxglove upgrade without it is refused (401).
 """
 import json
@@ -155,6 +156,11 @@ def main():
         sock, peer = stalled_client(hostport)  # kept open, unread, until the dashboard's exit summary
         stall_checks(c, node, js, hostport, peer)
         who = foxglove_checks(g, c, node, js, hostport, dash.pid)
+        # hdrive param shares the dashboard's client code (param_client.h): it sees the change too.
+        code, out = g.hdrive("param", "get", "servo", "crossover_hz", timeout=60)
+        c.check(code == 0 and "servo.crossover_hz = 25 Hz" in out, "hdrive param get sees the Foxglove set (%s)" % out.strip())
+        code, out = g.hdrive("param", "set", "servo", "crossover_hz", "500", timeout=60)
+        c.check(code == 1 and "refused (out_of_bounds): crossover_hz:" in out, "hdrive param set 500: refused, exit 1 (%s)" % out.strip())
         g.stop("dashboard")
         summary = [line for line in g.output("dashboard").splitlines() if peer in line]
         print("exit summary:", summary)
