@@ -59,12 +59,16 @@ struct CommandRequest {
 template <class Item>
 class WorkQueue {
  public:
-  void push(Item r) {
+  static constexpr std::size_t kMaxPending = 64;
+  /// False when kMaxPending items wait already (a client that floods requests is refused, not queued).
+  [[nodiscard]] bool push(Item r) {
     {
       const std::lock_guard lock(mutex_);
+      if (queue_.size() >= kMaxPending) return false;
       queue_.push_back(std::move(r));
     }
     cv_.notify_one();
+    return true;
   }
   /// Waits up to `timeout` for a request; nullopt on timeout or once closed.
   std::optional<Item> pop(milliseconds timeout) {
@@ -204,7 +208,7 @@ int dashboard(int argc, const char* const* argv) {
     };
     if (op != "list" && op != "get" && op != "set") return refuse_here("unknown op '" + op + "' (list, get, set)");
     if (call.op == signals::ParameterOp::set && read_only) return refuse_here("the dashboard runs --read-only");
-    param_work.push([&, client, call, reply](ParamClient& pc, ParamClient&) mutable {
+    const bool queued = param_work.push([&, client, call, reply](ParamClient& pc, ParamClient&) mutable {
       const ParamOutcome r = pc.call(call, duration_cast<milliseconds>(duration<double>(ack_timeout)));
       reply["accepted"] = r.status == ParamOutcome::Status::answered;
       reply["message"] = r.status == ParamOutcome::Status::answered ? "ok" : r.error;
@@ -230,6 +234,7 @@ int dashboard(int argc, const char* const* argv) {
         else server->send_to(client, text(reply));
       });
     });
+    if (!queued) refuse_here("too many parameter requests pending");
   };
   handle_message = [&](std::uint64_t client, const std::string& body) {
     const json m = json::parse(body, nullptr, false);
@@ -247,7 +252,7 @@ int dashboard(int argc, const char* const* argv) {
     if (!kind) return refuse("unknown command '" + name + "'");
     const bool needs_argument = *kind == signals::CommandKind::start || *kind == signals::CommandKind::select_plant;
     if (needs_argument == argument.empty()) return refuse("'" + name + "' " + (needs_argument ? "needs an argument" : "takes no argument"));
-    commands.push({client, id, *kind, name, argument});
+    if (!commands.push({client, id, *kind, name, argument})) refuse("too many commands pending");
   };
   try {
     server = std::make_unique<DashboardServer>(
@@ -257,7 +262,7 @@ int dashboard(int argc, const char* const* argv) {
     return 1;
   }
   foxglove = std::make_unique<FoxgloveBridge>(*server, tc.domain, read_only, [&](std::function<void(ParamClient&)> work) {
-    param_work.push([work = std::move(work)](ParamClient&, ParamClient& fox) { work(fox); });
+    return param_work.push([work = std::move(work)](ParamClient&, ParamClient& fox) { work(fox); });
   });
   server->start();
   std::printf("hdrive dashboard: http://%s:%u/ (domain %u)\n", bind.c_str(), server->port(), tc.domain);

@@ -137,6 +137,10 @@ void FoxgloveBridge::event(const signals::Event& e, std::uint64_t receive_ns) {
   publish(channels_[2], object_json(e), receive_ns);
 }
 
+void FoxgloveBridge::queue(std::uint64_t client, const std::string& op, std::function<void(ParamClient&)> work) {
+  if (!params_(std::move(work))) status_message(client, 2, op + ": too many parameter requests pending; ask again");
+}
+
 void FoxgloveBridge::get_parameters(std::uint64_t client, const json& m) {
   const json id = m.contains("id") ? m["id"] : json();
   std::map<std::string, std::vector<std::string>> wanted;  // service -> names (empty: all)
@@ -152,7 +156,7 @@ void FoxgloveBridge::get_parameters(std::uint64_t client, const json& m) {
     for (const char* s : kServices) wanted[s];
   }
   if (wanted.empty()) return;
-  params_([this, client, id, wanted](ParamClient& pc) {
+  queue(client, "getParameters", [this, client, id, wanted](ParamClient& pc) {
     json values = json::array(), errors = json::array();
     for (const auto& [service, names] : wanted) {
       ParamCall call{names.empty() ? signals::ParameterOp::list : signals::ParameterOp::get, service, names, {}, 0, true};
@@ -191,7 +195,7 @@ void FoxgloveBridge::set_parameters(std::uint64_t client, const json& m) {
     c.values.push_back(p["value"].get<double>());
   }
   if (calls.empty()) return;
-  params_([this, client, id, calls](ParamClient& pc) {
+  queue(client, "setParameters", [this, client, id, calls](ParamClient& pc) {
     json values = json::array(), errors = json::array();
     for (const auto& [service, call] : calls) {
       ParamOutcome r = pc.call(call, std::chrono::milliseconds(5000));

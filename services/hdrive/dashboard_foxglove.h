@@ -65,8 +65,9 @@ class FoxgloveBridge {
  public:
   /// At most this many messages per second on a channel (Foxglove and Lichtblick warn above it).
   static constexpr double kMaxRate = 60.0;
-  /// Runs work on the param thread (with the Foxglove connections' ParamClient).
-  using ParamThread = std::function<void(std::function<void(ParamClient&)>)>;
+  /// Queues work for the param thread (with the Foxglove connections' ParamClient); false when
+  /// too much is pending already.
+  using ParamThread = std::function<bool(std::function<void(ParamClient&)>)>;
 
   FoxgloveBridge(DashboardServer& server, unsigned domain, bool read_only, ParamThread params);
 
@@ -90,6 +91,7 @@ class FoxgloveBridge {
   void status_message(std::uint64_t client, int level, const std::string& message);
   void get_parameters(std::uint64_t client, const nlohmann::json& m);
   void set_parameters(std::uint64_t client, const nlohmann::json& m);
+  void queue(std::uint64_t client, const std::string& op, std::function<void(ParamClient&)> work);
 
   DashboardServer& server_;
   unsigned domain_;
