@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <array>
 #include <bit>
 #include <filesystem>
 #include <cmath>
@@ -69,9 +70,11 @@ TEST(LogWriter, BatchedInsertsStoreTheSameCells) {
   TempDir dir;
   const WriterOptions variants[] = {{.commit_rows = 97, .batch_rows = 1},
                                     {.commit_rows = 97, .batch_rows = 16},
-                                    {.commit_rows = 97, .batch_rows = 16, .write_once = true}};
-  std::string paths[3];
-  for (std::size_t v = 0; v < 3; ++v) {
+                                    {.commit_rows = 97, .batch_rows = 16, .write_once = true},
+                                    {.commit_rows = 97, .batch_rows = 16, .write_once = true, .direct_pages = true}};
+  constexpr std::size_t kVariants = std::size(variants);
+  std::string paths[kVariants];
+  for (std::size_t v = 0; v < kVariants; ++v) {
     const std::string path = dir.file("variant-" + std::to_string(v) + ".db");
     paths[v] = path;
     std::mt19937_64 rng(7);
@@ -90,10 +93,15 @@ TEST(LogWriter, BatchedInsertsStoreTheSameCells) {
       writer.append(b, doubles);
     }
     writer.flush();
+    if (variants[v].direct_pages) {  // in the file only from close() on
+      EXPECT_EQ(writer.counts(a).pending + writer.counts(b).pending, 2002U);
+      writer.close();
+    }
     EXPECT_EQ(writer.counts(a).committed, 1001U);
     EXPECT_EQ(writer.counts(b).committed, 1001U);
     EXPECT_EQ(writer.counts(a).pending + writer.counts(b).pending, 0U);
     writer.close();
+    EXPECT_EQ(query_one(path, "PRAGMA integrity_check"), "ok") << "variant " << v;
   }
   for (const char* table : {"plant_truth", "measured_state"}) {
     // Storage classes (and values as quote() prints them); the bits are compared below.
@@ -101,9 +109,9 @@ TEST(LogWriter, BatchedInsertsStoreTheSameCells) {
                                         "quote(t)||quote(seq)||quote(r_x)||quote(r_y)||quote(theta), ';') FROM ") + table;
     const std::string one = query_one(paths[0], sql);
     EXPECT_FALSE(one.empty());
-    for (std::size_t v = 1; v < 3; ++v) EXPECT_EQ(query_one(paths[v], sql), one) << table << " variant " << v;
+    for (std::size_t v = 1; v < kVariants; ++v) EXPECT_EQ(query_one(paths[v], sql), one) << table << " variant " << v;
   }
-  for (std::size_t v = 1; v < 3; ++v) {
+  for (std::size_t v = 1; v < kVariants; ++v) {
     for (const char* table : {"plant_truth", "measured_state"}) {
       const LogReader ra(paths[0]), rb(paths[v]);
       const TableData da = ra.read(table), db = rb.read(table);
@@ -117,6 +125,98 @@ TEST(LogWriter, BatchedInsertsStoreTheSameCells) {
       }
     }
   }
+}
+
+/// Every cell of table in rowid order as SQLite reads it back: rowid, storage class and value
+/// (the int64, or the double's bits), one string per cell.
+std::vector<std::string> stored_cells(const std::string& path, const std::string& table) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* stmt = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, ("SELECT rowid, * FROM " + table + " ORDER BY rowid").c_str(), -1, &stmt, nullptr), SQLITE_OK);
+  std::vector<std::string> cells;
+  while (sqlite3_step(stmt) == SQLITE_ROW) {
+    const std::string rowid = std::to_string(sqlite3_column_int64(stmt, 0));
+    for (int c = 1; c < sqlite3_column_count(stmt); ++c) {
+      const int type = sqlite3_column_type(stmt, c);
+      const std::int64_t value = type == SQLITE_FLOAT ? std::bit_cast<std::int64_t>(sqlite3_column_double(stmt, c))
+                                                      : sqlite3_column_int64(stmt, c);
+      cells.push_back(rowid + ":" + std::to_string(c) + ":" + std::to_string(type) + ":" + std::to_string(value));
+    }
+  }
+  sqlite3_finalize(stmt);
+  sqlite3_close(db);
+  return cells;
+}
+
+// direct_pages encodes the records itself: every boundary of SQLite's integer serial types, the
+// integral doubles it stores as integers (in REAL and INTEGER columns, from double and int64
+// cells), the int64 range's ends, non-finite values and NaN, and enough wide rows for a tree
+// of three levels (leaves, interior pages, root). The cells, their types and rowids must be
+// those of the INSERT path, and the file must pass SQLite's integrity check.
+TEST(LogWriter, DirectPagesStoreWhatInsertsStore) {
+  TempDir dir;
+  std::vector<double> doubles = {0.0, -0.0, 1.0, -1.0, 0.5, 2.0, 127.0, 128.0, -128.0, -129.0, 32767.0, 32768.0,
+                                 -32768.0, -32769.0, 8388607.0, 8388608.0, -8388608.0, -8388609.0, 2147483647.0,
+                                 2147483648.0, -2147483648.0, -2147483649.0, 140737488355327.0, 140737488355328.0,
+                                 -140737488355328.0, -140737488355329.0, 9007199254740993.0, 0x1p62, -0x1p62, 0x1p63,
+                                 -0x1p63, 0x1p64, 1e300, -1e-300, std::numeric_limits<double>::denorm_min(),
+                                 std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                                 std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::max()};
+  std::vector<std::int64_t> ints;
+  for (const double d : doubles) {
+    if (std::fabs(d) < 0x1p63) ints.push_back(static_cast<std::int64_t>(d));
+  }
+  ints.push_back(std::numeric_limits<std::int64_t>::max());
+  ints.push_back(std::numeric_limits<std::int64_t>::min());
+  ints.push_back((std::int64_t{1} << 53) + 1);
+  TableSpec wide{"wide", {{"t", ColumnType::real, "s", "time"}}};
+  for (int c = 1; c < static_cast<int>(kMaxColumns); ++c) {
+    wide.columns.push_back({"c" + std::to_string(c), c % 3 == 0 ? ColumnType::integer : ColumnType::real, "", ""});
+  }
+  const WriterOptions variants[] = {{.commit_rows = 97, .batch_rows = 16, .write_once = true},
+                                    {.commit_rows = 97, .batch_rows = 16, .write_once = true, .direct_pages = true}};
+  std::string paths[2];
+  for (std::size_t v = 0; v < 2; ++v) {
+    paths[v] = dir.file("variant-" + std::to_string(v) + ".db");
+    LogWriter writer(paths[v], variants[v]);
+    const TableHandle edges = writer.add_table(numeric_spec());
+    const TableHandle many = writer.add_table(wide);
+    const TableHandle empty = writer.add_table(TableSpec{"empty", {{"t", ColumnType::real, "s", "time"}}});
+    (void)empty;
+    for (const double d : doubles) {  // each value in REAL and INTEGER columns, as double and as int64
+      const double as_doubles[] = {d, d, d, -d, d};
+      writer.append(edges, as_doubles);
+    }
+    for (const std::int64_t n : ints) {
+      const Value as_ints[] = {n, n, n, -n, n};
+      writer.append(edges, as_ints);
+    }
+    std::mt19937_64 rng(11);
+    for (int r = 0; r < 12000; ++r) {  // about 13 rows a leaf: some 900 leaves, two interior pages
+      std::array<Value, kMaxColumns> row;
+      for (std::size_t c = 0; c < kMaxColumns; ++c) {
+        const std::uint64_t bits = rng();
+        if (c % 3 == 0 && c > 0) {
+          row[c] = static_cast<std::int64_t>(bits) >> (bits % 64);
+        } else {
+          row[c] = std::bit_cast<double>(bits);
+        }
+      }
+      writer.append(many, row);
+    }
+    writer.set_meta("after", "the rows");
+    writer.close();
+    EXPECT_EQ(query_one(paths[v], "PRAGMA integrity_check"), "ok") << "variant " << v;
+  }
+  for (const char* table : {"plant_truth", "wide", "empty"}) {
+    const std::vector<std::string> expected = stored_cells(paths[0], table);
+    EXPECT_EQ(stored_cells(paths[1], table), expected) << table;
+  }
+  EXPECT_EQ(query_one(paths[1], "SELECT count(*) FROM wide"), "12000");
+  EXPECT_EQ(query_one(paths[1], "SELECT value FROM _meta WHERE key = 'after'"), "the rows");
+  // The direct file is not larger than SQLite's own (the same records, packed leaves).
+  EXPECT_LE(std::filesystem::file_size(paths[1]), std::filesystem::file_size(paths[0]));
 }
 
 TEST(LogWriter, RandomBitPatternsRoundTripUnderTheNanRule) {

@@ -119,8 +119,9 @@ SimulationConfig chained_run() {
   return c;
 }
 
-// hdrive simulate's log (run_logged: batched multi-row INSERTs) holds the same rows as the
-// row-by-row writer it replaced: every table, every row, every cell's bits.
+// hdrive simulate's log (run_logged: the numeric tables' pages written by LogWriter's
+// direct_pages, past SQLite's INSERT) holds the same rows as the row-by-row writer it replaced:
+// every table, every row in order, every cell's bits.
 TEST(RunLog, BatchedLogEqualsRowByRowLog) {
   const SimulationConfig c = chained_run();
   const fs::path reference = temp_log("row-by-row.db"), batched = temp_log("batched.db");

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sqlite_db.h"
+#include "table_pages.h"
 
 namespace hdrive::log {
 
@@ -89,8 +90,8 @@ struct LogWriter::Impl {
     }
   }
 
-  Impl(const std::string& path, WriterOptions opts)
-      : options(opts), db(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, "cannot create log file") {}
+  Impl(const std::string& file, WriterOptions opts)
+      : options(opts), db(file, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, "cannot create log file"), path(file) {}
 
   /// Refuses (or, with options.overwrite, removes) an existing file, then opens a new one.
   static std::unique_ptr<Impl> create(const std::string& path, const WriterOptions& options) {
@@ -101,6 +102,9 @@ struct LogWriter::Impl {
                                  "' already exists (refusing to overwrite a run log)");
       }
       for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix, ec);
+    }
+    if (options.direct_pages && !options.write_once) {
+      throw std::invalid_argument("hdrive::log: direct_pages needs write_once ('" + path + "')");
     }
     return std::make_unique<Impl>(path, options);
   }
@@ -146,7 +150,9 @@ struct LogWriter::Impl {
     if (sqlite3_get_autocommit(db.get()) == 0) sqlite3_exec(db.get(), "ROLLBACK", nullptr, nullptr, nullptr);
     in_transaction = false;
     for (Table& t : tables) t.batched.clear();
-    for (Counter& c : counters) c.abandon();
+    for (std::size_t i = 0; i < counters.size(); ++i) {
+      if (!direct[i]) counters[i].abandon();  // direct rows are not in the transaction
+    }
     gaps.abandon();
   }
 
@@ -226,8 +232,55 @@ struct LogWriter::Impl {
     for (std::size_t i = 0; i < tables.size(); ++i) insert_batched(i);
     if (sqlite3_exec(db.get(), "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) fail("committing");
     in_transaction = false;
-    for (Counter& c : counters) c.commit();
+    for (std::size_t i = 0; i < counters.size(); ++i) {
+      if (!direct[i]) counters[i].commit();
+    }
     gaps.commit();
+  }
+
+  /// Appends a direct table's row to its pages (pending until close()).
+  template <typename Cell>
+  void append_direct(std::size_t index, const RowMark& mark, std::span<const Cell> row) {
+    if (direct_failed != StorageFailure::none) {
+      throw StorageError(direct_failed, "hdrive::log: the table pages of '" + db.path() + "' could not be written (" +
+                                            std::string(storage_failure_name(direct_failed)) + ")");
+    }
+    counters[index].add_pending(mark);
+    ++rows;
+    try {
+      direct[index]->append(row, *spill);
+    } catch (const StorageError& e) {
+      direct_failed = e.kind();
+      abandon_direct();
+      throw;
+    }
+  }
+
+  void abandon_direct() noexcept {
+    for (std::size_t i = 0; i < counters.size(); ++i) {
+      if (direct[i]) counters[i].abandon();
+    }
+  }
+
+  /// After the connection closed: the direct tables' pages into the file.
+  void write_direct() {
+    if (!spill) return;
+    std::vector<detail::TablePages*> pages;
+    for (const auto& d : direct) {
+      if (d) pages.push_back(d.get());
+    }
+    try {
+      if (direct_failed == StorageFailure::none) detail::write_table_pages(path, page_size, *spill, pages);
+    } catch (const StorageError&) {
+      abandon_direct();
+      spill.reset();
+      throw;
+    }
+    spill.reset();
+    if (direct_failed != StorageFailure::none) return;
+    for (std::size_t i = 0; i < counters.size(); ++i) {
+      if (direct[i]) counters[i].commit();
+    }
   }
 
   WriterOptions options;
@@ -241,6 +294,12 @@ struct LogWriter::Impl {
   std::size_t rows_in_transaction = 0;
   Clock::time_point transaction_start{};
   std::uint64_t rows = 0;
+  // direct_pages: the side file, the page size, one TablePages per direct table (else null).
+  std::string path;
+  std::size_t page_size = 0;
+  std::unique_ptr<detail::PageSpill> spill;
+  std::vector<std::unique_ptr<detail::TablePages>> direct;
+  StorageFailure direct_failed = StorageFailure::none;
 };
 
 LogWriter::LogWriter(const std::string& path, WriterOptions options)
@@ -256,6 +315,13 @@ LogWriter::LogWriter(const std::string& path, WriterOptions options)
   set_meta("format", kFormat);
   set_meta("software_version", HDRIVE_VERSION);
   set_meta("start_time", utc_now_iso8601());
+  if (options.direct_pages) {
+    detail::Statement size = db.prepare("PRAGMA page_size");
+    db.step(size);
+    impl_->page_size = static_cast<std::size_t>(sqlite3_column_int64(size.get(), 0));
+    if (impl_->page_size > 32768) throw std::runtime_error("hdrive::log: page size of '" + path + "' too large for direct_pages");
+    impl_->spill = std::make_unique<detail::PageSpill>(path, impl_->page_size);
+  }
 }
 
 LogWriter::~LogWriter() {
@@ -297,6 +363,14 @@ TableHandle LogWriter::add_table(const TableSpec& spec) {
     sqlite3_reset(stmt);
   }
   impl_->tables.push_back({spec, db.prepare(insert + ")"), has_text, seq_column(spec), {}, {}});
+  impl_->direct.emplace_back();
+  if (impl_->spill && !has_text) {
+    detail::Statement root = db.prepare("SELECT rootpage FROM sqlite_schema WHERE type = 'table' AND name = ?");
+    detail::bind_text(root.get(), 1, spec.name);
+    db.step(root);
+    impl_->direct.back() = std::make_unique<detail::TablePages>(
+        spec, static_cast<std::uint32_t>(sqlite3_column_int64(root.get(), 0)), impl_->page_size);
+  }
   if (impl_->batches(impl_->tables.back())) impl_->tables.back().batched.reserve(impl_->options.batch_rows * spec.columns.size());
   impl_->counters.emplace_back();
   return TableHandle{impl_->tables.size() - 1};
@@ -321,8 +395,12 @@ void LogWriter::append(TableHandle table, std::span<const double> row) {
     throw std::invalid_argument("hdrive::log: table '" + t.spec.name +
                                 "' has TEXT columns: append a row of Value");
   }
-  impl_->begin_if_needed();
   const RowMark mark{row[0], t.seq_column ? integral(row[*t.seq_column]) : std::nullopt};
+  if (impl_->direct[table.index]) {
+    impl_->append_direct(table.index, mark, row);
+    return;
+  }
+  impl_->begin_if_needed();
   if (impl_->batches(t)) {
     std::array<Value, kMaxColumns> cells;
     std::copy(row.begin(), row.end(), cells.begin());
@@ -346,6 +424,10 @@ void LogWriter::append(TableHandle table, std::span<const Value> row) {
                                   std::string(sql_type_name(t.spec.columns[i].type)) +
                                   ", the row's value is of another type");
     }
+  }
+  if (impl_->direct[table.index]) {
+    impl_->append_direct(table.index, row_mark(row, t.seq_column), row);
+    return;
   }
   impl_->begin_if_needed();
   if (impl_->batches(t)) {
@@ -401,9 +483,12 @@ void LogWriter::close() {
     impl_->commit();
   } catch (const StorageError&) {
     finish();  // the rolled-back rows are counted lost; the committed ones stay readable
+    impl_->abandon_direct();
+    impl_->spill.reset();
     throw;
   }
   finish();
+  impl_->write_direct();
 }
 
 const std::string& LogWriter::path() const noexcept { return impl_->db.path(); }

@@ -38,6 +38,13 @@ struct WriterOptions {
   /// before close() may leave the file unreadable; a storage failure still rolls back the open
   /// transaction (the journal is in memory). The rows and their values are those of the default.
   bool write_once = false;
+  /// With write_once: the rows of tables without TEXT columns are encoded by the writer itself
+  /// into SQLite's table pages (the records an INSERT stores, the same rowids) instead of going
+  /// through INSERT statements, a tenth of the instructions per row. The pages wait in an
+  /// unlinked side file (`<path>-pages`) and join the file in close(): until then those tables
+  /// are empty in the file and their rows pending (flush() does not commit them); a crash before
+  /// close() leaves them empty, a storage failure in close() leaves them empty and their rows lost.
+  bool direct_pages = false;
 };
 
 /// Why the file stopped growing: SQLite reported SQLITE_FULL (disk or quota full, or the journal
