@@ -5,6 +5,7 @@
 // and >= 1000x real time; the counter realtime_x is simulated s per wall s).
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -14,7 +15,6 @@
 #include "hdrive/model/analysis/linearisation.h"
 #include "hdrive/model/plant.h"
 #include "hdrive/model/rk4.h"
-#include "hdrive/log/log_writer.h"
 #include "hdrive/params/plant_params.h"
 #include "hdrive/sim/closed_loop.h"
 #include "hdrive/sim/logged_run.h"
@@ -103,54 +103,51 @@ void BM_TwinPlantStepRig(benchmark::State& state, bool tilt4) {
 BENCHMARK_CAPTURE(BM_TwinPlantStepRig, tilt4, true);
 BENCHMARK_CAPTURE(BM_TwinPlantStepRig, rigid3, false);
 
-/// hdrive simulate's loop (Appendix A's chained run at 2 kHz), each step written to a log as
-/// run_logged writes it (`tables` null: no log). The run starts again when it ends (40 s).
-void closed_loop_steps(benchmark::State& state, const std::optional<sim::RunLogOptions>& tables) {
+/// hdrive simulate's run (Appendix A's chained run, 40 s at 2 kHz): one whole run per iteration,
+/// as run_logged writes it (file created, every sample the options keep, the log closed), or
+/// without a log (`tables` null: the in-process loop alone, the baseline and the floor). The
+/// counter realtime_x is simulated s per wall s of these runs. Issue 16's targets: >= 200x with
+/// the full log, >= 1000x with a study's reduced log. Run the four interleaved, best of several
+/// (docs/performance.md): --benchmark_filter=Simulate --benchmark_repetitions=5
+/// --benchmark_enable_random_interleaving=true.
+void simulate_runs(benchmark::State& state, const std::optional<sim::RunLogOptions>& tables) {
   sim::SimulationConfig c;
   c.controller = sim::ControllerKind::chained;
   c.experiment = "stabilise";
-  const std::string path = (std::filesystem::temp_directory_path() / ("hdrive-bench-loop-" + std::to_string(::getpid()) + ".db")).string();
-  const log::WriterOptions options{.overwrite = true, .batch_rows = sim::kSimulationBatchRows, .write_once = true};
-  std::optional<sim::ClosedLoop> loop;
-  std::optional<log::LogWriter> writer;
-  std::optional<sim::RunLog> runlog;
-  const auto start = [&] {
-    runlog.reset();
-    writer.reset();
-    loop.emplace(c);
-    if (tables) {
-      writer.emplace(path, options);
-      runlog.emplace(*writer, *tables);
-    }
-  };
-  start();
-  sim::SampleRecord r;
+  const std::string path = (std::filesystem::temp_directory_path() / ("hdrive-bench-run-" + std::to_string(::getpid()) + ".db")).string();
+  sim::LoggedRunOptions options;
+  options.overwrite = true;
+  if (tables) options.log = *tables;
+  double simulated = 0.0, wall = 0.0;
   for (auto _ : state) {
-    if (!loop->step(r)) {
-      state.PauseTiming();
-      start();
-      state.ResumeTiming();
-      (void)loop->step(r);
+    const auto t0 = std::chrono::steady_clock::now();
+    if (tables) {
+      const sim::LoggedRun r = sim::run_logged(c, path, options);
+      simulated += r.simulated;
+    } else {
+      sim::ClosedLoop loop(c);
+      sim::SampleRecord r;
+      while (loop.step(r)) benchmark::DoNotOptimize(r);
+      simulated += loop.duration();
     }
-    if (runlog) runlog->write(r);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  if (writer) writer->close();  // the last rows' inserts, outside the figure (a small share)
   std::filesystem::remove(path);
-  state.counters["realtime_x"] = benchmark::Counter(static_cast<double>(state.iterations()) * loop->period(), benchmark::Counter::kIsRate);
+  state.counters["realtime_x"] = simulated / wall;
 }
 
-void BM_ClosedLoopStepChainedNoLog(benchmark::State& state) { closed_loop_steps(state, std::nullopt); }
-BENCHMARK(BM_ClosedLoopStepChainedNoLog);
-void BM_ClosedLoopStepChainedFullLog(benchmark::State& state) { closed_loop_steps(state, sim::RunLogOptions{}); }
-BENCHMARK(BM_ClosedLoopStepChainedFullLog);
-void BM_ClosedLoopStepChainedStudyLog(benchmark::State& state) {
-  closed_loop_steps(state, sim::RunLogOptions{.tables = {"current_command", "plant_truth"}, .every = 1});
+void BM_SimulateChainedNoLog(benchmark::State& state) { simulate_runs(state, std::nullopt); }
+BENCHMARK(BM_SimulateChainedNoLog)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_SimulateChainedFullLog(benchmark::State& state) { simulate_runs(state, sim::RunLogOptions{}); }
+BENCHMARK(BM_SimulateChainedFullLog)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_SimulateChainedStudyLog(benchmark::State& state) {
+  simulate_runs(state, sim::RunLogOptions{.tables = {"current_command", "plant_truth"}, .every = 1});
 }
-BENCHMARK(BM_ClosedLoopStepChainedStudyLog);
-void BM_ClosedLoopStepChainedTruthEvery100(benchmark::State& state) {
-  closed_loop_steps(state, sim::RunLogOptions{.tables = {"plant_truth"}, .every = 100});
+BENCHMARK(BM_SimulateChainedStudyLog)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_SimulateChainedTruthEvery100(benchmark::State& state) {
+  simulate_runs(state, sim::RunLogOptions{.tables = {"plant_truth"}, .every = 100});
 }
-BENCHMARK(BM_ClosedLoopStepChainedTruthEvery100);
+BENCHMARK(BM_SimulateChainedTruthEvery100)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

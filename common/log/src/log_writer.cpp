@@ -307,6 +307,9 @@ LogWriter::LogWriter(const std::string& path, WriterOptions options)
   detail::Db& db = impl_->db;
   db.exec(options.write_once ? "PRAGMA journal_mode=MEMORY" : "PRAGMA journal_mode=WAL");
   db.exec(options.write_once ? "PRAGMA synchronous=OFF" : "PRAGMA synchronous=NORMAL");
+  // write_once: the schema, _columns and _meta in the first transaction, not a file write per
+  // statement (a tenth of a reduced log's cost in hdrive simulate).
+  if (options.write_once) impl_->begin_if_needed();
   db.exec("CREATE TABLE _meta(key TEXT PRIMARY KEY, value TEXT)");
   db.exec("CREATE TABLE _columns(topic TEXT, name TEXT, type TEXT, unit TEXT, description TEXT)");
   db.exec("CREATE TABLE _gaps(topic TEXT, t REAL, expected_seq INTEGER, received_seq INTEGER)");

@@ -273,9 +273,10 @@ void TablePages::finish(int fd, std::uint32_t first_spilled, std::uint32_t& next
   std::vector<std::byte> page(page_size_);
   // Interior page: 12-byte header with the right-most child; a cell (4-byte child, varint key,
   // the child's largest rowid) per other child, packed left to right.
+  const auto cell_size = [](const Child& c) { return 2 + 4 + varint_size(c.max_rowid); };  // with its pointer
   const auto fits = [&](std::size_t begin, std::size_t end) {  // children [begin, end) in one page
     std::size_t used = 12;
-    for (std::size_t i = begin; i + 1 < end; ++i) used += 2 + 4 + varint_size(level[i].max_rowid);
+    for (std::size_t i = begin; i + 1 < end; ++i) used += cell_size(level[i]);
     return used <= page_size_;
   };
   const auto write_node = [&](std::size_t begin, std::size_t end, std::uint32_t at) {
@@ -301,8 +302,10 @@ void TablePages::finish(int fd, std::uint32_t first_spilled, std::uint32_t& next
     std::vector<Child> up;
     std::size_t begin = 0;
     while (begin < level.size()) {
-      std::size_t end = begin + 2;
-      while (end < level.size() && fits(begin, end + 1)) ++end;
+      std::size_t end = begin + 1;
+      for (std::size_t used = 12; end < level.size() && used + cell_size(level[end - 1]) <= page_size_; ++end) {
+        used += cell_size(level[end - 1]);
+      }
       if (level.size() - end == 1) --end;  // leave the last node two children
       write_node(begin, end, next_page);
       up.push_back({next_page++, level[end - 1].max_rowid});
