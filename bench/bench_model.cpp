@@ -110,13 +110,14 @@ BENCHMARK_CAPTURE(BM_TwinPlantStepRig, rigid3, false);
 /// the full log, >= 1000x with a study's reduced log. Run the four interleaved, best of several
 /// (docs/performance.md): --benchmark_filter=Simulate --benchmark_repetitions=5
 /// --benchmark_enable_random_interleaving=true.
-void simulate_runs(benchmark::State& state, const std::optional<sim::RunLogOptions>& tables) {
+void simulate_runs(benchmark::State& state, const std::optional<sim::RunLogOptions>& tables, bool direct_pages = true) {
   sim::SimulationConfig c;
   c.controller = sim::ControllerKind::chained;
   c.experiment = "stabilise";
   const std::string path = (std::filesystem::temp_directory_path() / ("hdrive-bench-run-" + std::to_string(::getpid()) + ".db")).string();
   sim::LoggedRunOptions options;
   options.overwrite = true;
+  options.direct_pages = direct_pages;
   if (tables) options.log = *tables;
   double simulated = 0.0, wall = 0.0;
   for (auto _ : state) {
@@ -140,6 +141,9 @@ void BM_SimulateChainedNoLog(benchmark::State& state) { simulate_runs(state, std
 BENCHMARK(BM_SimulateChainedNoLog)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_SimulateChainedFullLog(benchmark::State& state) { simulate_runs(state, sim::RunLogOptions{}); }
 BENCHMARK(BM_SimulateChainedFullLog)->Unit(benchmark::kMillisecond)->UseRealTime();
+// The full log through SQLite's INSERT statements (64-row batches), the writer before direct pages.
+void BM_SimulateChainedFullLogInsert(benchmark::State& state) { simulate_runs(state, sim::RunLogOptions{}, false); }
+BENCHMARK(BM_SimulateChainedFullLogInsert)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_SimulateChainedStudyLog(benchmark::State& state) {
   simulate_runs(state, sim::RunLogOptions{.tables = {"current_command", "plant_truth"}, .every = 1});
 }

@@ -41,8 +41,10 @@ void write_all(int fd, const std::byte* data, std::size_t size, std::uint64_t at
   }
 }
 
-void put_be(std::byte* at, std::uint64_t v, std::size_t bytes) noexcept {
-  for (std::size_t i = 0; i < bytes; ++i) at[i] = static_cast<std::byte>(v >> (8 * (bytes - 1 - i)));
+/// The low `bytes` (1-8) bytes of v, big-endian.
+inline void put_be(std::byte* at, std::uint64_t v, std::size_t bytes) noexcept {
+  const std::uint64_t be = __builtin_bswap64(v << (8 * (8 - bytes)));
+  std::memcpy(at, &be, bytes);
 }
 
 std::uint64_t get_be(const std::byte* at, std::size_t bytes) noexcept {
@@ -153,7 +155,7 @@ TablePages::TablePages(const TableSpec& spec, std::uint32_t root, std::size_t pa
 
 // sqlite3VdbeSerialType for an integer; a REAL column's integer (MEM_IntReal) that needs 8 bytes
 // is stored as the double it came from.
-void TablePages::put_integer(std::int64_t i, bool real_column) {
+inline void TablePages::put_integer(std::int64_t i, bool real_column) {
   const std::uint64_t u = i < 0 ? ~static_cast<std::uint64_t>(i) : static_cast<std::uint64_t>(i);
   std::size_t len = 0;
   std::uint8_t type = 0;
@@ -186,7 +188,7 @@ void TablePages::put_integer(std::int64_t i, bool real_column) {
 
 // The column's affinity applied to a bound double (applyAffinity, sqlite3VdbeIntegerAffinity):
 // an integral value strictly inside the int64 range becomes that integer.
-void TablePages::put_double(double r, bool real_column) {
+inline void TablePages::put_double(double r, bool real_column) {
   if (std::isnan(r)) {
     types_[ntypes_++] = std::byte{0};  // NULL, as the INSERT path binds NaN
     return;

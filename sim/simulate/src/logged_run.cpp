@@ -14,7 +14,7 @@ LoggedRun run_logged(const SimulationConfig& config, const std::string& path, co
   writer_options.overwrite = options.overwrite;
   writer_options.batch_rows = kSimulationBatchRows;
   writer_options.write_once = true;  // a failed run is run again
-  writer_options.direct_pages = true;  // the numeric tables past SQLite's INSERT path (issue 16)
+  writer_options.direct_pages = options.direct_pages;  // the numeric tables past SQLite's INSERT (issue 16)
   log::LogWriter writer(path, writer_options);
   for (const auto& [key, value] : options.meta) writer.set_meta(key, value);
   RunLog runlog(writer, options.log);

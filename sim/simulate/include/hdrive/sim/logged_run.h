@@ -20,6 +20,9 @@ struct LoggedRunOptions {
   bool overwrite = false;   ///< replace an existing file
   bool progress = false;    ///< a line on stderr every 2 s of wall time
   bool record_fault = false;  ///< _meta supervisor_fault: the fault reason at the end ("" for none)
+  /// The numeric tables' pages written by LogWriter itself (log::WriterOptions::direct_pages);
+  /// false: every row through SQLite's INSERT, as before (the same file contents; benchmarks).
+  bool direct_pages = true;
 };
 
 struct LoggedRun {
