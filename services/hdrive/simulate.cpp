@@ -37,7 +37,8 @@ std::vector<std::string> split_list(const std::string& list) {
 
 int simulate(int argc, const char* const* argv) {
   std::string experiment, controller = "vimfc", plant = "rigid3", params, out = "run.db", handover = "off";
-  double duration = 0.0, rate = 2000.0, current_limit = 0.0, theta_d_deg = 0.0;
+  std::string compensation = "off";
+  double duration = 0.0, rate = 2000.0, current_limit = 0.0, theta_d_deg = 0.0, feed_forward_scale = 1.0;
   double alpha = ChainedFormConfig{}.alpha;
   std::string log_tables;
   std::vector<std::string> set_at;
@@ -50,7 +51,16 @@ int simulate(int argc, const char* const* argv) {
            "chapter 4 experiment, or Appendix A's from Figure A.2 (a) / (b) (default periodic; stabilise for chained)");
   p.choice("controller", &controller, {sim::kControllerNames.begin(), sim::kControllerNames.end()},
            "ideal: IO-law currents straight into the plant; vimfc: through the servo loops (default); "
-           "chained: Appendix A's chained-form stabilisation, currents straight to the 5 A amplifiers");
+           "chained: Appendix A's chained-form stabilisation, currents straight to the 5 A amplifiers; "
+           "tilt-vimfc: the tilt-aware IO law (Appendix B's model, phi regulated to 0) through the servo loops; "
+           "tilt-direct: the tilt-aware law driving the amplifiers directly (no servo loops; the servo's 5 A "
+           "clamp and refusals kept)");
+  p.option("feed-forward-scale", &feed_forward_scale, "X",
+           "servo.feed_forward_scale: share of the IO-law current feed-forward the servo loops add (default 1; 0: loops alone)",
+           0.0, 1.0);
+  p.choice("compensation", &compensation, {"off", "friction", "friction+cogging"},
+           "supervisor.compensation: axis friction (and cogging) feed-forward at the reference, from the twin's "
+           "models in --params (default off)");
   p.option("theta-d", &theta_d_deg, "DEG", "chained: reference link angle (default 0)", -55.0, 55.0);
   p.option("alpha", &alpha, "X", "chained: switch-off threshold (A.1) on every state error, SI units (default 0.005)", 1e-6, 1.0);
   p.choice("handover", &handover, {"off", "hold"}, "chained: after the switch-off amplifiers off (default, the report) or hold the position");
@@ -72,6 +82,7 @@ int simulate(int argc, const char* const* argv) {
   p.flag("overwrite", &overwrite, "replace an existing log file");
   p.flag("quiet", &quiet, "no progress lines");
   p.epilog("Example: hdrive simulate --experiment periodic --controller ideal --out /tmp/ideal.db\n"
+           "         hdrive simulate --plant tilt4 --params sim/params/rig.yaml --controller tilt-direct --compensation friction\n"
            "         hdrive simulate --set-at 4000:servo.crossover_hz=40 --set-at 4000:servo.phase_margin_deg=45");
   if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
 
@@ -88,6 +99,10 @@ int simulate(int argc, const char* const* argv) {
   c.rate = rate;
   c.substeps = substeps;
   c.current_limit = current_limit;
+  c.feed_forward_scale = feed_forward_scale;
+  c.compensation = compensation == "friction"           ? CompensationMode::friction
+                   : compensation == "friction+cogging" ? CompensationMode::friction_and_cogging
+                                                        : CompensationMode::off;
   for (const std::string& text : set_at) {
     try {
       c.schedule.push_back(tuning::parse_scheduled_set(text));
@@ -119,6 +134,11 @@ int simulate(int argc, const char* const* argv) {
     c.tilt4 = loaded.tilt4;
     c.twin = loaded.effects;
   }
+  if (c.compensation != CompensationMode::off && !sim::supervisor_node_config(c).compensation_model.any(c.compensation)) {
+    std::cerr << "hdrive simulate: --compensation " << compensation << ": the plant parameters"
+              << (params.empty() ? " (built-in)" : " of " + params) << " have no axis friction or cogging to compensate\n";
+    return 2;
+  }
   params_yaml = (c.plant == sim::PlantKind::tilt4 ? to_yaml(c.tilt4) : to_yaml(c.rigid3)) + effects_yaml(c.twin);
 
   sim::LoggedRunOptions run;
@@ -137,6 +157,9 @@ int simulate(int argc, const char* const* argv) {
     std::snprintf(eps, sizeof eps, "%.17g", c.chained.gains.eps);
     run.meta.emplace_back("chained_eps", eps);
   }
+  // Non-default feed-forward and compensation are named; a default run's _meta stays as it was.
+  if (feed_forward_scale != 1.0) run.meta.emplace_back("feed_forward_scale", tuning::format_value(feed_forward_scale));
+  if (c.compensation != CompensationMode::off) run.meta.emplace_back("compensation", compensation);
   // Only a reduced log says so: a full log's _meta stays as it was.
   if (!log_tables.empty()) run.meta.emplace_back("log_tables", log_tables);
   if (log_every > 1) run.meta.emplace_back("log_every", std::to_string(log_every));

@@ -21,6 +21,7 @@ tuning::ParamValues servo_params(const ServoNodeConfig& c) {
   v[p::phase_margin_deg] = c.loop.x.phase_margin_deg;
   v[p::current_limit] = c.loop.current_limit;
   v[p::setpoint_timeout] = c.setpoint_timeout;
+  v[p::feed_forward_scale] = c.feed_forward_scale;
   return v;
 }
 
@@ -63,6 +64,7 @@ tuning::Applied ServoNode::apply(const ServoTuning& t, std::uint64_t sample, dou
   config_.loop.y = t.y.spec;
   config_.loop.current_limit = t.values[p::current_limit];
   config_.setpoint_timeout = static_cast<int>(t.values[p::setpoint_timeout]);
+  config_.feed_forward_scale = t.values[p::feed_forward_scale];
   params_ = t.values;
   a.after = params_;
   return a;
@@ -164,7 +166,9 @@ ServoNodeOutput ServoNode::on_sample(const signals::MeasuredState& m, const sign
       status |= st::saturated;
     }
   } else {
-    const ServoLoop3Output r = loop_.step(target, measured, feed_forward);
+    const double k = config_.feed_forward_scale;
+    const MachineCurrents scaled{k * feed_forward.i_x, k * feed_forward.i_y1, k * feed_forward.i_y2};
+    const ServoLoop3Output r = loop_.step(target, measured, scaled);
     currents = r.currents;
     errors = r.errors;
     if (r.status == ControlStatus::saturated) status |= st::saturated;

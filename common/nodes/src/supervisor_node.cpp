@@ -32,6 +32,20 @@ void set_reference(signals::SupervisorTelemetry& tm, const TrajectorySample& ref
   tm.r_y_virtual = virtual_position(1);
 }
 
+/// An enabling set-point's positions, velocities and current feed-forward.
+void set_servo_targets(signals::ServoSetpoint& sp, const ServoSetpoints& s, const MachineCurrents& ff) {
+  sp.enable = sp.valid = true;
+  sp.x_pos = s.position.x;
+  sp.y1_pos = s.position.y1;
+  sp.y2_pos = s.position.y2;
+  sp.x_vel = s.velocity.x;
+  sp.y1_vel = s.velocity.y1;
+  sp.y2_vel = s.velocity.y2;
+  sp.x_i_ff = ff.i_x;
+  sp.y1_i_ff = ff.i_y1;
+  sp.y2_i_ff = ff.i_y2;
+}
+
 }  // namespace
 
 signals::OperatorCommand operator_command(signals::CommandKind kind, const std::string& argument) {
@@ -96,6 +110,7 @@ tuning::ParamValues supervisor_params(const SupervisorNodeConfig& c) {
   v[p::profile_v_max] = c.experiment.profile_bounds.velocity;
   v[p::profile_a_max] = c.experiment.profile_bounds.acceleration;
   v[p::profile_j_max] = c.experiment.profile_bounds.jerk;
+  v[p::compensation] = static_cast<double>(static_cast<int>(c.compensation));
   return v;
 }
 
@@ -123,6 +138,8 @@ tuning::Applied SupervisorNode::apply(const SupervisorTuning& t, std::uint64_t s
   const tuning::ParamValues& v = t.values;
   config_.controller.gains = t.gains;
   controller_.set_gains(t.gains);
+  if (tilt_) tilt_->set_gains(t.gains);
+  config_.compensation = static_cast<CompensationMode>(static_cast<int>(v[p::compensation]));
   config_.travel_limit = v[p::travel_limit];
   config_.tracking_error_limit = v[p::tracking_error_limit];
   ExperimentParams& e = config_.experiment;
@@ -143,6 +160,13 @@ SupervisorNode::SupervisorNode(const SupervisorNodeConfig& config)
       lead_(supervisor_lead(config)),
       source_(config.source) {
   if (config.law == HighLevelLaw::chained_form) chained_.emplace(config.chained);
+  if (config.law == HighLevelLaw::tilt_io) {
+    TiltHighLevelConfig tilt = config.tilt;  // gains, period and geometry are the supervisor's
+    tilt.gains = config.controller.gains;
+    tilt.sample_period = config.controller.sample_period;
+    tilt.geometry = config.controller.geometry;
+    tilt_.emplace(tilt);
+  }
 }
 
 bool SupervisorNode::take_swap_completed() {
@@ -337,22 +361,40 @@ void SupervisorNode::plan_chained(const Rigid3State& x, double t, Plan& plan) {
   plan.tracking = true;
 }
 
-void SupervisorNode::plan_running(const Rigid3State& x, double t, Plan& plan) {
+void SupervisorNode::plan_running(const signals::MeasuredState& m, const Rigid3State& x, Plan& plan) {
+  const double t = m.t;
   if (config_.law == HighLevelLaw::chained_form) {
     plan_chained(x, t, plan);
     return;
   }
   const double T = config_.controller.sample_period;
+  const bool tilt = config_.law == HighLevelLaw::tilt_io;
+  Tilt4State xt = Tilt4State::Zero();
+  if (tilt && !tilt4_state_from_machine(config_.tilt.model, config_.controller.geometry, {m.x, m.y1, m.y2, m.theta},
+                                        {m.x_dot, m.y1_dot, m.y2_dot, m.theta_dot}, xt)) {
+    enter_fault(std::string("tilt-aware law: ") + describe(ControlStatus::near_singular));
+    return;
+  }
   if (!t_start_) {
     t_start_ = t;
     if (lead_ == 0) {
-      controller_.reset(x);
+      if (tilt) {
+        tilt_->reset(xt);
+      } else {
+        controller_.reset(x);
+      }
     } else {
       // Two hops: the start sample keeps the hold set-point sent with the sample before; the
       // model moves on to the next sample. Its row reports the experiment's start as the model
       // has it (reference and nu at experiment time 0, the seed), with the hold's zero currents.
       const TrajectorySample ref0 = experiment_->reference->sample(0.0);
-      const Vec2 nu0 = controller_.start_ahead(x, ref0);
+      Vec2 nu0;
+      if (tilt) {
+        const Vec3 n = tilt_->start_ahead(xt, ref0);
+        nu0 = Vec2{n(0), -n(2)};
+      } else {
+        nu0 = controller_.start_ahead(x, ref0);
+      }
       pending_ = {};
       set_reference(pending_.telemetry, ref0, nu0, x.head<2>());
       pending_.tracking = true;
@@ -365,6 +407,11 @@ void SupervisorNode::plan_running(const Rigid3State& x, double t, Plan& plan) {
   }
   // The set-point is for sample k + lead: its reference, and the link state expected there.
   const TrajectorySample ref = experiment_->reference->sample(te + static_cast<double>(lead_) * T);
+  if (tilt) {
+    plan_tilt(lead_ == 0 ? xt : next_sample_tilt4_state(xt, T), ref, plan);
+    if (plan.tracking) add_compensation(ref, plan);
+    return;
+  }
   const Vec2 virtual_position = controller_.virtual_model().position();  // at the set-point's sample
   const HighLevelOutput h = controller_.step(lead_ == 0 ? x : next_sample_link_state(x, T), ref);
   if (h.status == ControlStatus::invalid_input) {
@@ -373,24 +420,53 @@ void SupervisorNode::plan_running(const Rigid3State& x, double t, Plan& plan) {
   }
   auto& sp = plan.setpoint;
   auto& tm = plan.telemetry;
-  const ServoSetpoints& s = h.setpoints;
-  sp.enable = sp.valid = true;
-  sp.x_pos = s.position.x;
-  sp.y1_pos = s.position.y1;
-  sp.y2_pos = s.position.y2;
-  sp.x_vel = s.velocity.x;
-  sp.y1_vel = s.velocity.y1;
-  sp.y2_vel = s.velocity.y2;
+  set_servo_targets(sp, h.setpoints, h.feed_forward);
   // Accelerations in machine frame: Y axes follow r_x'', X follows -r_y'' (machine_coordinates.h).
   sp.x_acc = -h.nu(1);
   sp.y1_acc = sp.y2_acc = h.nu(0);
-  sp.x_i_ff = h.feed_forward.i_x;
-  sp.y1_i_ff = h.feed_forward.i_y1;
-  sp.y2_i_ff = h.feed_forward.i_y2;
   set_reference(tm, ref, h.nu, virtual_position);
   tm.i_y_ff = h.currents(0);
   tm.i_x_ff = h.currents(1);
   plan.tracking = true;
+  add_compensation(ref, plan);
+}
+
+void SupervisorNode::plan_tilt(const Tilt4State& xt, const TrajectorySample& ref, Plan& plan) {
+  const double D = config_.tilt.model.D;
+  const Vec3 v = tilt_->virtual_model().position();  // at the set-point's sample
+  const Vec3 vd = tilt_->virtual_model().velocity();
+  const TiltHighLevelOutput h = tilt_->step(xt, ref);
+  if (h.status == ControlStatus::invalid_input) {
+    enter_fault("controller rejected its input");
+    return;
+  }
+  if (h.status != ControlStatus::ok) {
+    enter_fault(std::string("tilt-aware law: ") + describe(h.status));
+    return;
+  }
+  auto& sp = plan.setpoint;
+  set_servo_targets(sp, h.setpoints, h.feed_forward);
+  // Machine accelerations at the virtual model's tilt: X = x'', Y1,2 = y'' +- D (cos phi phi'' - sin phi phi'^2).
+  const double tilt_acc = D * (std::cos(v(1)) * h.nu(1) - std::sin(v(1)) * vd(1) * vd(1));
+  sp.x_acc = h.nu(2);
+  sp.y1_acc = h.nu(0) + tilt_acc;
+  sp.y2_acc = h.nu(0) - tilt_acc;
+  // In the rigid law's telemetry terms: nu = (r_x'', r_y'') = (y'', -x''), i_Y the mean of the pair.
+  set_reference(plan.telemetry, ref, Vec2{h.nu(0), -h.nu(2)}, Vec2{v(0), D - v(2)});
+  plan.telemetry.i_y_ff = 0.5 * (h.currents(0) + h.currents(1));
+  plan.telemetry.i_x_ff = h.currents(2);
+  plan.tracking = true;
+}
+
+void SupervisorNode::add_compensation(const TrajectorySample& ref, Plan& plan) const {
+  if (config_.compensation == CompensationMode::off) return;
+  // The reference of the set-point's sample in machine coordinates (machine_coordinates.h, Y1 = Y2).
+  const MachinePosition p = machine_from_link(config_.controller.geometry, Vec3{ref.position(0), ref.position(1), 0.0});
+  const MachinePosition v{-ref.velocity(1), ref.velocity(0), ref.velocity(0), 0.0};
+  const MachineCurrents c = compensation_currents(config_.compensation_model, config_.compensation, p, v);
+  plan.setpoint.x_i_ff += c.i_x;
+  plan.setpoint.y1_i_ff += c.i_y1;
+  plan.setpoint.y2_i_ff += c.i_y2;
 }
 
 void SupervisorNode::plan_hold(const signals::MeasuredState& m, Plan& plan) {
@@ -416,7 +492,7 @@ SupervisorNodeOutput SupervisorNode::output_for(const signals::MeasuredState& m)
     enter_fault("tracking error beyond tracking_error_limit");
   }
   Plan plan;  // the set-point for sample m.seq + lead_ and what it aims at
-  if (state_ == SupervisorState::running && experiment_) plan_running(x, m.t, plan);
+  if (state_ == SupervisorState::running && experiment_) plan_running(m, x, plan);
   if (state_ == SupervisorState::hold) plan_hold(m, plan);
 
   // The telemetry row of sample m.seq reports the set-point the servo answers it with: the one

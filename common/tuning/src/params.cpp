@@ -30,6 +30,8 @@ constexpr ParamDecl kSupervisor[] = {
     {"profile_v_max", "m/s", ValueType::real, 0.01, 2.0, 0.5, When::idle_only, "the profile's velocity bound"},
     {"profile_a_max", "m/s^2", ValueType::real, 0.1, 50.0, 5.0, When::idle_only, "the profile's acceleration bound"},
     {"profile_j_max", "m/s^3", ValueType::real, 1.0, 10000.0, 100.0, When::idle_only, "the profile's jerk bound"},
+    {"compensation", "", ValueType::integer, 0.0, 2.0, 0.0, When::live,
+     "axis feed-forward from the twin's models at the reference: 0 off, 1 friction, 2 friction and cogging"},
 };
 
 constexpr ParamDecl kServo[] = {
@@ -41,6 +43,8 @@ constexpr ParamDecl kServo[] = {
      "per-amplifier current command limit (never above the amplifier's)"},
     {"setpoint_timeout", "samples", ValueType::integer, 1.0, 10000.0, 20.0, When::live,
      "a set-point older than this is stale: the servo holds"},
+    {"feed_forward_scale", "", ValueType::real, 0.0, 1.0, 1.0, When::live,
+     "share of the set-point's current feed-forward added to the loops' output (0: loops alone)"},
 };
 
 constexpr ParamDecl kTelemetry[] = {

@@ -12,13 +12,16 @@ const char* controller_name(ControllerKind kind) {
   switch (kind) {
     case ControllerKind::ideal: return "ideal";
     case ControllerKind::chained: return "chained";
+    case ControllerKind::tilt_vimfc: return "tilt-vimfc";
+    case ControllerKind::tilt_direct: return "tilt-direct";
     case ControllerKind::vimfc: break;
   }
   return "vimfc";
 }
 
 std::optional<ControllerKind> controller_by_name(std::string_view name) {
-  for (const auto kind : {ControllerKind::vimfc, ControllerKind::ideal, ControllerKind::chained}) {
+  for (const auto kind : {ControllerKind::vimfc, ControllerKind::ideal, ControllerKind::chained,
+                          ControllerKind::tilt_vimfc, ControllerKind::tilt_direct}) {
     if (name == controller_name(kind)) return kind;
   }
   return std::nullopt;
@@ -37,6 +40,7 @@ void validate(const SimulationConfig& c) {
   if (!(c.duration >= 0.0) || !std::isfinite(c.duration)) throw std::invalid_argument("duration must be >= 0 s");
   if (c.substeps < 1) throw std::invalid_argument("substeps must be >= 1");
   if (!(c.current_limit >= 0.0) || !std::isfinite(c.current_limit)) throw std::invalid_argument("current limit must be >= 0 A");
+  if (!(c.feed_forward_scale >= 0.0 && c.feed_forward_scale <= 1.0)) throw std::invalid_argument("feed-forward scale must be in [0, 1]");
 }
 
 /// The schedule grouped into requests; a service hdrive simulate does not run is refused.
@@ -80,7 +84,8 @@ nodes::ServoNodeConfig servo_node_config(const SimulationConfig& c) {
   s.loop = default_servo_loop3_config(c.controller_model, 1.0 / c.rate);
   // The servo limits its commands to the amplifier's limit (ideal: one no IO-law current reaches).
   s.loop.current_limit = sim_node_config(c).current_limit;
-  s.mode = c.controller == ControllerKind::vimfc ? nodes::ServoMode::vimfc : nodes::ServoMode::ideal;
+  s.mode = uses_servo_loops(c.controller) ? nodes::ServoMode::vimfc : nodes::ServoMode::ideal;
+  s.feed_forward_scale = c.feed_forward_scale;
   return s;
 }
 
@@ -98,6 +103,19 @@ nodes::SupervisorNodeConfig supervisor_node_config(const SimulationConfig& c) {
     s.chained.model = c.controller_model;
     s.chained.sample_period = 1.0 / c.rate;
   }
+  if (c.controller == ControllerKind::tilt_vimfc || c.controller == ControllerKind::tilt_direct) {
+    s.law = nodes::HighLevelLaw::tilt_io;
+    s.tilt.model = c.tilt_law_model.value_or(c.plant == PlantKind::tilt4 ? c.tilt4 : Tilt4Params{});
+    s.tilt.domain = c.tilt_domain;
+    // Direct drive has no servo loops to follow a virtual model: (3.11) closes on the measurement.
+    s.tilt.feedback = c.controller == ControllerKind::tilt_direct ? FeedbackSource::measured : FeedbackSource::virtual_model;
+  }
+  // The compensation uses the twin's own models and the plant's motor constant (the twin divides by it).
+  s.compensation_model.friction = c.twin.friction;
+  s.compensation_model.smoothing = c.twin.friction_smoothing;
+  s.compensation_model.cogging = c.twin.cogging;
+  s.compensation_model.k_m = c.plant == PlantKind::tilt4 ? c.tilt4.k_m : c.rigid3.k_m;
+  s.compensation = c.compensation;
   return s;
 }
 
@@ -120,7 +138,7 @@ std::optional<ConfiguredRefusal> configured_refusal(const SimulationConfig& c, b
     if (auto r = refusal_of(tuning::supervisor_table(), nodes::supervisor_params(sup), sup_context)) return r;
   }
   // The servo's tunables act only in its loops.
-  if (!servo_loops || c.controller != ControllerKind::vimfc) return std::nullopt;
+  if (!servo_loops || !uses_servo_loops(c.controller)) return std::nullopt;
   const nodes::ServoNodeConfig servo = servo_node_config(c);
   return refusal_of(tuning::servo_table(), nodes::servo_params(servo), nodes::servo_context(servo, sim_node_config(c).current_limit));
 }

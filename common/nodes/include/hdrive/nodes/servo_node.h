@@ -14,6 +14,11 @@
 //     disabling: the supervisor swaps sources in idle only); it then counts its own seq, so the servo resynchronises to it
 //     without a fault. While driving, a sample from another source is invalid (fault, zero
 //     current): a second source can never drive the loop.
+// Feed-forward scale (servo.feed_forward_scale, live, [0, 1]): in mode vimfc the loops add
+// scale x the set-point's current feed-forward (the IO-law currents, plus the axis compensation
+// when the supervisor adds it) to their output; 1 is the full feed-forward (bit for bit the
+// behaviour before the scale existed: x * 1.0 == x), 0 the servo loops alone. Mode ideal drives
+// with the feed-forward itself and does not scale it.
 // Mode `ideal` bypasses the filters: the set-point's current feed-forward goes straight to the
 // amplifiers (the report's simulation without servo loops, "--controller ideal"), clipped to
 // loop.current_limit like every other command (ClosedLoop gives the ideal servo a limit no IO-law
@@ -40,6 +45,7 @@ struct ServoNodeConfig {
   ServoLoop3Config loop{};
   ServoMode mode = ServoMode::vimfc;
   int setpoint_timeout = 20;  ///< samples after which a set-point is stale
+  double feed_forward_scale = 1.0;  ///< share of the set-point's feed-forward added in mode vimfc, [0, 1]
 };
 
 struct ServoNodeOutput {

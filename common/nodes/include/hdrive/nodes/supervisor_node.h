@@ -35,6 +35,16 @@
 // regulate the switch-off position (the hand-over); the experiment's duration still ends the
 // run (then hold, as for every experiment). A state outside the chained form's domain is a fault.
 //
+// tilt_io runs the experiment's reference through the tilt-aware law (tilt_high_level_controller.h,
+// Appendix B's model): three currents (i_Y1, i_Y2, i_X), the beam tilt phi an output regulated
+// to 0; the measured tilt4 state comes from the encoders (tilt4_state_from_machine); a state
+// the law refuses (|phi| > phi_max: near its singularity) is a fault. Its feedback source sets
+// the lead as for the rigid law (virtual_model: servo loops follow its virtual model; measured:
+// direct drive, the servo's ideal mode passes its currents to the amplifiers).
+// Axis compensation (supervisor.compensation, live; axis_compensation.h): with either IO law the
+// set-point's feed-forward also carries the friction (and cogging) currents at the reference of
+// the sample it is for; the telemetry's i_*_ff stay the IO law's own.
+//
 // Plant selection (issue 6, docs/bridge.md "Runtime swap"): the node holds the selected plant
 // source and accepts measured samples only from it (accepts()); the service drops the others
 // before on_sample. `select-plant sim|hardware` is carried out only in idle (amplifiers off):
@@ -50,21 +60,27 @@
 #include <string>
 #include <string_view>
 
+#include "hdrive/control/axis_compensation.h"
 #include "hdrive/control/chained_form_controller.h"
 #include "hdrive/control/experiments.h"
 #include "hdrive/control/high_level_controller.h"
+#include "hdrive/control/tilt_high_level_controller.h"
 #include "hdrive/signals/messages.h"
 #include "hdrive/tuning/params.h"
 
 namespace hdrive::nodes {
 
-/// What runs an experiment: (3.11) + IO law + virtual model, or Appendix A's chained form.
-enum class HighLevelLaw { io_linearizing, chained_form };
+/// What runs an experiment: (3.11) + IO law + virtual model, Appendix A's chained form, or
+/// (3.11) + the tilt-aware IO law on Appendix B's model.
+enum class HighLevelLaw { io_linearizing, chained_form, tilt_io };
 
 struct SupervisorNodeConfig {
   HighLevelConfig controller{};
   HighLevelLaw law = HighLevelLaw::io_linearizing;
   ChainedFormConfig chained{};  ///< used when law = chained_form
+  TiltHighLevelConfig tilt{};   ///< used when law = tilt_io (its gains follow controller.gains)
+  AxisCompensation compensation_model{};  ///< the twin's axis friction and cogging (axis_compensation.h)
+  CompensationMode compensation = CompensationMode::off;  ///< supervisor.compensation
   double travel_limit = 0.35;  ///< |r_x|, |r_y| beyond this while enabled is a fault [m]
   /// |e_r| beyond this while running is a fault [m]; checked against the reference of the
   /// set-point the servo answers the sample with (lead 1), the sample before's under lead 0.
@@ -79,7 +95,8 @@ struct SupervisorNodeConfig {
 /// virtual model (docs/control.md "Two hops per cycle"); 0 when closing on the measurement, which
 /// the chained form always does.
 [[nodiscard]] constexpr std::uint64_t supervisor_lead(const SupervisorNodeConfig& c) {
-  return c.law == HighLevelLaw::chained_form ? 0 : setpoint_lead(c.controller.feedback);
+  if (c.law == HighLevelLaw::chained_form) return 0;
+  return setpoint_lead(c.law == HighLevelLaw::tilt_io ? c.tilt.feedback : c.controller.feedback);
 }
 
 struct SupervisorNodeOutput {
@@ -151,8 +168,13 @@ class SupervisorNode {
 
   void enter_fault(const std::string& reason);
   void enter_hold();
-  void plan_running(const Rigid3State& x, double t, Plan& plan);
+  void plan_running(const signals::MeasuredState& m, const Rigid3State& x, Plan& plan);
   void plan_chained(const Rigid3State& x, double t, Plan& plan);
+  /// The tilt-aware law's set-point for reference `ref` at the set-point's sample, from the
+  /// tilt4 state expected there.
+  void plan_tilt(const Tilt4State& x, const TrajectorySample& ref, Plan& plan);
+  /// Adds the axis compensation at `ref` to the set-point's feed-forward.
+  void add_compensation(const TrajectorySample& ref, Plan& plan) const;
   void plan_hold(const signals::MeasuredState& m, Plan& plan);
   [[nodiscard]] SupervisorNodeOutput output_for(const signals::MeasuredState& m);
   /// Amplifiers off from the sample after `measured_seq` (lead 1) or from it (lead 0).
@@ -162,6 +184,7 @@ class SupervisorNode {
   HighLevelController controller_;
   tuning::ParamValues params_;
   std::optional<ChainedFormController> chained_;  // law = chained_form only
+  std::optional<TiltHighLevelController> tilt_;   // law = tilt_io only
   std::uint64_t lead_;  // setpoint_lead(): the set-point from sample k is for sample k + lead_
   Plan pending_;        // the set-point for the sample after the last one (lead 1), for its telemetry row
   signals::SupervisorState state_ = signals::SupervisorState::idle;

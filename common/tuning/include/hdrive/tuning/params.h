@@ -129,11 +129,12 @@ enum : std::size_t {
   k0, k1, travel_limit, tracking_error_limit,
   circle_radius, circle_frequency, circle_centre_x, circle_centre_y,
   profile_target_x, profile_target_y, profile_v_max, profile_a_max, profile_j_max,
+  compensation,
   count
 };
 }
 namespace servo_param {
-enum : std::size_t { crossover_hz, phase_margin_deg, current_limit, setpoint_timeout, count };
+enum : std::size_t { crossover_hz, phase_margin_deg, current_limit, setpoint_timeout, feed_forward_scale, count };
 }
 namespace telemetry_param {
 enum : std::size_t { rate, count };

@@ -30,14 +30,22 @@ namespace hdrive::sim {
 enum class PlantKind { rigid3, tilt4 };
 /// ideal and vimfc: (3.11) + IO law without / through the servo loops; chained: Appendix A's
 /// chained-form stabilisation, its IO-law currents straight to the amplifiers (servo ideal mode,
-/// the 5 A limit).
-enum class ControllerKind { ideal, vimfc, chained };
-/// "ideal", "vimfc", "chained": the names the command line, the deployment file and the log use.
+/// the 5 A limit). tilt_vimfc and tilt_direct: (3.11) + the tilt-aware IO law on Appendix B's
+/// model (tilt_high_level_controller.h) through the servo loops, or driving the amplifiers
+/// directly (direct drive: (3.11) on the measured outputs, the servo node's ideal mode with its
+/// refusals and the servo's current limit, 5 A by default; docs/control.md "Direct drive").
+enum class ControllerKind { ideal, vimfc, chained, tilt_vimfc, tilt_direct };
+/// "ideal", "vimfc", "chained", "tilt-vimfc", "tilt-direct": the names the command line, the
+/// deployment file and the log use.
 [[nodiscard]] const char* controller_name(ControllerKind kind);
 /// The kind named `name`; std::nullopt for any other name.
 [[nodiscard]] std::optional<ControllerKind> controller_by_name(std::string_view name);
 /// Every controller name, for messages and choices.
-inline constexpr std::array<const char*, 3> kControllerNames{"vimfc", "ideal", "chained"};
+inline constexpr std::array<const char*, 5> kControllerNames{"vimfc", "ideal", "chained", "tilt-vimfc", "tilt-direct"};
+/// The controller's servo loops run (vimfc, tilt-vimfc); otherwise the servo passes the feed-forward.
+[[nodiscard]] constexpr bool uses_servo_loops(ControllerKind k) {
+  return k == ControllerKind::vimfc || k == ControllerKind::tilt_vimfc;
+}
 
 struct SimulationConfig {
   std::string experiment = "periodic";   ///< periodic | constant (chapter 4)
@@ -52,6 +60,13 @@ struct SimulationConfig {
   Rigid3Params controller_model{};       ///< the IO law's model (Table 4.1)
   double current_limit = 0.0;            ///< amplifier limit [A]; 0: servo default (vimfc, chained), none (ideal)
   ChainedFormConfig chained{};           ///< chained: target, alpha, hand-over, gains (model and period from above)
+  /// tilt-vimfc, tilt-direct: the tilt-aware law's model; none: the plant's tilt4 parameter set
+  /// (`tilt4`, the nominal part of the twin's file), Table B.2 for a rigid3 plant.
+  std::optional<Tilt4Params> tilt_law_model;
+  TiltIoDomain tilt_domain{};            ///< the tilt-aware law's domain (phi_max)
+  double feed_forward_scale = 1.0;       ///< servo.feed_forward_scale, [0, 1]
+  /// supervisor.compensation: axis friction (and cogging) feed-forward from `twin`'s models.
+  CompensationMode compensation = CompensationMode::off;
   std::optional<Rigid3State> initial_state;  ///< replaces the experiment's x0 (studies perturb it)
   /// Parameter changes at given samples (`--set-at`, graph.set_at; issue 13): each applied before
   /// the measured sample it names, by the same node code in a lockstep graph.
