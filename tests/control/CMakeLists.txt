@@ -1,6 +1,7 @@
 hdrive_gtest(hdrive_control_tests
   SOURCES
     test_io_linearizing_law.cpp
+    test_tilt_io_law.cpp
     test_outer_loop.cpp
     test_virtual_model.cpp
     test_high_level_controller.cpp

@@ -400,3 +400,92 @@ TEST(ServoNodeTuning, RetuneAtACycleBoundaryIsBumpless) {
 
 }  // namespace
 }  // namespace hdrive::nodes
+
+namespace hdrive::nodes {
+namespace {
+
+/// The currents a servo with feed-forward scale `scale` commands against a moving set-point whose
+/// feed-forward changes every sample, next to a bare ServoLoop3 fed `reference_ff` times that
+/// feed-forward (the loops alone at 0, the whole feed-forward at 1).
+void expect_scale_matches_loop(double scale, double reference_ff) {
+  ServoNodeConfig c = config();
+  c.feed_forward_scale = scale;
+  ServoNode servo(c);
+  ServoLoop3 loop(c.loop);
+  for (std::uint64_t k = 0; k < 400; ++k) {
+    const double s = static_cast<double>(k);
+    signals::ServoSetpoint sp = setpoint(k, 0.3 + 2e-6 * s, 0.5 - 1e-6 * s);
+    sp.x_i_ff = 0.3 * std::sin(0.01 * s);
+    sp.y1_i_ff = -0.2 + 1e-3 * s;
+    sp.y2_i_ff = 0.1 * std::cos(0.02 * s);
+    const signals::MeasuredState m = measured(k, 0.3 + 1e-6 * s, 0.5);
+    const auto out = servo.on_sample(m, &sp);
+    const ServoLoop3Output r = loop.step({sp.x_pos, sp.y1_pos, sp.y2_pos, 0.0}, {m.x, m.y1, m.y2, 0.0},
+                                         {reference_ff * sp.x_i_ff, reference_ff * sp.y1_i_ff, reference_ff * sp.y2_i_ff});
+    ASSERT_TRUE(out.command.enable);
+    EXPECT_EQ(out.command.i_x, r.currents.i_x) << "sample " << k;
+    EXPECT_EQ(out.command.i_y1, r.currents.i_y1) << "sample " << k;
+    EXPECT_EQ(out.command.i_y2, r.currents.i_y2) << "sample " << k;
+  }
+}
+
+// servo.feed_forward_scale: 0 gives exactly the servo loops' own currents (no feed-forward), 1
+// exactly the loops with the whole feed-forward, as before the scale existed (bit for bit).
+TEST(ServoNodeFeedForward, ScaleZeroIsTheLoopsAloneScaleOneTheWholeFeedForwardBitForBit) {
+  expect_scale_matches_loop(0.0, 0.0);
+  expect_scale_matches_loop(1.0, 1.0);
+  expect_scale_matches_loop(0.25, 0.25);
+  // The default is 1 (the table's default too), and the feed-forward matters for these currents.
+  EXPECT_EQ(ServoNodeConfig{}.feed_forward_scale, 1.0);
+  EXPECT_EQ(tuning::servo_table().defaults()[tuning::servo_param::feed_forward_scale], 1.0);
+  ServoNodeConfig c = config();
+  ServoNode full(c);
+  c.feed_forward_scale = 0.0;
+  ServoNode none(c);
+  signals::ServoSetpoint sp = setpoint(0, 0.3, 0.5, 0.4);
+  EXPECT_NE(full.on_sample(measured(0), &sp).command.i_x, none.on_sample(measured(0), &sp).command.i_x);
+}
+
+TEST(ServoNodeFeedForward, IdealModeDrivesWithTheWholeFeedForwardWhateverTheScale) {
+  ServoNodeConfig c = config(ServoMode::ideal);
+  c.feed_forward_scale = 0.0;
+  ServoNode servo(c);
+  signals::ServoSetpoint sp = setpoint(0, 0.31, 0.5);
+  sp.x_i_ff = 1.25;
+  sp.y1_i_ff = -0.5;
+  sp.y2_i_ff = 0.75;
+  const auto out = servo.on_sample(measured(0), &sp);
+  EXPECT_EQ(out.command.i_x, 1.25);
+  EXPECT_EQ(out.command.i_y1, -0.5);
+  EXPECT_EQ(out.command.i_y2, 0.75);
+}
+
+TEST(ServoNodeFeedForward, ScaleIsALiveParameterWithinZeroAndOne) {
+  const ServoNodeConfig c = config();
+  ServoNode servo(c);
+  ServoTuning t;
+  const tuning::Context ctx = servo_context(c, 5.0);
+  for (double bad : {-0.1, 1.5}) {
+    const std::vector<tuning::NamedValue> r{{"feed_forward_scale", bad}};
+    EXPECT_EQ(prepare_servo_tuning(c, servo.params(), r, ctx, t).rule, tuning::Rule::out_of_bounds) << bad;
+  }
+  tuning::Context running = ctx;
+  running.running = true;
+  const std::vector<tuning::NamedValue> r{{"feed_forward_scale", 0.0}};
+  ASSERT_TRUE(prepare_servo_tuning(c, servo.params(), r, running, t).ok());  // live: taken while running
+  // Taken at a cycle boundary: from the next sample on the loops run without the feed-forward.
+  ServoNode reference(c);
+  for (std::uint64_t k = 0; k < 3; ++k) {
+    const auto sp = setpoint(k, 0.301, 0.5, 0.4);
+    (void)servo.on_sample(measured(k), &sp);
+    (void)reference.on_sample(measured(k), &sp);
+  }
+  (void)servo.apply(t, 3, 0.0);
+  EXPECT_EQ(servo.params()[tuning::servo_param::feed_forward_scale], 0.0);
+  signals::ServoSetpoint with = setpoint(3, 0.301, 0.5, 0.4);
+  signals::ServoSetpoint without = setpoint(3, 0.301, 0.5, 0.0);
+  EXPECT_EQ(servo.on_sample(measured(3), &with).command.i_x, reference.on_sample(measured(3), &without).command.i_x);
+}
+
+}  // namespace
+}  // namespace hdrive::nodes

@@ -43,6 +43,7 @@
 #include "hdrive/params/plant_params.h"
 #include "hdrive/sim/closed_loop.h"
 #include "hdrive/twin/welch.h"
+#include "twin_bounds.h"
 
 namespace hdrive::sim {
 namespace {
@@ -82,17 +83,6 @@ LoopNorms loop_norms(const ServoSpec& spec, double m_true, const twin::Amplifier
     (sensor ? out.sensor : out.force) = sum;
   }
   return out;
-}
-
-/// int_0^inf |e^{-zeta w t} sin(w_d t)| / w_d dt [s^2], by the trapezoid rule on 1000 steps per period.
-double mode_l1(const twin::FlexibleMode& m) {
-  const double w = 2.0 * kPi * m.frequency, wd = w * std::sqrt(1.0 - m.damping * m.damping);
-  const double dt = 2.0 * kPi / wd / 1000.0;
-  double sum = 0.0;
-  for (double t = 0.0; t < 40.0 / (m.damping * w); t += dt) {
-    sum += std::abs(std::exp(-m.damping * w * t) * std::sin(wd * t)) / wd * dt;
-  }
-  return sum;
 }
 
 struct Reference {
