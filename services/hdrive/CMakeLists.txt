@@ -13,4 +13,4 @@ target_link_libraries(hdrive PRIVATE Boost::headers nlohmann_json::nlohmann_json
 target_compile_definitions(hdrive PRIVATE HDRIVE_DASHBOARD_DIR="${CMAKE_CURRENT_SOURCE_DIR}/dashboard"
                                           BOOST_BEAST_USE_STD_STRING_VIEW)
 # The services are started by `hdrive launch` and `hdrive demo` from the same directory.
-add_dependencies(hdrive hdrive-sim hdrive-servo hdrive-supervisor hdrive-logger)
+add_dependencies(hdrive hdrive-sim hdrive-servo hdrive-supervisor hdrive-logger hdrive-telemetry)

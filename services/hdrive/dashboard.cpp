@@ -25,6 +25,7 @@
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/log/stop_signal.h"
 #include "hdrive/nodes/supervisor_node.h"
+#include "hdrive/service/deployment.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/signals/reflect.h"
 #include "hdrive/tuning/params.h"
@@ -112,13 +113,45 @@ constexpr std::size_t kAcksKept = 50;
 
 }  // namespace
 
+namespace {
+
+/// The value of --config FILE / --config=FILE in `args`, or "".
+std::string config_argument(const std::vector<std::string>& args) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--config" && i + 1 < args.size()) return args[i + 1];
+    if (args[i].rfind("--config=", 0) == 0) return args[i].substr(9);
+  }
+  return "";
+}
+
+}  // namespace
+
 int dashboard(int argc, const char* const* argv) {
   std::vector<std::string> rest;
-  const auto tc = tool_transport(argc, argv, rest);
-  std::string bind = "127.0.0.1", token, web = HDRIVE_DASHBOARD_DIR;
-  int port = 8080, queue = 256, sndbuf = 0;
-  double history = 30.0, ack_timeout = 5.0;
-  bool read_only = false;
+  auto tc = tool_transport(argc, argv, rest);
+  // --config FILE (as hdrive launch starts it): services.dashboard gives the defaults of the
+  // options below, and the transport is the graph's (transport_for: the file, services.dashboard.dds
+  // and host, then HDRIVE_* and the flags), as every service of the file gets it.
+  std::string config = config_argument(rest);
+  service::DashboardSettings ds;
+  if (!config.empty()) {
+    try {
+      const service::DeploymentConfig d = service::load_deployment(config);
+      ds = d.dashboard;
+      tc = service::transport_for(d, "dashboard");
+      transport::apply_transport_environment(tc);
+      std::vector<std::string> args(argv + 1, argv + argc);
+      (void)transport::apply_transport_flags(tc, args);
+      transport::validate(tc, config);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "hdrive dashboard: %s\n", e.what());
+      return 2;
+    }
+  }
+  std::string bind = ds.bind, token = ds.token, web = ds.web.empty() ? HDRIVE_DASHBOARD_DIR : ds.web;
+  int port = ds.port, queue = ds.client_queue, sndbuf = ds.client_sndbuf;
+  double history = ds.history, ack_timeout = ds.ack_timeout;
+  bool read_only = ds.read_only;
   cli::ArgParser p("hdrive dashboard",
                    "Serves a web page showing the graph on this domain live: plots of hdrive/telemetry, the\n"
                    "service table, the events, buttons for the operator commands (sent as hdrive cmd sends\n"
@@ -126,6 +159,9 @@ int dashboard(int argc, const char* const* argv) {
                    "Foxglove and Lichtblick connect to ws://HOST:PORT/ (Foxglove WebSocket protocol).\n"
                    "Binds 127.0.0.1 unless --bind says otherwise; any other address needs --token, which\n"
                    "every request then carries (?token=T once, then a cookie; Foxglove: ws://HOST:PORT/?token=T).");
+  p.option("config", &config, "FILE",
+           "deployment file: its services.dashboard section sets the defaults of the options below, its "
+           "transport the graph's (hdrive launch starts the dashboard so; docs/deployment.md)");
   p.option("port", &port, "N", "TCP port (default 8080; 0: any free port, printed)", 0, 65535);
   p.option("bind", &bind, "ADDR", "address to listen on (default 127.0.0.1)");
   p.option("token", &token, "T", "secret every request must carry (required off localhost)");
@@ -142,7 +178,7 @@ int dashboard(int argc, const char* const* argv) {
       "  --partition P  --shm on|off|auto  --transport-config FILE; or HDRIVE_DOMAIN, ... (docs/transport.md).\n"
       "docs/dashboard.md describes the page and its protocol.");
   if (const auto r = parse_rest(p, rest); !r.run) return r.exit_code;
-  if (!is_loopback_address(bind) && token.empty()) {
+  if (!service::is_loopback_address(bind) && token.empty()) {
     std::fprintf(stderr, "hdrive dashboard: --bind %s is reachable from other hosts: give --token T\n", bind.c_str());
     return 2;
   }

@@ -135,7 +135,9 @@ void Launcher::ensure_roudi() {
   }
   for (const auto& h : deployment_.hosts) {
     if (!options_.host.empty() && h.name != options_.host) continue;
-    if (service::services_on(deployment_, h.name).empty()) continue;
+    const auto here = service::services_on(deployment_, h.name);
+    // The dashboard runs on UDP (transport_for): a host with nothing else needs no RouDi.
+    if (std::all_of(here.begin(), here.end(), [](const std::string& n) { return service::is_tool_service(n); })) continue;
     const auto mode = service::shm_on_host(deployment_, h.name);
     if (mode == transport::ShmMode::off) continue;
     if (shm != transport::ShmMode::on) shm = mode;
@@ -202,7 +204,10 @@ void Launcher::start_services() {
     if (name == "logger" && roudi_restarts_ > 0) {  // never over the log of the graph before
       c.env = {"HDRIVE_LOG_OUT=" + restart_log_path(deployment_.log_path, roudi_restarts_), "HDRIVE_LOG_NOTE=" + restart_note_};
     }
-    std::vector<std::string> argv{options_.bin_dir + "/hdrive-" + name, "--config", options_.config_path};
+    // A tool of the graph (the dashboard) is the hdrive subcommand of that name, given the file.
+    std::vector<std::string> argv = service::is_tool_service(name)
+                                        ? std::vector<std::string>{options_.bin_dir + "/hdrive", name, "--config", options_.config_path}
+                                        : std::vector<std::string>{options_.bin_dir + "/hdrive-" + name, "--config", options_.config_path};
     argv.insert(argv.end(), options_.forwarded.begin(), options_.forwarded.end());
     if (access(argv[0].c_str(), X_OK) != 0) throw std::runtime_error("no executable " + argv[0]);
     spawn(c, argv);
@@ -349,11 +354,22 @@ int Launcher::supervise() {
       continue;
     }
     if (!reap()) continue;
-    const Child* ended = nullptr;
-    for (const auto& c : children_) {
-      if (!c.running) ended = &c;
+    Child* ended = nullptr;
+    for (auto& c : children_) {
+      if (!c.running && !c.outlived) ended = &c;
     }
     if (ended == nullptr) continue;
+    if (service::is_tool_service(ended->name)) {
+      // Outside the control path (it only watches, and sends what hdrive cmd sends): a crashed
+      // browser server must not end an experiment. Said now and again when the graph stops.
+      ended->outlived = true;
+      std::fprintf(stderr,
+                   "hdrive launch: %s stopped unexpectedly (%s); the graph carries on without it "
+                   "(start it again by hand: hdrive %s --config %s)\n",
+                   ended->name.c_str(), describe_status(ended->status).c_str(), ended->name.c_str(),
+                   options_.config_path.c_str());
+      continue;
+    }
     if (ended->pid == roudi_ && !lockstep && roudi_restarts_ < kMaxRoudiRestarts) {
       restart_after_roudi("stopped unexpectedly (" + describe_status(ended->status) + ")");
       continue;
@@ -372,6 +388,15 @@ int Launcher::supervise() {
   stop_all();
   for (const auto& c : children_) {
     const bool clean = WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0;
+    if (c.outlived) {  // not the graph's failure: the exit code stays the graph's
+      std::fprintf(stderr, "hdrive launch: note: %s had stopped during the run (%s); the graph ran on without it\n",
+                   c.name.c_str(), describe_status(c.status).c_str());
+      continue;
+    }
+    if (!clean && service::is_tool_service(c.name)) {
+      std::fprintf(stderr, "hdrive launch: note: %s ended with %s\n", c.name.c_str(), describe_status(c.status).c_str());
+      continue;
+    }
     if (!clean && c.pid != roudi_ && code == 0) {
       std::fprintf(stderr, "hdrive launch: %s ended with %s\n", c.name.c_str(), describe_status(c.status).c_str());
       code = 1;

@@ -1,9 +1,11 @@
 // Starts the services a deployment file lists (all of them, or those placed on one host with
 // --host NAME) as child processes, prefixes their output with
 // the service name, and stops them all cleanly on a stop request or when one fails (saying which
-// and why). Starts RouDi first when shared memory is wanted and none runs. When the RouDi it
-// started dies in a real-time graph, it stops every service (amplifiers off), starts RouDi again
-// and restarts the graph, the logger into a new file (docs/deployment.md "RouDi dies").
+// and why). A tool service (services.dashboard: `hdrive dashboard --config FILE`) that stops is
+// reported, not fatal: the graph runs on without it. Starts RouDi first when shared memory is
+// wanted and none runs. When the RouDi it started dies in a real-time graph, it stops every
+// service (amplifiers off), starts RouDi again and restarts the graph, the logger into a new
+// file (docs/deployment.md "RouDi dies").
 #pragma once
 
 #include <string>
@@ -52,6 +54,7 @@ class Launcher {
     bool running = false;
     int status = 0;
     std::vector<std::string> env;  // NAME=value added to the launcher's environment
+    bool outlived = false;         // a tool service (dashboard) that stopped; the graph ran on
   };
   void spawn(Child& c, const std::vector<std::string>& argv);
   void start_services();

@@ -1,9 +1,11 @@
 // hosts: and placement validation of the deployment file (docs/deployment.md "Validation").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "hdrive/service/config_section.h"
 #include "hdrive/service/deployment.h"
@@ -32,6 +34,22 @@ std::string error_of(const std::string& name, const std::string& text) {
     return e.what();
   }
   return "";
+}
+
+/// A file refused at load: its error names the file, `key` and `words`.
+struct Refused {
+  const char* name;
+  std::string text;
+  const char* key;
+  const char* words;
+};
+void expect_refused(const std::vector<Refused>& cases) {
+  for (const auto& c : cases) {
+    const std::string e = error_of(c.name, c.text);
+    EXPECT_NE(e.find("hdrive-mh-" + std::string(c.name) + ".yaml"), std::string::npos) << c.name << ": " << e;
+    EXPECT_NE(e.find(c.key), std::string::npos) << c.name << ": " << e;
+    EXPECT_NE(e.find(c.words), std::string::npos) << c.name << ": " << e;
+  }
 }
 
 TEST(DeploymentHosts, PlacementPeersAndHostSettings) {
@@ -82,13 +100,7 @@ TEST(DeploymentHosts, OldFilesWithoutHostsStillLoad) {
 }
 
 TEST(DeploymentHosts, ClearErrors) {
-  struct Case {
-    const char* name;
-    std::string text;
-    const char* key;
-    const char* words;
-  };
-  const Case cases[] = {
+  expect_refused({
       {"unknown-host", kHosts + "services:\n  sim: {host: lab}\n", "services.sim.host", "unknown host 'lab'"},
       {"missing-host", kHosts + "services:\n  sim: {host: rig}\n  logger: {}\n", "services.logger.host", "missing"},
       {"no-hosts", "services:\n  sim: {host: rig}\n", "services.sim.host", "no hosts: section"},
@@ -103,13 +115,7 @@ TEST(DeploymentHosts, ClearErrors) {
        "hosts.control.roudi", "shared memory"},
       {"bad-roudi", "hosts:\n  rig: {roudi: maybe}\nservices:\n  sim: {}\n", "hosts.rig.roudi", ""},
       {"bad-host-key", "hosts:\n  rig: {adress: 1.2.3.4}\nservices:\n  sim: {}\n", "adress", ""},
-  };
-  for (const auto& c : cases) {
-    const std::string e = error_of(c.name, c.text);
-    EXPECT_NE(e.find("hdrive-mh-" + std::string(c.name) + ".yaml"), std::string::npos) << c.name << ": " << e;
-    EXPECT_NE(e.find(c.key), std::string::npos) << c.name << ": " << e;
-    EXPECT_NE(e.find(c.words), std::string::npos) << c.name << ": " << e;
-  }
+  });
   // The accepted variants of the rejected ones.
   EXPECT_EQ(error_of("servo-network", kHosts + "graph: {fast_path: network}\nservices:\n  sim: {host: rig}\n"
                                                "  servo: {host: control}\n"),
@@ -158,6 +164,94 @@ TEST(DeploymentTuning, ConfiguredValuesObeyTheRulesOfALiveSet) {
   const std::string t = error_of("telemetry-rate", "graph: {rate: 500}\nservices:\n  sim: {}\n  telemetry: {rate: 800}\n");
   EXPECT_NE(t.find("services.telemetry.rate"), std::string::npos) << t;
   EXPECT_NE(t.find("above_loop_rate"), std::string::npos) << t;
+}
+
+}  // namespace
+}  // namespace hdrive::service
+
+namespace hdrive::service {
+namespace {
+
+void expect_settings(const DashboardSettings& got, const DashboardSettings& want) {
+  EXPECT_EQ(got.bind, want.bind);
+  EXPECT_EQ(got.port, want.port);
+  EXPECT_EQ(got.token, want.token);
+  EXPECT_EQ(got.read_only, want.read_only);
+  EXPECT_EQ(got.client_queue, want.client_queue);
+  EXPECT_EQ(got.client_sndbuf, want.client_sndbuf);
+  EXPECT_EQ(got.history, want.history);
+  EXPECT_EQ(got.ack_timeout, want.ack_timeout);
+  EXPECT_EQ(got.web, want.web);
+}
+
+// services.dashboard: hdrive dashboard's options from the file, its refusal off loopback without
+// a token, its placement like any service's, and its transport (UDP, an operator's identity).
+TEST(DeploymentDashboard, OptionsDefaultsAndPlacement) {
+  const std::string graph = "services:\n  sim: {}\n  servo: {}\n  supervisor: {}\n";
+  const auto plain = load_deployment(write("dash-default", graph + "  dashboard: {}\n"));
+  EXPECT_EQ(plain.services.back(), "dashboard");
+  expect_settings(plain.dashboard, {});  // the subcommand's defaults (hdrive dashboard --help)
+  // Not a service binary, nor a service's DDS identity (hdrive security init lists those).
+  EXPECT_EQ(std::count(known_services().begin(), known_services().end(), "dashboard"), 0);
+  EXPECT_TRUE(is_tool_service("dashboard"));
+  EXPECT_FALSE(is_tool_service("servo"));
+
+  const auto token_path = std::filesystem::temp_directory_path() / "hdrive-mh-dash-token";
+  std::ofstream(token_path) << "s3cret\n";
+  const auto d = load_deployment(write("dash-keys", graph +
+                                                        "  dashboard: {bind: 0.0.0.0, port: 0, token_file: hdrive-mh-dash-token, "
+                                                        "read_only: true, client_queue: 64, client_sndbuf: 8192, history: 5, "
+                                                        "ack_timeout: 2, web: /srv/page}\n"));
+  // The token from beside the file, its trailing newline dropped.
+  expect_settings(d.dashboard, {"0.0.0.0", 0, "s3cret", true, 64, 8192, 5.0, 2.0, "/srv/page"});
+  EXPECT_EQ(load_deployment(write("dash-token", graph + "  dashboard: {bind: '::', token: t}\n")).dashboard.token, "t");
+  const auto shipped = load_deployment(std::string(HDRIVE_SOURCE_DIR) + "/deploy/sim-dashboard.yaml");
+  EXPECT_EQ(shipped.services.back(), "dashboard");
+  EXPECT_EQ(shipped.dashboard.bind, "127.0.0.1");
+  EXPECT_EQ(shipped.dashboard.port, 8080);
+
+  const auto lab = load_deployment(write("dash-hosts", "transport: {multicast: false, shm: auto, domain: 9, partition: lab}\n" +
+                                                           kHosts.substr(kHosts.find("hosts:")) +
+                                                           "services:\n  sim: {host: rig}\n  servo: {host: rig}\n"
+                                                           "  supervisor: {host: control}\n  dashboard: {host: desk}\n"));
+  EXPECT_EQ(services_on(lab, "desk"), (std::vector<std::string>{"dashboard"}));
+  const auto t = transport_for(lab, "dashboard");
+  EXPECT_EQ(t.domain, 9u);
+  EXPECT_EQ(t.partition, "lab");
+  EXPECT_EQ(t.peers, (std::vector<std::string>{"10.80.0.1", "10.80.0.2", "10.80.0.3"}));
+  EXPECT_EQ(t.shm, transport::ShmMode::off);  // UDP as every operator tool, even where shm is on
+  EXPECT_EQ(transport_for(lab, "servo").shm, transport::ShmMode::automatic);
+}
+
+TEST(DeploymentDashboard, RefusedConfigurationsNameTheKey) {
+  const std::string graph = "services:\n  sim: {}\n";
+  expect_refused({
+      {"dash-open", graph + "  dashboard: {bind: 0.0.0.0}\n", "services.dashboard.bind", "token"},
+      {"dash-open6", graph + "  dashboard: {bind: '::'}\n", "services.dashboard.bind", "reachable from other hosts"},
+      {"dash-lan", graph + "  dashboard: {bind: 10.80.0.3, token: ''}\n", "services.dashboard.bind", "token"},
+      {"dash-realtime", graph + "  dashboard: {realtime: {policy: fifo}}\n", "services.dashboard.realtime", "unknown key"},
+      {"dash-typo", graph + "  dashboard: {read-only: true}\n", "services.dashboard.read-only", "unknown key"},
+      {"dash-port", graph + "  dashboard: {port: 70000}\n", "services.dashboard.port", ""},
+      {"dash-queue", graph + "  dashboard: {client_queue: 1}\n", "services.dashboard.client_queue", ""},
+      {"dash-both", graph + "  dashboard: {token: a, token_file: /etc/hostname}\n", "services.dashboard.token_file", "both"},
+      {"dash-no-file", graph + "  dashboard: {token_file: /nonexistent/hdrive-token}\n", "services.dashboard.token_file",
+       "cannot read"},
+      {"dash-no-host", kHosts + "services:\n  sim: {host: rig}\n  dashboard: {}\n", "services.dashboard.host", "missing"},
+      {"dash-bad-host", kHosts + "services:\n  sim: {host: rig}\n  dashboard: {host: lab}\n", "services.dashboard.host",
+       "unknown host 'lab'"},
+      {"dash-unknown-service", "services:\n  dashbord: {}\n", "services", "known: sim, servo, supervisor, logger, bridge, telemetry, dashboard"},
+  });
+  const auto empty = std::filesystem::temp_directory_path() / "hdrive-mh-dash-empty-token";
+  std::ofstream(empty) << "\n";
+  const std::string e = error_of("dash-empty-file", graph + "  dashboard: {token_file: " + empty.string() + "}\n");
+  EXPECT_NE(e.find("services.dashboard.token_file"), std::string::npos) << e;
+  EXPECT_NE(e.find("is empty"), std::string::npos) << e;
+}
+
+TEST(DeploymentDashboard, LoopbackIsThisHostOnly) {
+  for (const char* a : {"localhost", "127.0.0.1", "127.1.2.3", "::1"}) EXPECT_TRUE(is_loopback_address(a)) << a;
+  for (const char* a : {"0.0.0.0", "::", "10.80.0.3", "128.0.0.1", "::ffff:127.0.0.1", "", "lab-pc", "127.0.0.1 "})
+    EXPECT_FALSE(is_loopback_address(a)) << a;
 }
 
 }  // namespace

@@ -93,3 +93,10 @@ add_test(NAME services.foxglove
          COMMAND ${HDRIVE_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_foxglove.py $<TARGET_FILE_DIR:hdrive> ${HDRIVE_NODE}
                  ${PROJECT_SOURCE_DIR}/tests/js ${CMAKE_CURRENT_BINARY_DIR}/work-foxglove 52)
 set_tests_properties(services.foxglove PROPERTIES LABELS graph TIMEOUT 720 RUN_SERIAL TRUE)
+# Issue 14: the dashboard as a service of the graph (services: dashboard:, hdrive launch): a refused
+# configuration before anything starts, the page served at the configured port, stopped with the
+# graph, and its death not fatal to the graph.
+add_test(NAME services.dashboard_service
+         COMMAND ${HDRIVE_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_dashboard_service.py $<TARGET_FILE_DIR:hdrive>
+                 ${CMAKE_CURRENT_BINARY_DIR}/work-dashboard-service 56)
+set_tests_properties(services.dashboard_service PROPERTIES LABELS graph TIMEOUT 300 RUN_SERIAL TRUE)

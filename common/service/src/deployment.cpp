@@ -1,6 +1,12 @@
 #include "hdrive/service/deployment.h"
 
+#include <arpa/inet.h>
+
+#include <cctype>
+
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "hdrive/params/plant_params.h"
 #include "hdrive/service/config_section.h"
@@ -76,6 +82,38 @@ std::vector<HostSettings> parse_hosts(ConfigSection hosts) {
   }
   if (out.empty()) hosts.fail("", "lists no host (leave hosts: out to run everything on one machine)");
   return out;
+}
+
+/// services.dashboard: the subcommand's options (hdrive dashboard --help), its defaults and its
+/// refusal of an address off loopback without a token. A token_file is read here, so a missing
+/// or empty one stops hdrive launch before anything starts.
+DashboardSettings parse_dashboard(ConfigSection& s, const std::string& file) {
+  DashboardSettings ds;
+  ds.bind = s.text("bind", ds.bind);
+  if (ds.bind.empty()) s.fail("bind", "is empty: an address to listen on (default 127.0.0.1)");
+  ds.port = s.integer("port", ds.port, 0, 65535);
+  ds.token = s.text("token", "");
+  if (const std::string tf = resolve(file, s.text("token_file", "")); !tf.empty()) {
+    if (!ds.token.empty()) s.fail("token_file", "and token are both set: give one");
+    std::ifstream in(tf);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (!in) s.fail("token_file", "cannot read '" + tf + "'");
+    ds.token = text.str();
+    while (!ds.token.empty() && std::isspace(static_cast<unsigned char>(ds.token.back()))) ds.token.pop_back();
+    if (ds.token.empty()) s.fail("token_file", "'" + tf + "' is empty");
+  }
+  ds.read_only = s.boolean("read_only", ds.read_only);
+  ds.client_queue = s.integer("client_queue", ds.client_queue, 4, 100000);
+  ds.client_sndbuf = s.integer("client_sndbuf", ds.client_sndbuf, 0, 64 << 20);
+  ds.history = s.number("history", ds.history, 0.0, 600.0);
+  ds.ack_timeout = s.number("ack_timeout", ds.ack_timeout, 0.1, 600.0);
+  ds.web = resolve(file, s.text("web", ""));
+  if (!is_loopback_address(ds.bind) && ds.token.empty()) {
+    s.fail("bind", ds.bind + " is reachable from other hosts: set services.dashboard.token or token_file "
+                   "(hdrive dashboard refuses it as it refuses --bind without --token)");
+  }
+  return ds;
 }
 
 /// Placement rules; `services` is the services: section (for error locations).
@@ -160,10 +198,15 @@ transport::TransportConfig transport_for(const DeploymentConfig& d, const std::s
   const auto s = d.settings.find(service);
   if (s == d.settings.end()) return t;
   if (s->second.vendor) t.vendor = *s->second.vendor;
-  if (t.security.enabled() && t.security.identity.empty()) t.security.identity = service;
+  if (t.security.enabled() && t.security.identity.empty()) {
+    // The dashboard sends operator commands and parameter sets as hdrive cmd does: an operator's
+    // authority (docs/security.md), a viewer's when it may not.
+    t.security.identity = !is_tool_service(service) ? service : d.dashboard.read_only ? "viewer" : "operator";
+  }
+  if (is_tool_service(service)) t.shm = transport::ShmMode::off;
   if (const HostSettings* h = find_host(d, s->second.host)) {
     if (!h->network_interface.empty()) t.network_interface = h->network_interface;
-    t.shm = shm_on_host(d, h->name);
+    if (!is_tool_service(service)) t.shm = shm_on_host(d, h->name);
   }
   // A Discovery Server client learns its peers from the server: no host-address peer list then.
   if (!t.multicast && t.peers.empty() && t.discovery_server.empty()) {
@@ -177,6 +220,21 @@ transport::TransportConfig transport_for(const DeploymentConfig& d, const std::s
 const std::vector<std::string>& known_services() {
   static const std::vector<std::string> names{"sim", "servo", "supervisor", "logger", "bridge", "telemetry"};
   return names;
+}
+
+const std::vector<std::string>& tool_services() {
+  static const std::vector<std::string> names{"dashboard"};
+  return names;
+}
+
+bool is_tool_service(const std::string& name) { return lists_in(tool_services(), name); }
+
+bool is_loopback_address(const std::string& address) {
+  if (address == "localhost") return true;
+  in_addr v4{};
+  if (inet_pton(AF_INET, address.c_str(), &v4) == 1) return (ntohl(v4.s_addr) >> 24) == 127;
+  in6_addr v6{};
+  return inet_pton(AF_INET6, address.c_str(), &v6) == 1 && IN6_IS_ADDR_LOOPBACK(&v6);
 }
 
 const char* timing_name(Timing t) { return t == Timing::lockstep ? "lockstep" : "realtime"; }
@@ -214,14 +272,14 @@ DeploymentConfig load_deployment(const std::string& path) {
 
   ConfigSection services = top.section("services");
   d.services = services.keys();
-  if (d.services.empty()) services.fail("", "lists no service (known: sim, servo, supervisor, logger, bridge, telemetry)");
+  const std::string known = joined(known_services()) + ", " + joined(tool_services());
+  if (d.services.empty()) services.fail("", "lists no service (known: " + known + ")");
   for (const auto& name : d.services) {
-    bool known = false;
-    for (const auto& k : known_services()) known = known || k == name;
-    if (!known) services.fail(name, "unknown service (known: sim, servo, supervisor, logger, bridge, telemetry)");
+    if (!lists_in(known_services(), name) && !is_tool_service(name)) services.fail(name, "unknown service (known: " + known + ")");
   }
   auto settings_of = [&](ConfigSection& s, const std::string& name) {
-    d.settings[name].realtime = parse_realtime(s.section("realtime"));
+    // A tool has no loop: a realtime: key there is unknown (finish() says so).
+    if (!is_tool_service(name)) d.settings[name].realtime = parse_realtime(s.section("realtime"));
     if (s.has("dds")) {
       d.settings[name].vendor = s.choice("dds", "cyclonedds", {"cyclonedds", "fastdds"}) == "fastdds"
                                     ? transport::Vendor::fastdds
@@ -299,6 +357,11 @@ DeploymentConfig load_deployment(const std::string& path) {
   d.telemetry_rate = telemetry.number("rate", rate.default_value, rate.min, rate.max);
   settings_of(telemetry, "telemetry");
   telemetry.finish();
+
+  ConfigSection dashboard = services.section("dashboard");
+  d.dashboard = parse_dashboard(dashboard, path);
+  settings_of(dashboard, "dashboard");
+  dashboard.finish();
 
   // The configured tunables and the schedule once the whole file is read (controller, current
   // limit): refused before any process starts, by the rules a live set obeys.

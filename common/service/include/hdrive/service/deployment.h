@@ -12,6 +12,8 @@
 //     logger:     {out, overwrite, realtime}
 //     bridge:     {config, realtime}               # hardware bridge (docs/bridge.md)
 //     telemetry:  {rate, realtime}                 # decimated stream for remote viewers
+//     dashboard:  {bind, port, token | token_file, read_only, client_queue, client_sndbuf,
+//                  history, ack_timeout, web}      # hdrive dashboard (docs/dashboard.md); no realtime
 //   every service section may also set dds: cyclonedds|fastdds (this process's DDS vendor) and
 //   host: NAME (where it runs, one of hosts:).
 //   hosts:                                     # optional; absent = everything on this machine
@@ -59,6 +61,21 @@ struct ServiceSettings {
   std::string host;                         ///< services.<name>.host ("" when hosts: is absent)
 };
 
+/// services.dashboard: `hdrive dashboard --config FILE` (hdrive launch starts it so). The same
+/// options as the subcommand's flags, the same defaults and the same refusal: off loopback
+/// without a token is a configuration error.
+struct DashboardSettings {
+  std::string bind = "127.0.0.1";
+  int port = 8080;             ///< 0: any free port (printed)
+  std::string token;           ///< services.dashboard.token, or the contents of token_file
+  bool read_only = false;
+  int client_queue = 256;      ///< messages queued per client before new ones are dropped
+  int client_sndbuf = 0;       ///< [bytes] SO_SNDBUF of each WebSocket (0: the system's)
+  double history = 30.0;       ///< [s] telemetry a newly opened page gets at once
+  double ack_timeout = 5.0;    ///< [s] wait for the supervisor's ack of a command
+  std::string web;             ///< the page's files ("": the source tree's services/hdrive/dashboard)
+};
+
 struct DeploymentConfig {
   std::string path;                         ///< the file it came from
   transport::TransportConfig transport{};
@@ -81,10 +98,20 @@ struct DeploymentConfig {
   std::string launch_note;                   ///< set by hdrive launch for a restarted logger (_meta launch_note)
   std::string bridge_config;                ///< services.bridge.config (resolved path)
   double telemetry_rate = 100.0;            ///< [Hz] services.telemetry.rate
+  DashboardSettings dashboard{};            ///< services.dashboard
 };
 
-/// Known service names (binaries build/bin/hdrive-<name>).
+/// Known service names (binaries build/bin/hdrive-<name>; DDS Security service identities).
 [[nodiscard]] const std::vector<std::string>& known_services();
+
+/// The services: sections that are no hdrive-<name> binary but an hdrive subcommand run with
+/// --config FILE ("dashboard"): an operator tool outside the control path, with an operator's
+/// DDS identity (viewer when read-only), not a service's.
+[[nodiscard]] const std::vector<std::string>& tool_services();
+[[nodiscard]] bool is_tool_service(const std::string& name);
+
+/// "localhost", 127.0.0.0/8 or ::1: reachable from this host only. The dashboard's rule.
+[[nodiscard]] bool is_loopback_address(const std::string& address);
 
 /// Loads and validates a deployment file. Throws ConfigError / transport::ConfigError naming
 /// the file, the key and the problem.
@@ -106,7 +133,8 @@ struct DeploymentConfig {
 /// The transport settings of one service process, before environment and flags: the file's
 /// transport section, then services.<name>.dds, then its host's interface and shm, and, with
 /// multicast off, no transport.peers and no transport.discovery_server, the peer list made of
-/// every host's address.
+/// every host's address. The dashboard's: UDP (shm off, as every operator tool: no iceoryx ports
+/// beside the loops' publishers) and, with DDS Security, the identity operator (viewer read-only).
 [[nodiscard]] transport::TransportConfig transport_for(const DeploymentConfig& d, const std::string& service);
 
 }  // namespace hdrive::service
