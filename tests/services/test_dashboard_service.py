@@ -58,9 +58,11 @@ def get(url):
         return r.status, r.headers.get("Content-Type", ""), r.read().decode()
 
 
-def service_names(hostport, timeout=30):
-    """The service names of the first `status` message on the page's WebSocket that lists any."""
-    s = socket.create_connection(tuple(hostport.rsplit(":", 1)), timeout=timeout)
+def service_names(hostport, want, statuses=120):
+    """The service names of the first `status` message on the page's WebSocket that lists every
+    name in `want` (they report one by one after the start), else of the last of `statuses`
+    (every 500 ms)."""
+    s = socket.create_connection(tuple(hostport.rsplit(":", 1)), timeout=30)
     s.sendall(("GET /ws HTTP/1.1\r\nHost: %s\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
                "Sec-WebSocket-Version: 13\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n\r\n" % hostport).encode())
     buf = b""
@@ -78,7 +80,8 @@ def service_names(hostport, timeout=30):
                 raise AssertionError("the dashboard closed the WebSocket")
             buf += chunk
 
-    for _ in range(2000):
+    names = []
+    while statuses > 0:
         need(2)
         opcode, length = buf[0] & 0x0F, buf[1] & 0x7F
         at = 2
@@ -92,11 +95,13 @@ def service_names(hostport, timeout=30):
         body, buf = buf[at:at + length], buf[at + length:]
         if opcode == 1:
             m = json.loads(body)
-            if m.get("type") == "status" and m["services"]:
-                s.close()
-                return sorted(x["name"] for x in m["services"])
+            if m.get("type") == "status":
+                statuses -= 1
+                names = sorted(x["name"] for x in m["services"])
+                if set(want) <= set(names):
+                    break
     s.close()
-    return []
+    return names
 
 
 def launch(g, label, cfg):
@@ -143,8 +148,9 @@ def served_and_stopped(g, c):
     c.check(status == 200 and "text/html" in ctype and "<html" in body.lower(), "/ answers 200 with the page (%s)" % ctype)
     status, ctype, body = get("http://%s/stats" % hostport)
     c.check(status == 200 and isinstance(json.loads(body), (dict, list)), "/stats answers 200 with JSON (%s)" % body[:120])
-    names = service_names(hostport)
-    c.check({"sim", "servo", "supervisor", "logger", "telemetry"} <= set(names),
+    graph = ("sim", "servo", "supervisor", "logger", "telemetry")
+    names = service_names(hostport, graph)
+    c.check(set(graph) <= set(names),
             "its WebSocket lists the graph's services: it is on the file's domain and partition (%s)" % names)
     p.send_signal(signal.SIGTERM)
     code = p.wait(timeout=60)
