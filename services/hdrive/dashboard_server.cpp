@@ -24,13 +24,6 @@ using tcp = net::ip::tcp;
 using Request = http::request<http::string_body>;
 using Response = http::response<http::string_body>;
 
-bool is_loopback_address(const std::string& address) {
-  if (address == "localhost") return true;
-  boost::system::error_code ec;
-  const auto a = net::ip::make_address(address, ec);
-  return !ec && a.is_loopback();
-}
-
 namespace {
 
 // What the server serves: a fixed table, so no request path ever reaches the file system.

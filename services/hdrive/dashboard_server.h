@@ -76,7 +76,4 @@ class DashboardServer {
   std::shared_ptr<Impl> impl_;
 };
 
-/// True for 127.0.0.0/8, ::1 and "localhost".
-[[nodiscard]] bool is_loopback_address(const std::string& address);
-
 }  // namespace hdrive::tool
