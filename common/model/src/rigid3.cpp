@@ -55,26 +55,35 @@ Vec3 rigid3_rhs(const Rigid3Params& p, double theta, double theta_dot, const Vec
   return rhs(p, std::sin(theta), std::cos(theta), theta_dot, u);
 }
 
+namespace {
+
+// x' = (q', q'') with one sin/cos of theta, inlined into both derivative overloads (the plant's
+// RK4 stages): the extra torque, when there is one, is added to row 3's rhs (none: no addition,
+// whose + 0 could flip the sign of a zero).
+template <bool kTorque>
+Rigid3State derivative(const Rigid3Params& p, const Rigid3State& x, const Vec2& u, double tau) {
+  const double s = std::sin(x(2)), c = std::cos(x(2));
+  Vec3 b = rhs(p, s, c, x(5), u);
+  if constexpr (kTorque) b(2) += tau;
+  Rigid3State dx;
+  dx.head<3>() = x.tail<3>();
+  dx.tail<3>() = solve(p, s, c, b);
+  return dx;
+}
+
+}  // namespace
+
 Vec3 rigid3_accel(const Rigid3Params& p, const Rigid3State& x, const Vec2& u) {
   const double s = std::sin(x(2)), c = std::cos(x(2));
   return solve(p, s, c, rhs(p, s, c, x(5), u));
 }
 
 Rigid3State rigid3_derivative(const Rigid3Params& p, const Rigid3State& x, const Vec2& u) {
-  Rigid3State dx;
-  dx.head<3>() = x.tail<3>();
-  dx.tail<3>() = rigid3_accel(p, x, u);
-  return dx;
+  return derivative<false>(p, x, u, 0.0);
 }
 
 Rigid3State rigid3_derivative(const Rigid3Params& p, const Rigid3State& x, const Vec2& u, double tau) {
-  const double s = std::sin(x(2)), c = std::cos(x(2));
-  Vec3 b = rhs(p, s, c, x(5), u);
-  b(2) += tau;
-  Rigid3State dx;
-  dx.head<3>() = x.tail<3>();
-  dx.tail<3>() = solve(p, s, c, b);
-  return dx;
+  return derivative<true>(p, x, u, tau);
 }
 
 }  // namespace hdrive
