@@ -23,10 +23,15 @@ ControlStatus ChainedForm::check(const Rigid3State& x) const {
   return std::cos(x(2)) >= cos_min_ ? ControlStatus::ok : ControlStatus::outside_domain;
 }
 
+ControlStatus ChainedForm::check(const Rigid3State& x, double c) const {
+  if (!x.allFinite()) return ControlStatus::invalid_input;
+  return c >= cos_min_ ? ControlStatus::ok : ControlStatus::outside_domain;
+}
+
 ControlStatus ChainedForm::to_chained(const Rigid3State& x, ChainedState& z) const {
-  if (const ControlStatus st = check(x); st != ControlStatus::ok) return st;
   const double s = std::sin(x(2));
   const double c = std::cos(x(2));
+  if (const ControlStatus st = check(x, c); st != ControlStatus::ok) return st;
   const double w = x(5);
   z << x(0) + K_ * c, s / c, x(1) + K_ * s,  //
       x(3) - K_ * s * w, w / (c * c), x(4) + K_ * c * w;
@@ -46,10 +51,10 @@ ControlStatus ChainedForm::from_chained(const ChainedState& z, Rigid3State& x) c
 }
 
 ControlStatus ChainedForm::accelerations(const Rigid3State& x, const Vec2& u, Vec2& nu) const {
-  if (const ControlStatus st = check(x); st != ControlStatus::ok) return st;
-  if (!u.allFinite()) return ControlStatus::invalid_input;
   const double s = std::sin(x(2));
   const double c = std::cos(x(2));
+  if (const ControlStatus st = check(x, c); st != ControlStatus::ok) return st;
+  if (!u.allFinite()) return ControlStatus::invalid_input;
   const double w2 = x(5) * x(5);
   const double f = model_.friction.torque(x(5)) / ml_;  // tau_f / (m3 l) [m/s^2]
   const double th_dd = c * c * u(1) - 2.0 * (s / c) * w2;

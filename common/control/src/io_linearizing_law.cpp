@@ -4,9 +4,18 @@
 
 namespace hdrive {
 
-double io_link_acceleration(const Rigid3Params& p, const Rigid3State& x, const Vec2& nu) {
+namespace {
+
+// s, c: sin and cos of x(2), computed once by the caller.
+double link_acceleration(const Rigid3Params& p, double s, double c, const Rigid3State& x, const Vec2& nu) {
   const double ml = p.m_3 * p.l;
-  return (ml * std::sin(x(2)) * nu(0) - ml * std::cos(x(2)) * nu(1) - p.friction.torque(x(5))) / p.I;
+  return (ml * s * nu(0) - ml * c * nu(1) - p.friction.torque(x(5))) / p.I;
+}
+
+}  // namespace
+
+double io_link_acceleration(const Rigid3Params& p, const Rigid3State& x, const Vec2& nu) {
+  return link_acceleration(p, std::sin(x(2)), std::cos(x(2)), x, nu);
 }
 
 IoLawForces io_linearizing_forces(const Rigid3Params& p, const Rigid3State& x, const Vec2& nu) {
@@ -14,7 +23,7 @@ IoLawForces io_linearizing_forces(const Rigid3Params& p, const Rigid3State& x, c
   const double c = std::cos(x(2));
   const double ml = p.m_3 * p.l;
   const double w2 = x(5) * x(5);
-  const double th_dd = io_link_acceleration(p, x, nu);
+  const double th_dd = link_acceleration(p, s, c, x, nu);
   IoLawForces f;
   f.feed_forward = Vec2{p.m_x * nu(0), -p.m_y * nu(1)};
   f.normal = Vec2{-0.5 * ml * c * w2, ml * s * w2};

@@ -68,6 +68,8 @@ class ChainedForm {
   [[nodiscard]] double third_equation_perturbation(const Rigid3State& x) const;
 
  private:
+  /// check() given c = cos(x(2)), which to_chained and accelerations compute anyway.
+  [[nodiscard]] ControlStatus check(const Rigid3State& x, double c) const;
   Rigid3Params model_;
   ChainedFormDomain domain_;
   double K_;
