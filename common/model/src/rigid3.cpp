@@ -26,16 +26,15 @@ Vec3 rhs(const Rigid3Params& p, double s, double c, double theta_dot, const Vec2
 // q'' = M^-1 b for (3.2)'s M without forming it. Rows 1 and 2 give r_x'' and r_y'' in terms of
 // theta''; putting them into row 3 leaves theta'' times the Schur complement of M's diagonal
 // block diag(m_x, m_y),
-//   schur = I - (m3 l)^2 sin^2(th) / (2 m_x) - (m3 l)^2 cos^2(th) / m_y.
+//   schur = I - (m3 l)^2 sin^2(th) / (2 m_x) - (m3 l)^2 cos^2(th) / m_y   (det M = m_x m_y schur).
 // No pivoting is needed: M = diag(1/2, 1, 1) S with S = [[2 m_x, 0, -m3 l s], [0, m_y, m3 l c],
-// [-m3 l s, m3 l c, I]] symmetric, the link's kinetic-energy matrix (the Y-moving mass 2 m_x),
-// positive definite exactly when schur > 0 (Table 4.1: I / (I - schur) >= 230 at every theta);
-// elimination without pivoting is backward stable for it, and |L||U| = |M|.
-// These are Eigen's partialPivLu().solve() operations in its order (the previous solve,
-// bit for bit, tests/model/test_rigid3_solve.cpp) whenever it swaps no rows, i.e. when
-// m3 l |sin th| <= m_x and m3 l |cos th| <= m_y (kg m against tens of kg for the H-drive);
-// only its products with M's zeros are left out, which can change no more than the sign of a
-// zero acceleration.
+// [-m3 l s, m3 l c, I]] symmetric (the Y-moving mass is 2 m_x, (3.3)), positive definite exactly
+// when schur > 0 (Table 4.1: schur >= 0.995 I at every theta; common/params refuses sets with
+// det M near 0), and elimination without pivoting is backward stable for it, |L||U| = |M|.
+// These are Eigen's partialPivLu().solve() operations in its order whenever it swaps no rows,
+// i.e. m3 l |sin th| <= m_x and m3 l |cos th| <= m_y (kg m against tens of kg for the H-drive),
+// so the same bits (tests/model/test_rigid3_solve.cpp); only its products with M's zeros are left
+// out, which could change no more than the sign of a zero acceleration.
 Vec3 solve(const Rigid3Params& p, double s, double c, const Vec3& b) {
   const double ml = p.m_3 * p.l;
   const double m02 = -0.5 * ml * s;  // M(0,2)
