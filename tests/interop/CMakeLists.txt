@@ -7,11 +7,14 @@ target_link_libraries(hdrive-interop-cyclone-sub PRIVATE hdrive_msg_cyclone Cycl
 add_executable(hdrive-interop-cyclone-intruder cyclone_intruder.c)
 hdrive_warnings(hdrive-interop-cyclone-intruder)
 target_link_libraries(hdrive-interop-cyclone-intruder PRIVATE hdrive_msg_cyclone CycloneDDS::ddsc)
+add_executable(hdrive-interop-cyclone-param-intruder cyclone_param_intruder.c)
+hdrive_warnings(hdrive-interop-cyclone-param-intruder)
+target_link_libraries(hdrive-interop-cyclone-param-intruder PRIVATE hdrive_msg_cyclone CycloneDDS::ddsc)
 
 add_executable(hdrive-interop-fastdds-sub fastdds_sub.cpp)
 hdrive_warnings(hdrive-interop-fastdds-sub)
 target_link_libraries(hdrive-interop-fastdds-sub PRIVATE hdrive_msg_fastdds fastrtps)
-set_target_properties(hdrive-interop-cyclone-sub hdrive-interop-cyclone-intruder hdrive-interop-fastdds-sub PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+set_target_properties(hdrive-interop-cyclone-sub hdrive-interop-cyclone-intruder hdrive-interop-cyclone-param-intruder hdrive-interop-fastdds-sub PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
 set(_env "PROBE=$<TARGET_FILE:hdrive-transport-probe>;CYCLONE_SUB=$<TARGET_FILE:hdrive-interop-cyclone-sub>;FASTDDS_SUB=$<TARGET_FILE:hdrive-interop-fastdds-sub>;WORK=${CMAKE_BINARY_DIR}/tests/interop-work")
 set(_domain 218)

@@ -801,6 +801,45 @@ def impostor_inputs(g, c):
     c.check(n == hi - lo + 1, "every real sample logged once (%d of %d)" % (n, hi - lo + 1))
 
 
+def hostile_parameters(g, c):
+    """Issue 12: a foreign writer of hdrive/parameter_request (plain Cyclone C,
+    tests/interop/cyclone_param_intruder.c) sends the servo and the supervisor NaN, infinite,
+    fractional-integer, out-of-bounds, unknown, repeated and too many names, a sample 1e18 ahead
+    and one already served, then 200 NaN sets back to back, while the real-time experiment runs.
+    Every request gets a refusal (none accepted, none unanswered), nothing changes (no
+    parameter_change row, the values in force as configured), and control goes on (no fault,
+    no invalid servo cycle)."""
+    rt = Realtime(g)
+    rt.start_experiment()
+    time.sleep(1.0)
+    intruder = os.path.join(os.path.dirname(g.intruder), "hdrive-interop-cyclone-param-intruder")
+    p = g.start("param-intruder", [intruder, str(g.domain)])
+    code = p.wait(timeout=60)
+    out = g.output("param-intruder")
+    c.check(code == 0, "every hostile set answered with a refusal, none accepted (exit %s): %s" % (code, out.strip()[-300:]))
+    rules = {line.split()[2] for line in out.splitlines() if line[:1].isdigit() and len(line.split()) == 3}
+    expected = {"not_finite", "wrong_type", "out_of_bounds", "unknown_name", "repeated_name", "too_far_ahead",
+                "too_late", "not_hurwitz"}
+    c.check(expected <= rules, "the refusals name their rules (%s)" % sorted(rules))
+    c.check("requests=215 final=215 accepted=0" in out, "215 requests, 215 final answers, 0 accepted (%s)"
+            % [line for line in out.splitlines() if line.startswith("requests=")])
+    code, get = g.hdrive("param", "get", "servo", "current_limit", "crossover_hz", "--timeout", "10")
+    c.check(code == 0 and "servo.current_limit = 5 A" in get and "servo.crossover_hz = 30 Hz" in get,
+            "the servo answers and its values are unchanged (%s)" % get.strip().replace("\n", "; "))
+    code, get = g.hdrive("param", "get", "supervisor", "k0", "k1", "--timeout", "10")
+    c.check(code == 0 and "supervisor.k0 = 100 1/s" in get and "supervisor.k1 = 2500 1/s^2" in get,
+            "the supervisor answers and its values are unchanged (%s)" % get.strip().replace("\n", "; "))
+    log = rt.finish()
+    changes = log.rows("SELECT * FROM parameter_change")
+    c.check(changes == [], "no parameter changed (%s)" % changes)
+    faults = log.one("SELECT COUNT(*) FROM supervisor_telemetry WHERE state = 3")
+    c.check(faults == 0, "the supervisor never faulted (%d fault rows)" % faults)
+    invalid = log.one("SELECT COUNT(*) FROM servo_telemetry WHERE (status & 2) != 0")
+    c.check(invalid == 0, "no invalid servo cycle (%d)" % invalid)
+    lo, hi, n = log.one("SELECT MIN(seq), MAX(seq), COUNT(*) FROM measured_state")
+    c.check(n == hi - lo + 1, "every sample logged once (%d of %d)" % (n, hi - lo + 1))
+
+
 def logger_disk_full(g, c):
     """Issue 12: the logger's disk fills up (a 6 MiB tmpfs, in the test's private mount namespace)
     while the real-time graph runs. A witness logger on a normal disk records the run: control is
@@ -971,7 +1010,7 @@ def secured_graph(g, c):
 
 
 GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, tuning_schedule_lockstep, live_tuning, constant_lockstep, chained_lockstep, twin_lockstep, repeatable_under_load, kill_supervisor_and_restart,
-                                  kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs, logger_disk_full, roudi_killed, roudi_stuck, secured_graph,
+                                  kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs, hostile_parameters, logger_disk_full, roudi_killed, roudi_stuck, secured_graph,
                                   realtime_2min_no_gaps)}
 
 
