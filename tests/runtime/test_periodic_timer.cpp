@@ -56,9 +56,10 @@ TEST(PeriodicTimer, DeadlinesLieOnTheGridOfItsStart) {
   (void)timer.wait_next();
   // Whatever the machine's wake-up latency, two waits later the deadline is first + k periods,
   // k = 2 plus the deadlines skipped on the way (a delay before the first wait is not among them).
+  // (The quotient of two deadlines in seconds carries rounding: 1.9999999999 is 2 periods.)
   const double k = (timer.deadline() - first) / 0.001;
   EXPECT_NEAR(k, std::round(k), 1e-6);
-  EXPECT_GE(k, 2.0);
+  EXPECT_GE(std::round(k), 2.0);
   EXPECT_EQ(timer.missed() - missed_before, static_cast<std::uint64_t>(std::round(k)) - 2);
 }
 
