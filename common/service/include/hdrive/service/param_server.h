@@ -218,15 +218,6 @@ class ParamServer {
                                     " samples after the last one served (" + std::to_string(last) + ")"});
       return;
     }
-    if (waiting_) {
-      refuse(r, tuning::Verdict{tuning::Rule::busy, "",
-                                "request " + std::to_string(waiting_->request.request_id) + " of '" +
-                                    std::string(waiting_->request.client.view()) + "' is pending" +
-                                    (waiting_->request.at_sample != 0
-                                         ? " (for sample " + std::to_string(waiting_->request.at_sample) + ")"
-                                         : std::string())});
-      return;
-    }
     Posted posted;
     posted.base = in_force_.load();
     posted.at_sample = r.at_sample;
@@ -240,8 +231,13 @@ class ParamServer {
       refuse(r, v);
       return;
     }
-    if (!box_.post(posted)) {
-      refuse(r, tuning::Verdict{tuning::Rule::busy, "", "another request is pending"});
+    if (!box_.post(posted)) {  // the slot holds the waiting set until the loop has answered it
+      const signals::ParameterRequest& w = waiting_->request;
+      refuse(r, tuning::Verdict{tuning::Rule::busy, "",
+                                "request " + std::to_string(w.request_id) + " of '" + std::string(w.client.view()) +
+                                    "' is pending" +
+                                    (w.at_sample != 0 ? " (for sample " + std::to_string(w.at_sample) + ")"
+                                                      : std::string())});
       return;
     }
     const auto count = static_cast<std::uint32_t>(names.size());
