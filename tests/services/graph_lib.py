@@ -9,6 +9,7 @@ import ctypes
 import math
 import os
 import signal
+import socket
 import sqlite3
 import subprocess
 import sys
@@ -115,6 +116,29 @@ def wait_until(what, predicate, timeout, poll=0.05):
             return
         time.sleep(poll)
     raise AssertionError("timed out after %.0f s waiting for %s" % (timeout, what))
+
+
+def websocket_upgrade(hostport, rcvbuf=None, timeout=30):
+    """A raw WebSocket upgrade of http://HOSTPORT/ws; returns the socket. The 101 answer is read
+    byte by byte, so nothing of the frames after it is consumed. `rcvbuf`: SO_RCVBUF set before
+    connect (the window offered, for a client that will stop reading)."""
+    host, port = hostport.rsplit(":", 1)
+    s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    s.settimeout(timeout)
+    if rcvbuf is not None:
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, rcvbuf)
+    s.connect((host, int(port)))
+    s.sendall(("GET /ws HTTP/1.1\r\nHost: %s\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+               "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n" % hostport).encode())
+    head = b""
+    while b"\r\n\r\n" not in head:
+        chunk = s.recv(1)
+        if not chunk:
+            raise AssertionError("the WebSocket upgrade was closed: %r" % head)
+        head += chunk
+    if not head.startswith(b"HTTP/1.1 101"):
+        raise AssertionError("the WebSocket upgrade was refused: %r" % head)
+    return s
 
 
 def rss_kib(pid):

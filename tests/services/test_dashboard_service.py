@@ -24,7 +24,7 @@ import sys
 import urllib.request
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from graph_lib import Checks, Graph, wait_until, write_config  # noqa: E402
+from graph_lib import Checks, Graph, wait_until, websocket_upgrade, write_config  # noqa: E402
 from test_graph import REALTIME  # noqa: E402
 
 SERVICES = ("logger", "sim", "supervisor", "servo", "telemetry", "dashboard")
@@ -62,15 +62,8 @@ def service_names(hostport, want, statuses=120):
     """The service names of the first `status` message on the page's WebSocket that lists every
     name in `want` (they report one by one after the start), else of the last of `statuses`
     (every 500 ms)."""
-    s = socket.create_connection(tuple(hostport.rsplit(":", 1)), timeout=30)
-    s.sendall(("GET /ws HTTP/1.1\r\nHost: %s\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
-               "Sec-WebSocket-Version: 13\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n\r\n" % hostport).encode())
+    s = websocket_upgrade(hostport)
     buf = b""
-    while b"\r\n\r\n" not in buf:
-        buf += s.recv(4096)
-    head, buf = buf.split(b"\r\n\r\n", 1)
-    if b" 101 " not in head.split(b"\r\n")[0]:
-        raise AssertionError("no upgrade: %r" % head)
 
     def need(n):
         nonlocal buf

@@ -26,13 +26,12 @@ import math
 import os
 import re
 import shutil
-import socket
 import subprocess
 import sys
 import urllib.request
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from graph_lib import Checks, Graph, Log, wait_until  # noqa: E402
+from graph_lib import Checks, Graph, Log, wait_until, websocket_upgrade  # noqa: E402
 from test_dashboard import http_status, start_dashboard, start_graph  # noqa: E402
 
 SET_NAME, OK_VALUE, BAD_VALUE = "servo.crossover_hz", 25.0, 500.0  # the table's bounds: [1, 100] Hz
@@ -46,20 +45,7 @@ def stats(hostport):
 
 def stalled_client(hostport):
     """Upgrades /ws and then never reads (beyond the 101 answer's headers)."""
-    host, port = hostport.rsplit(":", 1)
-    s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
-    s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)  # before connect: the window offered
-    s.connect((host, int(port)))
-    s.sendall(("GET /ws HTTP/1.1\r\nHost: %s\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
-               "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n" % hostport).encode())
-    head = b""
-    while b"\r\n\r\n" not in head:
-        chunk = s.recv(1)  # byte by byte: nothing of the frames after the headers is read
-        if not chunk:
-            raise AssertionError("the stalled client's upgrade was closed: %r" % head)
-        head += chunk
-    if not head.startswith(b"HTTP/1.1 101"):
-        raise AssertionError("the stalled client's upgrade was refused: %r" % head)
+    s = websocket_upgrade(hostport, rcvbuf=4096)  # a 4 KiB window: the stall shows within seconds
     return s, "127.0.0.1:%d" % s.getsockname()[1]
 
 
