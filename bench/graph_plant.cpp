@@ -24,7 +24,7 @@
 // Recording starts `--warmup` cycles after SIGUSR1 (realtime: the script sends it once the
 // supervisor accepted `start`) or after the first `--warmup` cycles (lockstep), lasts
 // `--cycles` cycles, then one JSON line goes to stdout and the program exits.
-//   hdrive-bench-plant --config graph.yaml --cycles 20000 --domain 130 --shm on
+//   hdrive-bench-plant --config graph.yaml --cycles 20000 --domain 80 --shm on
 #include <signal.h>
 #include <time.h>
 

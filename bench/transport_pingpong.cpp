@@ -7,8 +7,8 @@
 // it lands) is benchmarked without changes here. The ping leg uses domain N, the pong leg N+1:
 // one topic type for both directions, isolated by domain (also over SHM).
 //
-//   hdrive-bench-transport-pingpong --role pong --shm on --domain 180 &
-//   hdrive-bench-transport-pingpong --role ping --shm on --domain 180 --count 20000
+//   hdrive-bench-transport-pingpong --role pong --shm on --domain 80 &
+//   hdrive-bench-transport-pingpong --role ping --shm on --domain 80 --count 20000
 #include <array>
 #include <chrono>
 #include <cstdio>

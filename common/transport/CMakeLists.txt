@@ -8,6 +8,7 @@ add_library(hdrive_transport STATIC
   src/security.cpp
   src/cyclone_config.cpp
   src/roudi.cpp
+  src/domain_ports.cpp
   src/participant.cpp
   src/writer.cpp
   src/reader.cpp

@@ -55,10 +55,24 @@ def write_config(path, domain, timing, experiment="periodic", duration=20.0, log
     return path
 
 
+def _check_domain(domain):
+    """A test domain whose RTPS ports (7400 + 250 d .. + 249) lie in the kernel's ephemeral range
+    can receive another test's data (docs/transport.md, "Domain ids"; hdrive warns the same)."""
+    try:
+        lo, hi = map(int, open("/proc/sys/net/ipv4/ip_local_port_range").read().split())
+    except OSError:
+        return
+    first = 7400 + 250 * domain
+    if first <= hi and lo <= first + 249:
+        raise SystemExit(f"test domain {domain}: its ports {first}-{first + 249} lie in the ephemeral "
+                         f"port range {lo}-{hi}; choose a domain outside it (docs/transport.md)")
+
+
 class Graph:
     """Processes of one test, each with its output in WORK/<name>.out."""
 
     def __init__(self, bin_dir, work, domain):
+        _check_domain(domain)
         self.bin, self.work, self.domain = bin_dir, work, domain
         self.procs = {}
         os.makedirs(work, exist_ok=True)

@@ -1,12 +1,13 @@
 # Transport tests: unit tests (gtest) and real-process tests over Cyclone DDS with SHM through
-# one RouDi shared by a CTest fixture. Every test uses its own domain id (201..211) so tests run
-# in parallel; every wait in the scripts has a timeout, and CTest TIMEOUT bounds each test.
+# one RouDi shared by a CTest fixture. Every test uses its own domain id (62..74, outside the
+# ephemeral port range: docs/transport.md, "Domain ids") so tests run in parallel; every wait in the scripts has a timeout, and CTest TIMEOUT bounds each test.
 add_executable(hdrive-transport-probe probe.cpp)
 hdrive_warnings(hdrive-transport-probe)
 target_link_libraries(hdrive-transport-probe PRIVATE hdrive_transport)
 set_target_properties(hdrive-transport-probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
 hdrive_gtest(transport_config_tests SOURCES test_transport_config.cpp LIBS hdrive_transport yaml-cpp LABELS transport)
+hdrive_gtest(transport_domain_ports_tests SOURCES test_domain_ports.cpp LIBS hdrive_transport LABELS transport)
 hdrive_gtest(transport_pubsub_tests SOURCES test_pubsub.cpp LIBS hdrive_transport LABELS transport)
 # The in-memory backend: no middleware, no RouDi (its own executable: it replaces operator new).
 hdrive_gtest(transport_memory_tests SOURCES test_memory_backend.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/alloc_counter.cpp LIBS hdrive_transport LABELS transport)
@@ -25,7 +26,7 @@ foreach(t shm_loans iox_network_reader udp_loopback supervision_liveliness super
   add_test(NAME transport.${t} COMMAND bash ${_dir}/${t}.sh)
   set_tests_properties(transport.${t} PROPERTIES FIXTURES_REQUIRED roudi LABELS transport TIMEOUT 90 ENVIRONMENT "${_env}")
 endforeach()
-# Fast DDS backend and cross-vendor tests over DDS (domains 212..217), with shm off: they need
+# Fast DDS backend and cross-vendor tests over DDS (domains 70..74), with shm off: they need
 # no RouDi (shm_loans covers both vendors on the iceoryx fast path).
 foreach(t fastdds_udp cross_vendor cross_vendor_incompatible)
   add_test(NAME transport.${t} COMMAND bash ${_dir}/${t}.sh)

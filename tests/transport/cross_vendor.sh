@@ -20,6 +20,6 @@ pair() {  # pair DOMAIN WRITER_VENDOR READER_VENDOR TAG
   expect ssub "name=probe-$4"; expect ssub "event=none received=[0-9]+ bad_name=0"
   echo "$2 -> $3: $(grep received= "$WORK_DIR/sub.out") / $(grep event= "$WORK_DIR/ssub.out")"
 }
-pair 214 cyclonedds fastdds 24
-pair 215 fastdds cyclonedds 25
+pair 71 cyclonedds fastdds 24
+pair 72 fastdds cyclonedds 25
 echo PASS

@@ -17,6 +17,6 @@ pair() {  # pair DOMAIN WRITER_VENDOR READER_VENDOR
   expect pub "incompatible_qos=[1-9][0-9]* matched=0"
   echo "$2 writer (deadline 2 s) -> $3 reader (0.5 s): $(grep incompatible_qos= "$WORK_DIR/pub.out") / $(grep event= "$WORK_DIR/sub.out")"
 }
-pair 216 cyclonedds fastdds
-pair 217 fastdds cyclonedds
+pair 73 cyclonedds fastdds
+pair 74 fastdds cyclonedds
 echo PASS

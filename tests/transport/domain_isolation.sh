@@ -1,8 +1,8 @@
 #!/bin/bash
-# Two concurrent graphs, same topic, SHM on, one RouDi, domains 205 and 206: each subscriber gets
+# Two concurrent graphs, same topic, SHM on, one RouDi, domains 66 and 67: each subscriber gets
 # exactly its own publisher's samples (tagged) and none of the other's.
 source "$(dirname "$0")/lib.sh"
-A=$(tflags 205 on); B=$(tflags 206 on); N=200
+A=$(tflags 66 on); B=$(tflags 67 on); N=200
 start sub_a --role sub --topic measured_state --count $N --tag 21 --timeout 40 --require-shm --require-iox $A
 start sub_b --role sub --topic measured_state --count $N --tag 22 --timeout 40 --require-shm --require-iox $B
 wait_line sub_a "ready=1" 20; wait_line sub_b "ready=1" 20

@@ -3,7 +3,7 @@
 # any, are not in shared memory and no take reads in place), all samples in order; then a
 # supervision type with string fields.
 source "$(dirname "$0")/lib.sh"
-F=$(vflags 213 off fastdds); N=1200
+F=$(vflags 70 off fastdds); N=1200
 start sub --role sub --topic measured_state --count $N --tag 22 --timeout 40 $F
 wait_line sub "ready=1" 20
 start pub --role pub --topic measured_state --count $N --rate 250 --tag 22 $F

@@ -32,6 +32,8 @@ wait_line() {
 finish() {
   local pid; eval "pid=\$PID_$1"
   wait "$pid" || fail "$1 exited with $?"
+  # The transport's own check (domain_ports.h): a test on such a domain can receive another's data.
+  ! grep -q "ephemeral port range" "$WORK_DIR/$1.out" || fail "$1: the test's domain lies in the ephemeral port range (docs/transport.md, \"Domain ids\")"
 }
 
 # expect NAME PATTERN: NAME.out must contain PATTERN (grep -E).

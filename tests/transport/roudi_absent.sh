@@ -12,7 +12,7 @@ trap 'cleanup; rm -rf "$OUT"' EXIT
 cat > "$OUT/inner.sh" <<INNER
 set -u
 mount -t tmpfs tmpfs /tmp && mount -t tmpfs tmpfs /dev/shm || exit 90
-F="--domain 207 --interface lo --multicast off --peer 127.0.0.1"
+F="--domain 68 --interface lo --multicast off --peer 127.0.0.1"
 start=\$(date +%s.%N)
 timeout 10 "$OUT/probe" --role pub --count 1 --linger 0 \$F --shm on > "$OUT/on.out" 2>&1
 echo "rc=\$? elapsed=\$(echo "\$(date +%s.%N) - \$start" | bc)" >> "$OUT/on.out"

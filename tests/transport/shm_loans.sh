@@ -12,9 +12,9 @@ printf 'transport:\n  qos: {fast_path_depth: 256}\n' > "$WORK_DIR/deep-reader.ya
 for pair in "cyclonedds cyclonedds" "fastdds fastdds" "cyclonedds fastdds" "fastdds cyclonedds"; do
   set -- $pair
   start sub --role sub --topic measured_state --count $N --tag 11 --timeout 60 --require-shm --require-iox \
-    --transport-config "$WORK_DIR/deep-reader.yaml" $(vflags 201 on "$2")
+    --transport-config "$WORK_DIR/deep-reader.yaml" $(vflags 62 on "$2")
   wait_line sub "ready=1" 20
-  start pub --role pub --topic measured_state --count $N --rate 500 --tag 11 --require-shm --require-loans --require-iox $(vflags 201 on "$1")
+  start pub --role pub --topic measured_state --count $N --rate 500 --tag 11 --require-shm --require-loans --require-iox $(vflags 62 on "$1")
   finish pub; finish sub
   expect pub "shm=1 loans=1"; expect pub "published=$N failed=0"
   expect pub "iox_samples=$N dds_samples=0 network_readers=0"

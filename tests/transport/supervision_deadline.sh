@@ -2,7 +2,7 @@
 # A supervision-profile reader is told when its writer goes silent (deadline missed) while the
 # writer process stays alive (liveliness not lost).
 source "$(dirname "$0")/lib.sh"
-F=$(tflags 204 on)
+F=$(tflags 65 on)
 start sub --role sub --topic status --wait-event deadline --timeout 30 $F
 wait_line sub "ready=1" 20
 start pub --role pub --topic status --rate 20 --silent-after 20 --linger 15 $F

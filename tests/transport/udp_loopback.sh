@@ -4,7 +4,7 @@
 # a non-existent interface is ignored: the configuration comes from hdrive's own settings only.
 source "$(dirname "$0")/lib.sh"
 export CYCLONEDDS_URI='<General><Interfaces><NetworkInterface name="hdrive-no-such-if0"/></Interfaces></General>'
-F=$(tflags 202 off); N=1200
+F=$(tflags 63 off); N=1200
 start sub --role sub --topic measured_state --count $N --tag 12 --timeout 60 $F
 wait_line sub "ready=1" 20
 start pub --role pub --topic measured_state --count $N --rate 250 --tag 12 $F

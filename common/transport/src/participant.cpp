@@ -3,9 +3,11 @@
 
 #include "hdrive/transport/participant.h"
 
+#include <atomic>
 #include <cstdio>
 
 #include "backend.h"
+#include "hdrive/transport/domain_ports.h"
 #include "hdrive/transport/roudi.h"
 #include "hdrive/transport/security.h"
 #include "iox_path.h"
@@ -29,6 +31,15 @@ bool decide_shm(const TransportConfig& c) {
   return false;
 }
 
+// Once per process: a tool opening several participants says it once.
+void warn_if_ephemeral(int domain) {
+  static std::atomic<bool> said{false};
+  const auto ephemeral = ephemeral_port_range();
+  if (!ephemeral) return;
+  const std::string w = ephemeral_overlap_warning(domain, *ephemeral);
+  if (!w.empty() && !said.exchange(true)) std::fprintf(stderr, "hdrive transport: warning: %s\n", w.c_str());
+}
+
 }  // namespace
 
 Participant::Participant(const TransportConfig& config) : config_(config) {
@@ -37,6 +48,7 @@ Participant::Participant(const TransportConfig& config) : config_(config) {
     backend_ = detail::make_memory_participant(config_);
     return;
   }
+  warn_if_ephemeral(config_.domain);
   if (config_.security.enabled()) {
     // Raw iceoryx carries no DDS Security: a secured participant runs UDP only (validate()
     // refuses shm: on with security), so every sample passes authentication and access control.
