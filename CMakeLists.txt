@@ -47,8 +47,10 @@ find_package(Threads REQUIRED)
 
 enable_testing()
 
-add_compile_definitions(HDRIVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# HDRIVE_SOURCE_DIR is defined for tests only (tests/CMakeLists.txt): binaries find their data
+# files through the install layout (common/runtime data_dir.h, cmake/HdriveInstall.cmake).
 add_compile_definitions(HDRIVE_VERSION="${PROJECT_VERSION}")
+include(GNUInstallDirs)
 
 add_subdirectory(idl)
 add_subdirectory(common)
@@ -56,3 +58,4 @@ add_subdirectory(sim)
 add_subdirectory(services)
 add_subdirectory(tests)
 add_subdirectory(bench)
+include(cmake/HdriveInstall.cmake)

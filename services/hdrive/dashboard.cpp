@@ -22,6 +22,7 @@
 
 #include "dashboard_foxglove.h"
 #include "dashboard_server.h"
+#include "hdrive/runtime/data_dir.h"
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/log/stop_signal.h"
 #include "hdrive/nodes/supervisor_node.h"
@@ -148,7 +149,7 @@ int dashboard(int argc, const char* const* argv) {
       return 2;
     }
   }
-  std::string bind = ds.bind, token = ds.token, web = ds.web.empty() ? HDRIVE_DASHBOARD_DIR : ds.web;
+  std::string bind = ds.bind, token = ds.token, web = ds.web;
   int port = ds.port, queue = ds.client_queue, sndbuf = ds.client_sndbuf;
   double history = ds.history, ack_timeout = ds.ack_timeout;
   bool read_only = ds.read_only;
@@ -165,7 +166,7 @@ int dashboard(int argc, const char* const* argv) {
   p.option("port", &port, "N", "TCP port (default 8080; 0: any free port, printed)", 0, 65535);
   p.option("bind", &bind, "ADDR", "address to listen on (default 127.0.0.1)");
   p.option("token", &token, "T", "secret every request must carry (required off localhost)");
-  p.option("web", &web, "DIR", "the page's files (default: the source tree's services/hdrive/dashboard)");
+  p.option("web", &web, "DIR", "the page's files (default: the data folder's dashboard/, <prefix>/share/hdrive/dashboard)");
   p.option("history", &history, "S", "telemetry a newly opened page gets at once (default 30 s)", 0.0, 600.0);
   p.option("client-queue", &queue, "N", "messages queued per browser before its new ones are dropped (default 256)", 4, 100000);
   p.option("client-sndbuf", &sndbuf, "BYTES",
@@ -178,6 +179,14 @@ int dashboard(int argc, const char* const* argv) {
       "  --partition P  --shm on|off|auto  --transport-config FILE; or HDRIVE_DOMAIN, ... (docs/transport.md).\n"
       "docs/dashboard.md describes the page and its protocol.");
   if (const auto r = parse_rest(p, rest); !r.run) return r.exit_code;
+  if (web.empty()) {
+    try {
+      web = runtime::data_path("dashboard");
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "hdrive dashboard: %s (or give --web DIR)\n", e.what());
+      return 2;
+    }
+  }
   if (!service::is_loopback_address(bind) && token.empty()) {
     std::fprintf(stderr, "hdrive dashboard: --bind %s is reachable from other hosts: give --token T\n", bind.c_str());
     return 2;

@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <yaml-cpp/yaml.h>
 
+#include "hdrive/runtime/data_dir.h"
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/log/log_reader.h"
 #include "hdrive/log/run_quality.h"
@@ -32,7 +33,7 @@ namespace fs = std::filesystem;
 /// deploy/sim-graph.yaml with the demo's choices, written to DIR/graph.yaml.
 std::string write_graph_file(const std::string& dir, double duration, bool lockstep, const std::string& experiment,
                              bool realtime) {
-  const std::string base = std::string(HDRIVE_SOURCE_DIR) + "/deploy/sim-graph.yaml";
+  const std::string base = runtime::data_path("deploy/sim-graph.yaml");
   YAML::Node root = YAML::LoadFile(base);
   root["graph"]["timing"] = lockstep ? "lockstep" : "realtime";
   root["graph"]["duration"] = duration;

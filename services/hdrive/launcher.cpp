@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -17,6 +18,7 @@
 #include <thread>
 
 #include "hdrive/log/stop_signal.h"
+#include "hdrive/runtime/data_dir.h"
 #include "hdrive/runtime/realtime.h"
 #include "hdrive/transport/roudi.h"
 
@@ -31,15 +33,12 @@ std::string describe_status(int status) {
 
 }  // namespace
 
-std::string executable_dir() {
-  std::error_code ec;
-  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? "." : p.parent_path().string();
-}
+std::string executable_dir() { return runtime::executable_dir(); }
 
 std::string roudi_config_path() {
-  const std::string p = std::string(HDRIVE_SOURCE_DIR) + "/deploy/roudi.toml";
-  return std::filesystem::exists(p) ? p : "";
+  const auto dir = runtime::find_data_dir(std::getenv("HDRIVE_DATA_DIR"), runtime::executable_dir());
+  const std::string p = dir ? *dir + "/deploy/roudi.toml" : "";
+  return !p.empty() && std::filesystem::exists(p) ? p : "";
 }
 
 Launcher::Launcher(service::DeploymentConfig deployment, LaunchOptions options)

@@ -9,6 +9,7 @@
 #include <unistd.h>
 #include <sys/wait.h>
 
+#include "hdrive/runtime/data_dir.h"
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/log/csv_export.h"
 #include "hdrive/log/log_reader.h"
@@ -71,7 +72,7 @@ int export_topic(int argc, const char* const* argv) {
 
 std::string plot_script() {
   if (const char* env = std::getenv("HDRIVE_PLOT_SCRIPT")) return env;
-  return std::string(HDRIVE_SOURCE_DIR) + "/scripts/plot_run.py";
+  return runtime::data_path("scripts/plot_run.py");
 }
 
 int plot(int argc, const char* const* argv) {

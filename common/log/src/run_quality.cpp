@@ -205,14 +205,20 @@ std::string format_quality(const RunQuality& q) {
   } else {
     std::snprintf(late, sizeof late, "unknown (no plant_truth)");
   }
+  // A run no longer than the transient has no steady cycles: say so rather than print nan.
+  char tracking[160];
+  if (q.tracking_samples > 0) {
+    std::snprintf(tracking, sizeof tracking, "tracking error p99 %.3e m, max %.3e m (%s)", q.tracking_p99, q.tracking_max,
+                  q.tracking_source.c_str());
+  } else {
+    std::snprintf(tracking, sizeof tracking, "no tracking error after the transient (run too short)");
+  }
   char buf[768];
   std::snprintf(buf, sizeof buf,
                 "commands           %zu samples: %zu missing (%.3f %%), late %s; %zu after the last answer (stop)\n"
-                "after transient    %zu cycles from %.2f s (start %.3f s + %.1f s): %zu at the %.3g A limit, "
-                "tracking error p99 %.3e m, max %.3e m (%s)\n",
+                "after transient    %zu cycles from %.2f s (start %.3f s + %.1f s): %zu at the %.3g A limit, %s\n",
                 q.samples, q.missing, pct, late, q.tail, q.steady_cycles, q.experiment_start + q.transient,
-                q.experiment_start, q.transient, q.at_limit, q.current_limit, q.tracking_p99, q.tracking_max,
-                q.tracking_source.c_str());
+                q.experiment_start, q.transient, q.at_limit, q.current_limit, tracking);
   return buf;
 }
 

@@ -1,0 +1,5 @@
+# The installable package (issue 15): cmake --install into a fresh prefix and a run of the
+# installed binaries with the source tree out of sight. Domain 58.
+add_test(NAME package.install_run
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_run.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} 58)
+set_tests_properties(package.install_run PROPERTIES LABELS package TIMEOUT 180 SKIP_RETURN_CODE 77)
