@@ -3,3 +3,8 @@
 add_test(NAME package.install_run
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_run.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} 58)
 set_tests_properties(package.install_run PROPERTIES LABELS package TIMEOUT 180 SKIP_RETURN_CODE 77)
+# The .deb in a clean Debian root (downloads: label deb, not in scripts/test's default run).
+add_test(NAME package.deb_clean_root COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deb_clean_root.sh ${CMAKE_BINARY_DIR} 58)
+set_tests_properties(package.deb_clean_root PROPERTIES LABELS "package;deb" TIMEOUT 900 SKIP_RETURN_CODE 77
+                     RESOURCE_LOCK domain_58)
+set_tests_properties(package.install_run PROPERTIES RESOURCE_LOCK domain_58)
