@@ -18,9 +18,17 @@
 #include "hdrive/runtime/loop_stats.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
+#include "hdrive/signals/event_codes.h"
 
 namespace hdrive::services {
 namespace {
+
+/// A trip's event and fault code: 400 + the fault (signals/event_codes.h).
+std::uint32_t bridge_trip_code(bridge::BridgeFault f) { return 400u + static_cast<std::uint32_t>(f); }
+static_assert(400u + static_cast<std::uint32_t>(bridge::BridgeFault::foreign_writer) ==
+              signals::code(signals::EventCode::bridge_foreign_writer));
+static_assert(400u + static_cast<std::uint32_t>(bridge::BridgeFault::command_timeout) ==
+              signals::code(signals::EventCode::bridge_command_timeout));
 
 using bridge::BridgeFault;
 using bridge::BridgeNode;
@@ -175,7 +183,7 @@ int run_bridge(service::ServiceContext& ctx) {
       node.set_source_active(active);
       first_active_seq = node.seq() + 1;  // the first sample published in this activation
       intake.release();                   // the selection changed: the servo is locked afresh
-      ctx.status->post_event(signals::Severity::info, active ? 10u : 11u,
+      ctx.status->post_event(signals::Severity::info, active ? signals::code(signals::EventCode::source_active) : signals::code(signals::EventCode::source_inactive),
                              active ? "plant source hardware active (selected by the supervisor)"
                                     : "plant source hardware inactive: no measured state, amplifiers off",
                              m.t);
@@ -192,7 +200,7 @@ int run_bridge(service::ServiceContext& ctx) {
         reported = BridgeFault::none;
         ctx.status->set_fault(0, "interlock reset");
       }
-      ctx.status->post_event(ok ? signals::Severity::info : signals::Severity::warning, ok ? 31u : 32u,
+      ctx.status->post_event(ok ? signals::Severity::info : signals::Severity::warning, ok ? signals::code(signals::EventCode::interlock_reset) : signals::code(signals::EventCode::interlock_reset_refused),
                              ok ? "interlock reset: bridge active again, amplifiers off until enabled"
                                 : "interlock reset refused: a limit switch or amplifier fault input is still active",
                              m.t);
@@ -224,8 +232,8 @@ int run_bridge(service::ServiceContext& ctx) {
     if (node.fault() != reported) {
       reported = node.fault();
       const char* text = trip_message(reported);
-      ctx.status->post_event(signals::Severity::error, 30u + 10u * static_cast<std::uint32_t>(reported), text, m.t);
-      ctx.status->set_fault(static_cast<std::uint32_t>(reported), text);
+      ctx.status->post_event(signals::Severity::error, bridge_trip_code(reported), text, m.t);
+      ctx.status->set_fault(bridge_trip_code(reported), text);
       ctx.status->set_lifecycle(service_lifecycle(node));
       std::fprintf(stderr, "hdrive-bridge: %s\n", text);
     }

@@ -28,6 +28,7 @@
 #include "hdrive/nodes/supervisor_node.h"
 #include "hdrive/service/deployment.h"
 #include "hdrive/service/endpoints.h"
+#include "hdrive/signals/event_codes.h"
 #include "hdrive/signals/reflect.h"
 #include "hdrive/tuning/params.h"
 #include "operator_client.h"
@@ -206,7 +207,11 @@ int dashboard(int argc, const char* const* argv) {
   std::unique_ptr<DashboardServer> server;
   auto status_json = [&] {
     json services = json::array();
-    for (const auto& [id, s] : view.services) services.push_back(object_json(s));
+    for (const auto& [id, s] : view.services) {
+      json j = object_json(s);
+      j["fault_name"] = signals::event_code_name(s.fault_code);
+      services.push_back(std::move(j));
+    }
     return json{{"type", "status"}, {"services", services}, {"telemetry_samples", view.telemetry_samples}};
   };
   DashboardServer::Handlers handlers;
@@ -388,6 +393,7 @@ int dashboard(int argc, const char* const* argv) {
         for (const auto& e : *new_events) {
           foxglove->event(e, receive_ns);
           json j = object_json(e);
+          j["code_name"] = signals::event_code_name(e.code);
           view.events.push_back(j);
           if (view.events.size() > kEventsKept) view.events.pop_front();
           ++view.events_seen;

@@ -10,6 +10,7 @@
 #include "hdrive/nodes/supervisor_node.h"
 #include "hdrive/service/deployment.h"
 #include "hdrive/service/endpoints.h"
+#include "hdrive/signals/event_codes.h"
 #include "hdrive/signals/reflect.h"
 #include "launcher.h"
 #include "operator_client.h"
@@ -149,13 +150,17 @@ int status(int argc, const char* const* argv) {
     std::fprintf(stderr, "hdrive status: no service answered on domain %u within %.1f s\n", tc.domain, listen);
     return 1;
   }
-  std::printf("%-11s %-12s %-13s %10s %8s %11s %11s  %s\n", "service", "host", "lifecycle", "cycles", "overruns",
-              "period", "exec max", "detail");
+  std::printf("%-11s %-12s %-13s %10s %8s %11s %11s  %-24s %s\n", "service", "host", "lifecycle", "cycles", "overruns",
+              "period", "exec max", "fault", "detail");
   for (const auto& s : all) {
-    std::printf("%-11s %-12s %-13s %10llu %8llu %9.1fus %9.1fus  %s\n", std::string(s.name.view()).c_str(),
+    // The fault's name from the one table of codes (signals/event_codes.h), its number beside.
+    const std::string fault = s.fault_code == 0 ? "-"
+                                                : std::string(signals::event_code_name(s.fault_code)) + " (" +
+                                                      std::to_string(s.fault_code) + ")";
+    std::printf("%-11s %-12s %-13s %10llu %8llu %9.1fus %9.1fus  %-24s %s\n", std::string(s.name.view()).c_str(),
                 std::string(s.host.view()).c_str(), lifecycle_name(s.lifecycle),
                 static_cast<unsigned long long>(s.cycles), static_cast<unsigned long long>(s.overruns),
-                s.period_mean * 1e6, s.exec_max * 1e6, std::string(s.detail.view()).c_str());
+                s.period_mean * 1e6, s.exec_max * 1e6, fault.c_str(), std::string(s.detail.view()).c_str());
   }
   return 0;
 }

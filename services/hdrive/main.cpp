@@ -25,6 +25,7 @@ constexpr Subcommand kSubcommands[] = {
     {"echo", hdrive::tool::echo, "print a topic's samples as text"},
     {"cmd", hdrive::tool::cmd, "send an operator command to the supervisor"},
     {"param", hdrive::tool::param, "list, get and set the services' live parameters; doc: their table"},
+    {"events", hdrive::tool::events, "the event and fault codes the services send: number, name, meaning"},
     {"dashboard", hdrive::tool::dashboard, "a web page: live plots, services, events, operator commands"},
     {"demo", hdrive::tool::demo, "the main job: the graph on the simulator runs the periodic experiment"},
     {"security", hdrive::tool::security, "init: the lab's DDS Security CAs, identities and signed documents"},

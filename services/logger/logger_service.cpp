@@ -16,6 +16,7 @@
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/graph_wiring.h"
+#include "hdrive/signals/event_codes.h"
 #include "hdrive/signals/log_rows.h"
 
 namespace hdrive::services {
@@ -86,7 +87,7 @@ template <typename... T>
 using Recorders = std::tuple<std::unique_ptr<TopicRecorder<T>>...>;
 
 /// Status fault and event code of a storage failure of the log file.
-constexpr std::uint32_t kLogStorageFailed = 1;
+constexpr std::uint32_t kLogStorageFailed = signals::code(signals::EventCode::log_storage_failed);
 
 }  // namespace
 
@@ -107,6 +108,10 @@ int run_logger(service::ServiceContext& ctx) {
   log::AsyncLogWriter writer(d.log_path, options);
   writer.set_meta("config", read_file(d.path));
   writer.set_meta("config_path", d.path);
+  // What the event table's and the status table's codes mean (SELECT ... JOIN _event_codes).
+  std::vector<log::LogWriter::Code> codes;
+  for (const auto& e : signals::kEventCodes) codes.push_back({e.code, e.name, e.meaning});
+  writer.add_codes("_event_codes", codes);
   if (!d.launch_note.empty()) writer.set_meta("launch_note", d.launch_note);
   writer.set_meta("timing", service::timing_name(d.timing));
   writer.set_meta("experiment", d.simulation.experiment);

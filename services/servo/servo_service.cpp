@@ -15,6 +15,7 @@
 #include "hdrive/service/graph_wiring.h"
 #include "hdrive/service/measured_intake.h"
 #include "hdrive/service/param_server.h"
+#include "hdrive/signals/event_codes.h"
 #include "hdrive/sim/closed_loop.h"
 
 namespace hdrive::services {
@@ -46,7 +47,7 @@ void collect_setpoints(ServoIo& io, SetpointIntake& intake, service::StatusRepor
       const nodes::SenderId from = service::sender_of(w);
       if (intake.lock.foreign(from, now)) {
         if (intake.refusals.refused(now)) {
-          status.post_event(signals::Severity::warning, 5, "set-point refused: from a writer other than the supervisor this servo follows", s.t);
+          status.post_event(signals::Severity::warning, signals::code(signals::EventCode::setpoint_foreign_writer), "set-point refused: from a writer other than the supervisor this servo follows", s.t);
         }
         return;
       }
@@ -123,7 +124,7 @@ int run_servo(service::ServiceContext& ctx) {
   signals::MeasuredState m;
   nodes::SetpointRing setpoints;
   const double timeout_s = duration<double>(sample_timeout).count();
-  service::MeasuredIntake measured(timeout_s, *ctx.status, 4);
+  service::MeasuredIntake measured(timeout_s, *ctx.status, signals::EventCode::servo_measured_impostor);
   SetpointIntake setpoint_intake{nodes::WriterLock({.lapse = timeout_s}), {}};
   bool seen_sample = false, faulted = false, refusing = false;
   double last_good = 0.0;  // [s] when the last sample of the followed writer arrived
@@ -139,7 +140,7 @@ int run_servo(service::ServiceContext& ctx) {
     const bool refuse = sp != nullptr && sp->valid && !within_travel(*sp, limits);
     if (refuse) used.valid = false;  // hold where the rig is
     if (refuse && !refusing) {
-      ctx.status->post_event(signals::Severity::error, 3, "set-point outside the travel limit refused: holding", m.t);
+      ctx.status->post_event(signals::Severity::error, signals::code(signals::EventCode::setpoint_beyond_travel), "set-point outside the travel limit refused: holding", m.t);
     }
     refusing = refuse;
     schedule.apply_due(node, m.seq, m.t, [&](const tuning::Applied& a) { param_server.scheduled(a); });
@@ -154,8 +155,8 @@ int run_servo(service::ServiceContext& ctx) {
       ctx.status->set_lifecycle(signals::Lifecycle::active);
       faulted = false;
     } else if (!faulted && node.faulted()) {
-      ctx.status->set_fault(2, "invalid measured sample: currents zero, amplifiers disabled");
-      ctx.status->post_event(signals::Severity::error, 2, "invalid measured sample (non-finite or out of order)", m.t);
+      ctx.status->set_fault(signals::code(signals::EventCode::measured_invalid), "invalid measured sample: currents zero, amplifiers disabled");
+      ctx.status->post_event(signals::Severity::error, signals::code(signals::EventCode::measured_invalid), "invalid measured sample (non-finite or out of order)", m.t);
       ctx.status->set_lifecycle(signals::Lifecycle::fault);
       faulted = true;
     }
@@ -184,8 +185,8 @@ int run_servo(service::ServiceContext& ctx) {
       io.commands.publish(out.command);
       io.telemetry.publish(out.telemetry);
       if (!faulted) {
-        ctx.status->set_fault(1, "measured state missing: currents zero, amplifiers disabled");
-        ctx.status->post_event(signals::Severity::error, 1, "measured state missing: commanding zero current", out.telemetry.t);
+        ctx.status->set_fault(signals::code(signals::EventCode::measured_missing), "measured state missing: currents zero, amplifiers disabled");
+        ctx.status->post_event(signals::Severity::error, signals::code(signals::EventCode::measured_missing), "measured state missing: commanding zero current", out.telemetry.t);
         ctx.status->set_lifecycle(signals::Lifecycle::fault);
         faulted = true;
       }

@@ -16,6 +16,7 @@
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/graph_wiring.h"
 #include "hdrive/service/logger_pacing.h"
+#include "hdrive/signals/event_codes.h"
 
 namespace hdrive::services {
 namespace {
@@ -140,7 +141,7 @@ int run_sim(service::ServiceContext& ctx) {
         active = !active;
         ctx.status->set_lifecycle(active ? signals::Lifecycle::active : signals::Lifecycle::inactive);
         intake.release();  // the selection changed: the servo is locked afresh
-        ctx.status->post_event(signals::Severity::info, active ? 10u : 11u,
+        ctx.status->post_event(signals::Severity::info, active ? signals::code(signals::EventCode::source_active) : signals::code(signals::EventCode::source_inactive),
                                active ? "plant source sim active (selected by the supervisor)"
                                       : "plant source sim inactive: no measured state, no current",
                                node.time());
@@ -159,7 +160,7 @@ int run_sim(service::ServiceContext& ctx) {
     if (pace_by_logger &&
         !service::wait_for_logger(io.progress, backpressure, [&] { return backpressure.may_publish(node.seq()); }, d.lockstep_timeout)) {
       pace_by_logger = false;
-      ctx.status->post_event(signals::Severity::warning, 4,
+      ctx.status->post_event(signals::Severity::warning, signals::code(signals::EventCode::logger_stalled),
                              "a recorder (logger or telemetry) stopped reporting progress: lockstep goes on without waiting for it", node.time());
       std::fprintf(stderr, "hdrive-sim: the recorders are %llu samples behind for %.1f s: no longer waiting for them\n",
                    static_cast<unsigned long long>(node.seq() - backpressure.recorded_until()), d.lockstep_timeout);
@@ -192,20 +193,20 @@ int run_sim(service::ServiceContext& ctx) {
     }
     if (got) {
       if (node.apply(cmd) != nodes::CommandRejection::none) {
-        ctx.status->post_event(signals::Severity::error, 2, "command refused (non-finite or over the current limit): currents zeroed", node.time());
+        ctx.status->post_event(signals::Severity::error, signals::code(signals::EventCode::command_invalid), "command refused (non-finite or over the current limit): currents zeroed", node.time());
       }
     } else {
       ++missing;
     }
     io.truth.publish(node.truth());
     if (!node.advance()) {
-      ctx.status->post_event(signals::Severity::error, 3, "plant model failed (non-finite state): currents zeroed", node.time());
+      ctx.status->post_event(signals::Severity::error, signals::code(signals::EventCode::plant_model_failed), "plant model failed (non-finite state): currents zeroed", node.time());
     }
     if (intake.tripped()) {
       // the gate's fault stands; the watchdog cannot trip while the gate holds the currents off
     } else if (node.watchdog_tripped() && !watchdog_reported) {
-      ctx.status->post_event(signals::Severity::warning, 1, "watchdog: no current command, currents zeroed", node.time());
-      ctx.status->set_fault(1, "watchdog: commands stopped, currents zeroed");
+      ctx.status->post_event(signals::Severity::warning, signals::code(signals::EventCode::command_watchdog), "watchdog: no current command, currents zeroed", node.time());
+      ctx.status->set_fault(signals::code(signals::EventCode::command_watchdog), "watchdog: commands stopped, currents zeroed");
     } else if (!node.watchdog_tripped() && watchdog_reported) {
       ctx.status->set_fault(0, "commands resumed");
     }

@@ -13,6 +13,7 @@
 #include "hdrive/service/measured_intake.h"
 #include "hdrive/service/param_server.h"
 #include "hdrive/service/graph_wiring.h"
+#include "hdrive/signals/event_codes.h"
 
 namespace hdrive::services {
 namespace {
@@ -85,7 +86,7 @@ void handle_commands(SupervisorIo& io, nodes::SupervisorNode& node, service::Ser
       const char* text = changed        ? selected_message(node.selected_source())
                          : ack.accepted ? "select-plant: the source asked for is already the plant source"
                                         : "select-plant refused (reason in the command_ack)";
-      ctx.status->post_event(ack.accepted ? signals::Severity::info : signals::Severity::warning, changed ? 20u : 21u,
+      ctx.status->post_event(ack.accepted ? signals::Severity::info : signals::Severity::warning, changed ? signals::code(signals::EventCode::command_accepted) : signals::code(signals::EventCode::command_refused),
                              text, t);
     }
     std::fprintf(stderr, "hdrive-supervisor: command %llu from %u: %s\n",
@@ -144,7 +145,7 @@ int run_supervisor(service::ServiceContext& ctx) {
   runtime::LoopStats stats(period);
   signals::MeasuredState m;
   const double timeout_s = duration<double>(sample_timeout).count();
-  service::MeasuredIntake measured(timeout_s, *ctx.status, 23);
+  service::MeasuredIntake measured(timeout_s, *ctx.status, signals::EventCode::supervisor_measured_impostor);
   std::uint64_t selection_seen = node.selection();
   double last_good = 0.0;  // [s] when the last sample of the followed writer arrived
   bool seen_sample = false;
@@ -168,7 +169,7 @@ int run_supervisor(service::ServiceContext& ctx) {
       const auto out = node.on_sample(m);
       param_server.set_running(node.running());
       if (node.take_swap_completed()) {
-        ctx.status->post_event(signals::Severity::info, 22, feeds_message(m.source), m.t);
+        ctx.status->post_event(signals::Severity::info, signals::code(signals::EventCode::plant_feeds), feeds_message(m.source), m.t);
         std::fprintf(stderr, "hdrive-supervisor: plant source %s feeds the loop from seq %llu (x %.4f, y1 %.4f, y2 %.4f m)\n",
                      nodes::plant_source_name(m.source), static_cast<unsigned long long>(m.seq), m.x, m.y1, m.y2);
       }
@@ -208,11 +209,11 @@ int run_supervisor(service::ServiceContext& ctx) {
       last_state = node.state();
       ctx.status->set_detail(nodes::state_name(last_state));
       if (last_state == signals::SupervisorState::fault) {
-        ctx.status->set_fault(1, "supervisor fault latched (see hdrive/event); send reset");
+        ctx.status->set_fault(signals::code(signals::EventCode::supervisor_fault), "supervisor fault latched (see hdrive/event); send reset");
         // The cause in the event itself: the log of a run that faulted must say why.
         char message[160];
         std::snprintf(message, sizeof message, "fault latched: %s", node.fault_reason().c_str());
-        ctx.status->post_event(signals::Severity::error, 1, message, m.t);
+        ctx.status->post_event(signals::Severity::error, signals::code(signals::EventCode::supervisor_fault), message, m.t);
       } else {
         ctx.status->set_fault(0, nodes::state_name(last_state));
       }

@@ -525,3 +525,24 @@ TEST(LogReader, ReadsTheNamedColumnsAsTheFullReadHasThem) {
 
 }  // namespace
 }  // namespace hdrive::log
+
+namespace hdrive::log {
+namespace {
+
+TEST(LogWriter, CodeTablesNameTheirCodes) {
+  TempDir dir;
+  const std::string path = dir.file("run.db");
+  {
+    LogWriter writer(path);
+    const LogWriter::Code codes[] = {{501, "measured_missing", "servo: no sample"}, {701, "log_storage_failed", "disk full"}};
+    writer.add_codes("_event_codes", codes);
+    EXPECT_THROW(writer.add_codes("_event_codes", codes), std::runtime_error) << "a second table of that name";
+  }
+  EXPECT_EQ(query_one(path, "SELECT name FROM _event_codes WHERE code = 701"), "log_storage_failed");
+  EXPECT_EQ(query_one(path, "SELECT count(*) || ' ' || group_concat(meaning, '|') FROM _event_codes"),
+            "2 servo: no sample|disk full");
+  EXPECT_TRUE(LogReader(path).topics().empty()) << "an internal table, not a topic";
+}
+
+}  // namespace
+}  // namespace hdrive::log

@@ -81,6 +81,16 @@ def no_gaps(c, log, what):
             "%s: no sequence gaps (_gaps %s, meta sequence_gaps %s)" % (what, log.gaps()[:3], log.meta("sequence_gaps")))
 
 
+def all_named(c, log, what):
+    """Every event and fault code in the log is one of signals/event_codes.h (the log's _event_codes)."""
+    n = log.one("SELECT COUNT(*) FROM event")
+    unnamed = log.rows("SELECT DISTINCT code FROM event WHERE code NOT IN (SELECT code FROM _event_codes) UNION "
+                       "SELECT DISTINCT fault_code FROM status WHERE fault_code != 0 AND "
+                       "fault_code NOT IN (SELECT code FROM _event_codes)")
+    c.check(n > 0 and unnamed == [], "%s: all %d events' and every fault's code named in _event_codes (unnamed: %s)"
+            % (what, n, unnamed))
+
+
 def common_lockstep_checks(c, log, duration):
     n = int(round(duration * 2000))
     c.check(log.one("SELECT COUNT(*) FROM measured_state") == n, "every sample of %.0f s logged once (%d)" % (duration, n))
@@ -467,9 +477,10 @@ def kill_sim(g, c):
     c.check(all(r[0] & STALE for r in after), "every later servo_telemetry row has the stale bit")
     c.check(all(r[1] == 0 and r[2:] == (0.0, 0.0, 0.0) for r in after),
             "every later current_command has enable = 0 and zero current")
-    faults = log.rows("SELECT fault_code, lifecycle FROM status WHERE name = 'servo' AND t > "
-                      "(SELECT MAX(t) FROM measured_state) ORDER BY t DESC LIMIT 1")
-    c.check(faults and faults[0][0] != 0, "servo status reports a fault (%s)" % faults)
+    faults = log.rows("SELECT s.fault_code, c.name FROM status s LEFT JOIN _event_codes c ON c.code = s.fault_code "
+                      "WHERE s.name = 'servo' AND s.t > (SELECT MAX(t) FROM measured_state) ORDER BY s.t DESC LIMIT 1")
+    c.check(faults and faults[0][1] == "measured_missing", "servo status reports the missing samples (%s)" % faults)
+    all_named(c, log, "kill_sim")
     # The missing-sample cycles are stamped with the last sample seen.
     sup_last = log.one("SELECT MAX(measured_seq) FROM supervisor_telemetry")
     sup = log.rows("SELECT state FROM supervisor_telemetry WHERE measured_seq = ? ORDER BY seq DESC LIMIT 1", sup_last)
@@ -717,9 +728,15 @@ def intruder_checks(c, log, mode, sim_out):
     c.check(rx is not None and rx <= 0.5 + 1e-12 and ry <= 0.3 + 1e-12,
             "%s: the link stayed inside the travel (max |r_x| %s, |r_y| %s)" % (mode, rx, ry))
     # The run tripped the gate: refusal events, one trip, zero current and the flag after it.
-    events = log.rows("SELECT t, message FROM event WHERE message LIKE 'sim: %' ORDER BY rowid")
-    refused = [t for t, m in events if "from a writer other than the servo" in m]
-    trips = [t for t, m in events if "foreign writer of hdrive/current_command persists" in m]
+    events = log.rows("SELECT e.t, e.message, c.name FROM event e LEFT JOIN _event_codes c USING(code) "
+                      "WHERE e.message LIKE 'sim: %' ORDER BY e.rowid")
+    refused = [t for t, m, _ in events if "from a writer other than the servo" in m]
+    trips = [t for t, m, _ in events if "foreign writer of hdrive/current_command persists" in m]
+    names = {(("refused" if "from a writer other than the servo" in m else "trip"), n) for _, m, n in events
+             if "from a writer other than the servo" in m or "persists" in m}
+    c.check(names == {("refused", "command_refused_foreign_writer"), ("trip", "command_gate_tripped")},
+            "%s: the refusals and the trip carry their codes' names in the log (%s)" % (mode, sorted(names)))
+    all_named(c, log, mode)
     c.check(len(refused) >= 1, "%s: the sim reported the foreign commands (%d events)" % (mode, len(refused)))
     c.check(len(trips) == 1, "%s: the persistent intruder tripped the gate once (%s)" % (mode, trips))
     c.check(refused and trips and refused[0] <= trips[0], "%s: refusals before the trip (%s, %s)" % (mode, refused[:1], trips[:1]))

@@ -17,6 +17,7 @@
 #include "hdrive/log/stop_signal.h"
 #include "hdrive/service/service_main.h"
 #include "hdrive/service/wire.h"
+#include "hdrive/signals/event_codes.h"
 #include "hdrive/sim/closed_loop.h"
 #include "hdrive/transport/reader.h"
 #include "hdrive/transport/writer.h"
@@ -104,7 +105,7 @@ TEST(ServoLoopMemory, AnswersLikeTheSimulationThenFaultsToZeroCurrent) {
     for (std::size_t n = status.take(st), k = 0; k < n; ++k) {
       signals::ServiceStatus s;
       service::from_wire(st[k], s);
-      fault_reported |= s.fault_code == 1 && s.lifecycle == signals::Lifecycle::fault;
+      fault_reported |= s.fault_code == signals::code(signals::EventCode::measured_missing) && s.lifecycle == signals::Lifecycle::fault;
     }
   }
   EXPECT_TRUE(fault_reported);

@@ -17,3 +17,7 @@ set_tests_properties(tools.SetupPackages PROPERTIES LABELS tools TIMEOUT 60)
 add_test(NAME tools.parameters_doc
   COMMAND sh -c "\"$1\" param doc | diff -u \"$2\" -" sh $<TARGET_FILE:hdrive> ${PROJECT_SOURCE_DIR}/docs/parameters.md)
 set_tests_properties(tools.parameters_doc PROPERTIES LABELS tools TIMEOUT 30)
+# docs/events.md likewise from the event code table (hdrive events --doc).
+add_test(NAME tools.events_doc
+  COMMAND sh -c "\"$1\" events --doc | diff -u \"$2\" -" sh $<TARGET_FILE:hdrive> ${PROJECT_SOURCE_DIR}/docs/events.md)
+set_tests_properties(tools.events_doc PROPERTIES LABELS tools TIMEOUT 30)

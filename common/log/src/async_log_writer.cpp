@@ -244,6 +244,17 @@ bool AsyncLogWriter::set_meta(std::string_view key, std::string_view value) {
   }
 }
 
+bool AsyncLogWriter::add_codes(std::string_view table, std::span<const LogWriter::Code> codes) {
+  std::lock_guard lock(impl_->mutex);
+  try {
+    impl_->writer.add_codes(table, codes);
+    return true;
+  } catch (const StorageError& e) {
+    impl_->storage_failed(e);
+    return false;
+  }
+}
+
 void AsyncLogWriter::start() {
   std::lock_guard lock(impl_->mutex);
   if (impl_->started || impl_->closed) return;

@@ -391,6 +391,21 @@ void LogWriter::set_meta(std::string_view key, std::string_view value) {
   if (rc != SQLITE_DONE) impl_->fail("setting meta '" + std::string(key) + "'");
 }
 
+void LogWriter::add_codes(std::string_view table, std::span<const Code> codes) {
+  impl_->check_open();
+  detail::Db& db = impl_->db;
+  db.exec("CREATE TABLE " + detail::quote(std::string(table)) + "(code INTEGER PRIMARY KEY, name TEXT, meaning TEXT)");
+  detail::Statement insert = db.prepare("INSERT INTO " + detail::quote(std::string(table)) + " VALUES(?, ?, ?)");
+  for (const Code& c : codes) {
+    sqlite3_bind_int64(insert.get(), 1, c.code);
+    detail::bind_text(insert.get(), 2, c.name);
+    detail::bind_text(insert.get(), 3, c.meaning);
+    const int rc = sqlite3_step(insert.get());
+    sqlite3_reset(insert.get());
+    if (rc != SQLITE_DONE) impl_->fail("writing " + std::string(table));
+  }
+}
+
 void LogWriter::append(TableHandle table, std::span<const double> row) {
   const Impl::Table& t = impl_->table(table);
   impl_->check_size(t, row.size());

@@ -59,7 +59,7 @@ void CommandIntake::reset(double t) noexcept {
   gate_.reset();
   trip_reported_ = false;
   status_.set_fault(0, "command gate reset");
-  status_.post_event(signals::Severity::info, kCommandGateTripped, "command gate reset: the servo's next valid command is obeyed", t);
+  status_.post_event(signals::Severity::info, signals::code(signals::EventCode::command_gate_reset), "command gate reset: the servo's next valid command is obeyed", t);
 }
 
 void CommandIntake::print_tally(std::FILE* out) const {

@@ -140,7 +140,7 @@ function renderServices() {
     tr.dataset.service = s.name;
     const cells = [s.name, s.host, LIFECYCLE[s.lifecycle] ?? s.lifecycle, s.heartbeat, s.uptime.toFixed(1) + " s", s.cycles,
       s.overruns, fmtUs(s.period_mean) + " / " + fmtUs(s.period_max), fmtUs(s.exec_mean) + " / " + fmtUs(s.exec_max),
-      s.fault_code || "", s.detail];
+      s.fault_code ? `${s.fault_name ?? ""} (${s.fault_code})` : "", s.detail];
     cells.forEach((v, i) => {
       const td = tr.insertCell();
       td.textContent = v;
@@ -154,7 +154,7 @@ function addEvent(e) {
   const tr = $("events").tBodies[0].insertRow(0);
   tr.className = "sev-" + e.severity;
   const who = Object.values(state.services).find((s) => s.service_id === e.service_id);
-  for (const v of [e.t.toFixed(3), who ? who.name : e.service_id, SEVERITY[e.severity] ?? e.severity, e.code, e.message]) {
+  for (const v of [e.t.toFixed(3), who ? who.name : e.service_id, SEVERITY[e.severity] ?? e.severity, e.code_name ? `${e.code_name} (${e.code})` : e.code, e.message]) {
     tr.insertCell().textContent = v;
   }
   while ($("events").tBodies[0].rows.length > 200) $("events").tBodies[0].deleteRow(-1);

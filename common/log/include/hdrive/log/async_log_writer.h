@@ -55,6 +55,8 @@ class AsyncLogWriter {
   /// Sets a _meta entry. Any time before stop() (takes a lock: not for the real-time path).
   /// Returns false if a storage failure kept it out of the file (see failure()).
   bool set_meta(std::string_view key, std::string_view value);
+  /// LogWriter::add_codes, before start(). Returns false on a storage failure.
+  bool add_codes(std::string_view table, std::span<const LogWriter::Code> codes);
 
   /// Starts the background thread. Rows pushed before start() wait in their rings.
   void start();

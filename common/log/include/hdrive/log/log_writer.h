@@ -110,6 +110,17 @@ class LogWriter {
   /// Inserts or replaces _meta(key, value), e.g. "config" -> the configuration's YAML text.
   void set_meta(std::string_view key, std::string_view value);
 
+  /// One named code of a lookup table (e.g. the event codes of signals/event_codes.h).
+  struct Code {
+    std::int64_t code;
+    std::string_view name;
+    std::string_view meaning;
+  };
+  /// Creates `table`(code INTEGER PRIMARY KEY, name TEXT, meaning TEXT) holding `codes`, so a
+  /// query can name what a table's integer codes mean (e.g. `_event_codes` beside `event`).
+  /// Throws std::runtime_error if a table of that name exists.
+  void add_codes(std::string_view table, std::span<const Code> codes);
+
   /// Appends one row, row[i] going to column i. For tables whose columns are REAL or INTEGER.
   /// NaN is stored as NULL (and read back as NaN); doubles for INTEGER columns should be
   /// integral (SQLite keeps a non-integral one as REAL). Throws std::invalid_argument if the

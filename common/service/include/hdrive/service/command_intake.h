@@ -15,15 +15,20 @@
 #include "hdrive/service/refusal_report.h"
 #include "hdrive/service/sender.h"
 #include "hdrive/service/status_reporter.h"
+#include "hdrive/signals/event_codes.h"
 #include "hdrive/signals/messages.h"
 #include "hdrive/transport/status.h"
 
 namespace hdrive::service {
 
-/// Event codes of the command intake (services use 1..99).
-inline constexpr std::uint32_t kCommandRefusedEvent = 20;  ///< + CommandVerdict: 21 foreign_writer .. 25 tripped
-inline constexpr std::uint32_t kCommandGateTripped = 26;   ///< also the status fault code while tripped
-inline constexpr std::uint32_t kCommandWriterLocked = 27;  ///< commands obeyed from a new writer
+/// Event codes of the command intake (signals/event_codes.h): a refusal is 300 + its verdict.
+inline constexpr std::uint32_t kCommandRefusedEvent = 300;
+static_assert(kCommandRefusedEvent + static_cast<std::uint32_t>(nodes::CommandVerdict::foreign_writer) ==
+              signals::code(signals::EventCode::command_refused_foreign_writer));
+static_assert(kCommandRefusedEvent + static_cast<std::uint32_t>(nodes::CommandVerdict::tripped) ==
+              signals::code(signals::EventCode::command_refused_tripped));
+inline constexpr std::uint32_t kCommandGateTripped = signals::code(signals::EventCode::command_gate_tripped);   ///< also the status fault code while tripped
+inline constexpr std::uint32_t kCommandWriterLocked = signals::code(signals::EventCode::command_writer_locked);  ///< commands obeyed from a new writer
 
 
 /// The gate's configuration for a plant source of sample period `period` that obeys answers at

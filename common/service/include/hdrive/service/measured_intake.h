@@ -13,6 +13,7 @@
 #include "hdrive/service/refusal_report.h"
 #include "hdrive/service/sender.h"
 #include "hdrive/service/status_reporter.h"
+#include "hdrive/signals/event_codes.h"
 #include "hdrive/signals/messages.h"
 
 namespace hdrive::service {
@@ -21,8 +22,8 @@ class MeasuredIntake {
  public:
   /// `lapse` [s]: the locked writer silent this long frees the lock (the loop's sample timeout,
   /// after which it has made its outputs safe). `event_code`: the service's code for the event.
-  MeasuredIntake(double lapse, StatusReporter& status, std::uint32_t event_code)
-      : lock_({.lapse = lapse}), status_(status), code_(event_code) {}
+  MeasuredIntake(double lapse, StatusReporter& status, signals::EventCode event_code)
+      : lock_({.lapse = lapse}), status_(status), code_(signals::code(event_code)) {}
 
   /// Takes every pending sample; f(const MeasuredState&, const nodes::SenderId&) for each one
   /// not refused, oldest first. Returns how many were passed on.

@@ -26,6 +26,7 @@
 
 #include "hdrive/runtime/loop_stats.h"
 #include "hdrive/service/endpoints.h"
+#include "hdrive/signals/event_codes.h"
 
 namespace hdrive::service {
 
@@ -35,8 +36,8 @@ namespace hdrive::service {
 class StatusReporter {
  public:
   /// Status fault codes and event codes of the endpoint checks (services use 1..99).
-  static constexpr std::uint32_t kIncompatibleQos = 100;
-  static constexpr std::uint32_t kNoMatch = 101;
+  static constexpr std::uint32_t kIncompatibleQos = signals::code(signals::EventCode::incompatible_qos);
+  static constexpr std::uint32_t kNoMatch = signals::code(signals::EventCode::no_writer_matched);
 
   /// Starts publishing every `period` seconds; a fast-path reader unmatched for `no_match_grace`
   /// seconds is reported.
