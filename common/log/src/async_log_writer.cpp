@@ -233,26 +233,27 @@ TableHandle AsyncLogWriter::add_table(const TableSpec& spec, std::size_t ring_ro
   return TableHandle{impl_->channels.size() - 1};
 }
 
-bool AsyncLogWriter::set_meta(std::string_view key, std::string_view value) {
-  std::lock_guard lock(impl_->mutex);
+namespace {
+/// Runs `write` on the writer under the lock; a storage failure is recorded, not thrown.
+template <typename Impl, typename Write>
+bool guarded_write(Impl& impl, Write write) {
+  std::lock_guard lock(impl.mutex);
   try {
-    impl_->writer.set_meta(key, value);
+    write(impl.writer);
     return true;
   } catch (const StorageError& e) {
-    impl_->storage_failed(e);
+    impl.storage_failed(e);
     return false;
   }
 }
+}  // namespace
+
+bool AsyncLogWriter::set_meta(std::string_view key, std::string_view value) {
+  return guarded_write(*impl_, [&](LogWriter& w) { w.set_meta(key, value); });
+}
 
 bool AsyncLogWriter::add_codes(std::string_view table, std::span<const LogWriter::Code> codes) {
-  std::lock_guard lock(impl_->mutex);
-  try {
-    impl_->writer.add_codes(table, codes);
-    return true;
-  } catch (const StorageError& e) {
-    impl_->storage_failed(e);
-    return false;
-  }
+  return guarded_write(*impl_, [&](LogWriter& w) { w.add_codes(table, codes); });
 }
 
 void AsyncLogWriter::start() {
