@@ -6,3 +6,4 @@ target_include_directories(hdrive_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 # hdrive_twin for the friction and cogging models the compensation shares with the twin (headers).
 target_link_libraries(hdrive_control PUBLIC hdrive_model hdrive_twin)
 hdrive_warnings(hdrive_control)
+add_library(hdrive::control ALIAS hdrive_control)

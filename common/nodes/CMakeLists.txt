@@ -3,5 +3,5 @@
 file(GLOB nodes_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(hdrive_nodes ${nodes_sources})
 target_include_directories(hdrive_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hdrive_nodes PUBLIC hdrive_control hdrive_model hdrive_signals hdrive_tuning)
+target_link_libraries(hdrive_nodes PUBLIC hdrive_control hdrive_controller_loader hdrive_model hdrive_signals hdrive_tuning)
 hdrive_warnings(hdrive_nodes)

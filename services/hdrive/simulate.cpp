@@ -49,12 +49,16 @@ int simulate(int argc, const char* const* argv) {
                    "in one process and writes the run log (SQLite, docs/log-format.md).");
   p.choice("experiment", &experiment, {"periodic", "constant", "stabilise", "stabilise-mirrored"},
            "chapter 4 experiment, or Appendix A's from Figure A.2 (a) / (b) (default periodic; stabilise for chained)");
-  p.choice("controller", &controller, {sim::kControllerNames.begin(), sim::kControllerNames.end()},
+  std::string controller_config;
+  p.option("controller", &controller, "NAME",
            "ideal: IO-law currents straight into the plant; vimfc: through the servo loops (default); "
            "chained: Appendix A's chained-form stabilisation, currents straight to the 5 A amplifiers; "
            "tilt-vimfc: the tilt-aware IO law (Appendix B's model, phi regulated to 0) through the servo loops; "
            "tilt-direct: the tilt-aware law driving the amplifiers directly (no servo loops; the servo's 5 A "
-           "clamp and refusals kept)");
+           "clamp and refusals kept); plugin:NAME: the controller plugin libhdrive_controller_NAME.so, run as vimfc "
+           "(searched in HDRIVE_CONTROLLER_PATH, then <hdrive's directory>/../lib/hdrive/controllers; docs/controllers.md)");
+  p.option("controller-config", &controller_config, "YAML",
+           "plugin:NAME: the plugin's configuration, YAML text (e.g. '{k0: 80, k1: 1600}'; default none)");
   p.option("feed-forward-scale", &feed_forward_scale, "X",
            "servo.feed_forward_scale: share of the IO-law current feed-forward the servo loops add (default 1; 0: loops alone)",
            0.0, 1.0);
@@ -87,7 +91,18 @@ int simulate(int argc, const char* const* argv) {
   if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
 
   sim::SimulationConfig c;
-  c.controller = *sim::controller_by_name(controller);  // the parser allowed only known names
+  const auto choice = sim::controller_choice(controller);
+  if (!choice) {
+    std::cerr << "hdrive simulate: --controller " << controller << ": unknown controller (known: " << sim::controller_choices() << ")\n";
+    return 2;
+  }
+  if (!controller_config.empty() && choice->kind != sim::ControllerKind::plugin) {
+    std::cerr << "hdrive simulate: --controller-config configures a controller plugin (--controller plugin:NAME)\n";
+    return 2;
+  }
+  c.controller = choice->kind;
+  c.controller_plugin = choice->plugin;
+  c.controller_config = controller_config;
   if (experiment.empty()) experiment = c.controller == sim::ControllerKind::chained ? "stabilise" : "periodic";
   c.experiment = experiment;
   c.chained.target = Vec3{0.0, 0.0, theta_d_deg * std::numbers::pi / 180.0};
@@ -161,6 +176,7 @@ int simulate(int argc, const char* const* argv) {
   if (feed_forward_scale != 1.0) run.meta.emplace_back("feed_forward_scale", tuning::format_value(feed_forward_scale));
   if (c.compensation != CompensationMode::off) run.meta.emplace_back("compensation", compensation);
   // Only a reduced log says so: a full log's _meta stays as it was.
+  if (!controller_config.empty()) run.meta.emplace_back("controller_config", controller_config);
   if (!log_tables.empty()) run.meta.emplace_back("log_tables", log_tables);
   if (log_every > 1) run.meta.emplace_back("log_every", std::to_string(log_every));
   const sim::LoggedRun r = sim::run_logged(c, out, run);

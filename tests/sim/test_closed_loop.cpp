@@ -11,12 +11,11 @@
 
 #include "hdrive/control/experiments.h"
 #include "hdrive/sim/closed_loop.h"
-#include "message_bits.h"
+#include "sample_bits.h"
 
 namespace hdrive::sim {
 namespace {
 
-using test::message_bits;
 constexpr double kPi = std::numbers::pi;
 
 SimulationConfig config(const char* experiment, ControllerKind controller, PlantKind plant, double duration) {
@@ -26,15 +25,6 @@ SimulationConfig config(const char* experiment, ControllerKind controller, Plant
   c.plant = plant;
   c.duration = duration;
   return c;
-}
-
-void expect_same_bits(const SampleRecord& a, const SampleRecord& b, std::size_t k) {
-  ASSERT_EQ(message_bits(a.measured), message_bits(b.measured)) << "sample " << k;
-  ASSERT_EQ(message_bits(a.setpoint), message_bits(b.setpoint)) << "sample " << k;
-  ASSERT_EQ(message_bits(a.supervisor), message_bits(b.supervisor)) << "sample " << k;
-  ASSERT_EQ(message_bits(a.servo), message_bits(b.servo)) << "sample " << k;
-  ASSERT_EQ(message_bits(a.command), message_bits(b.command)) << "sample " << k;
-  ASSERT_EQ(message_bits(a.truth), message_bits(b.truth)) << "sample " << k;
 }
 
 /// The loop as closed_loop.h documents it, composed here from the nodes:

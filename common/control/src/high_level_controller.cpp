@@ -7,19 +7,6 @@
 
 namespace hdrive {
 
-namespace {
-
-bool all_finite(const TrajectorySample& r) {
-  return r.position.allFinite() && r.velocity.allFinite() && r.acceleration.allFinite();
-}
-
-/// Machine velocities for link rates (r_x', r_y', th') with Y1' = Y2' (inverse of link_rate_from_machine).
-MachinePosition machine_rate_from_link(const Vec3& q_dot) {
-  return MachinePosition{-q_dot(1), q_dot(0), q_dot(0), q_dot(2)};
-}
-
-}  // namespace
-
 HighLevelController::HighLevelController(const HighLevelConfig& config) : config_(config) {
   if (!std::isfinite(config.sample_period) || config.sample_period <= 0.0) {
     throw std::invalid_argument("HighLevelController: sample_period must be finite and > 0 s");

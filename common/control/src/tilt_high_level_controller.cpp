@@ -5,14 +5,6 @@
 
 namespace hdrive {
 
-namespace {
-
-bool all_finite(const TrajectorySample& r) {
-  return r.position.allFinite() && r.velocity.allFinite() && r.acceleration.allFinite();
-}
-
-}  // namespace
-
 TiltReference tilt_reference(const Tilt4Params& p, const TrajectorySample& ref) {
   TiltReference r;
   r.position = Vec3{ref.position(0), 0.0, p.D - ref.position(1)};

@@ -137,7 +137,7 @@ tuning::Applied SupervisorNode::apply(const SupervisorTuning& t, std::uint64_t s
   }
   const tuning::ParamValues& v = t.values;
   config_.controller.gains = t.gains;
-  controller_.set_gains(t.gains);
+  builtin_.set_gains(t.gains);
   if (tilt_) tilt_->set_gains(t.gains);
   config_.compensation = static_cast<CompensationMode>(static_cast<int>(v[p::compensation]));
   config_.travel_limit = v[p::travel_limit];
@@ -155,10 +155,19 @@ tuning::Applied SupervisorNode::apply(const SupervisorTuning& t, std::uint64_t s
 
 SupervisorNode::SupervisorNode(const SupervisorNodeConfig& config)
     : config_(config),
-      controller_(config.controller),
+      builtin_(config.controller),
       params_(supervisor_params(config)),
       lead_(supervisor_lead(config)),
       source_(config.source) {
+  if (config.law == HighLevelLaw::io_linearizing && !config.controller_plugin.empty()) {
+    const ControllerContext context{config.controller.sample_period, config.controller.model, config.controller.geometry};
+    plugin_ = load_controller(config.controller_plugin, context, config.controller_plugin_config);
+    if (plugin_->controller().setpoint_lead() != lead_) {
+      throw ControllerLoadError("controller plugin " + plugin_->path() + " has set-point lead " +
+                                std::to_string(plugin_->controller().setpoint_lead()) +
+                                "; a plugin runs as vimfc does, through the servo loops with lead 1 (docs/controllers.md)");
+    }
+  }
   if (config.law == HighLevelLaw::chained_form) chained_.emplace(config.chained);
   if (config.law == HighLevelLaw::tilt_io) {
     TiltHighLevelConfig tilt = config.tilt;  // gains, period and geometry are the supervisor's
@@ -381,7 +390,7 @@ void SupervisorNode::plan_running(const signals::MeasuredState& m, const Rigid3S
       if (tilt) {
         tilt_->reset(xt);
       } else {
-        controller_.reset(x);
+        (void)law().start(ControllerInput{x, 0.0, m.seq, experiment_->reference->sample(0.0)});
       }
     } else {
       // Two hops: the start sample keeps the hold set-point sent with the sample before; the
@@ -393,7 +402,7 @@ void SupervisorNode::plan_running(const signals::MeasuredState& m, const Rigid3S
         const Vec3 n = tilt_->start_ahead(xt, ref0);
         nu0 = Vec2{n(0), -n(2)};
       } else {
-        nu0 = controller_.start_ahead(x, ref0);
+        nu0 = law().start(ControllerInput{x, 0.0, m.seq, ref0});
       }
       pending_ = {};
       set_reference(pending_.telemetry, ref0, nu0, x.head<2>());
@@ -412,21 +421,26 @@ void SupervisorNode::plan_running(const signals::MeasuredState& m, const Rigid3S
     if (plan.tracking) add_compensation(ref, plan);
     return;
   }
-  const Vec2 virtual_position = controller_.virtual_model().position();  // at the set-point's sample
-  const HighLevelOutput h = controller_.step(lead_ == 0 ? x : next_sample_link_state(x, T), ref);
+  // The controller evaluates its law at the state it expects at the set-point's sample.
+  const ControllerOutput h = law().step(ControllerInput{x, te, m.seq, ref});
   if (h.status == ControlStatus::invalid_input) {
     enter_fault("controller rejected its input");
+    return;
+  }
+  if (h.status != ControlStatus::ok && h.status != ControlStatus::saturated) {
+    enter_fault(std::string("controller ") + law().name() + ": " + describe(h.status));
     return;
   }
   auto& sp = plan.setpoint;
   auto& tm = plan.telemetry;
   set_servo_targets(sp, h.setpoints, h.feed_forward);
   // Accelerations in machine frame: Y axes follow r_x'', X follows -r_y'' (machine_coordinates.h).
-  sp.x_acc = -h.nu(1);
-  sp.y1_acc = sp.y2_acc = h.nu(0);
-  set_reference(tm, ref, h.nu, virtual_position);
-  tm.i_y_ff = h.currents(0);
-  tm.i_x_ff = h.currents(1);
+  sp.x_acc = -h.acceleration(1);
+  sp.y1_acc = sp.y2_acc = h.acceleration(0);
+  set_reference(tm, ref, h.acceleration, h.model_position);
+  // In the IO law's terms (i_Y, i_X); i_Y the mean of the pair (the rigid laws send Y1 = Y2).
+  tm.i_y_ff = 0.5 * (h.feed_forward.i_y1 + h.feed_forward.i_y2);
+  tm.i_x_ff = h.feed_forward.i_x;
   plan.tracking = true;
   add_compensation(ref, plan);
 }

@@ -320,8 +320,18 @@ DeploymentConfig load_deployment(const std::string& path) {
   sim.finish();
 
   ConfigSection servo = services.section("servo");
-  c.controller = *sim::controller_by_name(
-      servo.choice("controller", "vimfc", {sim::kControllerNames.begin(), sim::kControllerNames.end()}));
+  // A built-in name, or plugin:NAME with the plugin's configuration in controller_config (docs/controllers.md).
+  const std::string controller = servo.text("controller", "vimfc");
+  const auto choice = sim::controller_choice(controller);
+  if (!choice) {
+    servo.fail("controller", "unknown controller '" + controller + "' (known: " + sim::controller_choices() + ")");
+  }
+  c.controller = choice->kind;
+  c.controller_plugin = choice->plugin;
+  c.controller_config = servo.text("controller_config", "");
+  if (!c.controller_config.empty() && c.controller != sim::ControllerKind::plugin) {
+    servo.fail("controller_config", "configures a controller plugin: set controller: plugin:NAME or remove it");
+  }
   // The configured values of live parameters keep to their declared bounds (docs/parameters.md);
   // 0 keeps its meaning "the servo's default" (5 A; none for ideal).
   c.current_limit = servo.number("current_limit", 0.0, 0.0, declared(tuning::servo_table(), "current_limit").max);

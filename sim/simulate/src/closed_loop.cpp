@@ -14,6 +14,7 @@ const char* controller_name(ControllerKind kind) {
     case ControllerKind::chained: return "chained";
     case ControllerKind::tilt_vimfc: return "tilt-vimfc";
     case ControllerKind::tilt_direct: return "tilt-direct";
+    case ControllerKind::plugin: return "plugin";
     case ControllerKind::vimfc: break;
   }
   return "vimfc";
@@ -25,6 +26,21 @@ std::optional<ControllerKind> controller_by_name(std::string_view name) {
     if (name == controller_name(kind)) return kind;
   }
   return std::nullopt;
+}
+
+std::optional<ControllerChoice> controller_choice(std::string_view name) {
+  if (name.starts_with(kPluginPrefix)) {
+    if (name.size() == kPluginPrefix.size()) return std::nullopt;
+    return ControllerChoice{ControllerKind::plugin, std::string(name.substr(kPluginPrefix.size()))};
+  }
+  if (const auto kind = controller_by_name(name)) return ControllerChoice{*kind, {}};
+  return std::nullopt;
+}
+
+std::string controller_choices() {
+  std::string s;
+  for (const char* n : kControllerNames) s += std::string(n) + ", ";
+  return s + std::string(kPluginPrefix) + "NAME";
 }
 
 namespace {
@@ -41,6 +57,9 @@ void validate(const SimulationConfig& c) {
   if (c.substeps < 1) throw std::invalid_argument("substeps must be >= 1");
   if (!(c.current_limit >= 0.0) || !std::isfinite(c.current_limit)) throw std::invalid_argument("current limit must be >= 0 A");
   if (!(c.feed_forward_scale >= 0.0 && c.feed_forward_scale <= 1.0)) throw std::invalid_argument("feed-forward scale must be in [0, 1]");
+  if (c.controller == ControllerKind::plugin && c.controller_plugin.empty()) {
+    throw std::invalid_argument("controller plugin: no plugin name (plugin:NAME)");
+  }
 }
 
 /// The schedule grouped into requests; a service hdrive simulate does not run is refused.
@@ -97,6 +116,10 @@ nodes::SupervisorNodeConfig supervisor_node_config(const SimulationConfig& c) {
   // Ideal: the IO law alone, so (3.11) must close on the measured outputs.
   s.controller.feedback = c.controller == ControllerKind::ideal ? FeedbackSource::measured
                                                                 : FeedbackSource::virtual_model;
+  if (c.controller == ControllerKind::plugin) {
+    s.controller_plugin = c.controller_plugin;
+    s.controller_plugin_config = c.controller_config;
+  }
   if (c.controller == ControllerKind::chained) {
     s.law = nodes::HighLevelLaw::chained_form;
     s.chained = c.chained;

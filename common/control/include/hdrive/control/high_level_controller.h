@@ -29,6 +29,7 @@
 #include <cstdint>
 
 #include "hdrive/control/control_status.h"
+#include "hdrive/control/controller_interface.h"  // ServoSetpoints
 #include "hdrive/control/outer_loop.h"
 #include "hdrive/control/trajectory.h"
 #include "hdrive/control/virtual_model.h"
@@ -59,12 +60,6 @@ struct HighLevelConfig {
 /// later) under the two-hop timing: positions advanced at constant rates, q + dt q', rates held
 /// (docs/control.md, "Two hops per cycle", says why and what it costs).
 [[nodiscard]] Rigid3State next_sample_link_state(const Rigid3State& x, double dt);
-
-/// Servo set-points in machine coordinates (Y1 = Y2).
-struct ServoSetpoints {
-  MachinePosition position{};  ///< [m]; theta is the measured link angle (not servoed)
-  MachinePosition velocity{};  ///< [m/s]; theta holds the measured link rate
-};
 
 struct HighLevelOutput {
   Vec2 nu = Vec2::Zero();           ///< outer-loop accelerations (r_x'', r_y'') [m/s^2]

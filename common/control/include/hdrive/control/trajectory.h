@@ -13,6 +13,11 @@ struct TrajectorySample {
   Vec2 acceleration = Vec2::Zero();
 };
 
+/// Every value of the sample is finite (the controllers refuse anything else as invalid input).
+[[nodiscard]] inline bool all_finite(const TrajectorySample& r) {
+  return r.position.allFinite() && r.velocity.allFinite() && r.acceleration.allFinite();
+}
+
 class Trajectory {
  public:
   virtual ~Trajectory() = default;

@@ -59,6 +59,12 @@ struct MachinePosition {
   return Vec3{0.5 * (v.y1 + v.y2), -v.x, v.theta};
 }
 
+/// Machine velocities for link rates (r_x', r_y', theta') with Y1' = Y2' (the inverse of
+/// link_rate_from_machine for an untilted beam).
+[[nodiscard]] inline MachinePosition machine_rate_from_link(const Vec3& q_dot) {
+  return MachinePosition{-q_dot(1), q_dot(0), q_dot(0), q_dot(2)};
+}
+
 /// rigid3 inputs (i_Y, i_X) from the three amplifier currents.
 [[nodiscard]] inline Vec2 rigid3_input(const MachineCurrents& i) {
   return Vec2{0.5 * (i.i_y1 + i.i_y2), i.i_x};

@@ -27,7 +27,11 @@
 // starts with and the model's seed, with zero currents, so every running row has the experiment's
 // reference at its sample.
 //
-// Law (HighLevelLaw): io_linearizing (default) runs the experiment's reference as above;
+// Law (HighLevelLaw): io_linearizing (default) runs the experiment's reference as above, through
+// the controller interface (controller_interface.h): the built-in IoLinearizingController (vimfc or
+// ideal by controller.feedback) or, when controller_plugin names one, a controller plugin loaded
+// at construction (controller_loader.h; docs/controllers.md). A plugin runs as vimfc does: lead 1,
+// its set-points through the servo loops; the supervisor's k0, k1 tune only the built-in law;
 // chained_form runs Appendix A's chained-form stabilisation (chained_form_controller.h) towards
 // its configured target from the state at the start, closed on the measured state (lead 0), its
 // IO-law currents as the servo's feed-forward (use the servo's ideal mode: the servo loops have no
@@ -56,6 +60,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -64,6 +69,8 @@
 #include "hdrive/control/chained_form_controller.h"
 #include "hdrive/control/experiments.h"
 #include "hdrive/control/high_level_controller.h"
+#include "hdrive/control/io_linearizing_controller.h"
+#include "hdrive/controller_loader/controller_loader.h"
 #include "hdrive/control/tilt_high_level_controller.h"
 #include "hdrive/signals/messages.h"
 #include "hdrive/tuning/params.h"
@@ -77,6 +84,10 @@ enum class HighLevelLaw { io_linearizing, chained_form, tilt_io };
 struct SupervisorNodeConfig {
   HighLevelConfig controller{};
   HighLevelLaw law = HighLevelLaw::io_linearizing;
+  /// law = io_linearizing: the controller plugin NAME (servo.controller: plugin:NAME) instead of the
+  /// built-in law; empty: the built-in. Its context is controller's period, model and geometry.
+  std::string controller_plugin;
+  std::string controller_plugin_config;  ///< the plugin's configuration (YAML text; empty: none)
   ChainedFormConfig chained{};  ///< used when law = chained_form
   TiltHighLevelConfig tilt{};   ///< used when law = tilt_io (its gains follow controller.gains)
   AxisCompensation compensation_model{};  ///< the twin's axis friction and cogging (axis_compensation.h)
@@ -92,10 +103,11 @@ struct SupervisorNodeConfig {
 };
 
 /// The sample a set-point computed from sample k is for: k + supervisor_lead(). 1 for (3.11) on the
-/// virtual model (docs/control.md "Two hops per cycle"); 0 when closing on the measurement, which
-/// the chained form always does.
-[[nodiscard]] constexpr std::uint64_t supervisor_lead(const SupervisorNodeConfig& c) {
+/// virtual model (docs/control.md "Two hops per cycle") and for a controller plugin; 0 when
+/// closing on the measurement, which the chained form always does.
+[[nodiscard]] inline std::uint64_t supervisor_lead(const SupervisorNodeConfig& c) {
   if (c.law == HighLevelLaw::chained_form) return 0;
+  if (c.law == HighLevelLaw::io_linearizing && !c.controller_plugin.empty()) return 1;
   return setpoint_lead(c.law == HighLevelLaw::tilt_io ? c.tilt.feedback : c.controller.feedback);
 }
 
@@ -124,7 +136,8 @@ struct SupervisorTuning {
 
 class SupervisorNode {
  public:
-  /// Throws std::invalid_argument for an invalid configuration (e.g. non-Hurwitz gains).
+  /// Throws std::invalid_argument for an invalid configuration (e.g. non-Hurwitz gains), and
+  /// ControllerLoadError (one) for a controller plugin that cannot be loaded or has lead 0.
   explicit SupervisorNode(const SupervisorNodeConfig& config);
 
   /// Handles an operator command; the ack says whether it was carried out and why not.
@@ -180,8 +193,12 @@ class SupervisorNode {
   /// Amplifiers off from the sample after `measured_seq` (lead 1) or from it (lead 0).
   [[nodiscard]] SupervisorNodeOutput disabled_output(std::uint64_t measured_seq);
 
+  /// The io_linearizing law's controller: the plugin's when one is loaded, else the built-in.
+  [[nodiscard]] Controller& law() { return plugin_ ? plugin_->controller() : builtin_; }
+
   SupervisorNodeConfig config_;
-  HighLevelController controller_;
+  IoLinearizingController builtin_;
+  std::unique_ptr<LoadedController> plugin_;  // config.controller_plugin only
   tuning::ParamValues params_;
   std::optional<ChainedFormController> chained_;  // law = chained_form only
   std::optional<TiltHighLevelController> tilt_;   // law = tilt_io only

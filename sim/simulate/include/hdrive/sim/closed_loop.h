@@ -34,7 +34,9 @@ enum class PlantKind { rigid3, tilt4 };
 /// model (tilt_high_level_controller.h) through the servo loops, or driving the amplifiers
 /// directly (direct drive: (3.11) on the measured outputs, the servo node's ideal mode with its
 /// refusals and the servo's current limit, 5 A by default; docs/control.md "Direct drive").
-enum class ControllerKind { ideal, vimfc, chained, tilt_vimfc, tilt_direct };
+/// plugin: a controller plugin (SimulationConfig::controller_plugin; docs/controllers.md), run as
+/// vimfc is: (3.11)-like set-points one sample ahead through the servo loops.
+enum class ControllerKind { ideal, vimfc, chained, tilt_vimfc, tilt_direct, plugin };
 /// "ideal", "vimfc", "chained", "tilt-vimfc", "tilt-direct": the names the command line, the
 /// deployment file and the log use.
 [[nodiscard]] const char* controller_name(ControllerKind kind);
@@ -42,14 +44,28 @@ enum class ControllerKind { ideal, vimfc, chained, tilt_vimfc, tilt_direct };
 [[nodiscard]] std::optional<ControllerKind> controller_by_name(std::string_view name);
 /// Every controller name, for messages and choices.
 inline constexpr std::array<const char*, 5> kControllerNames{"vimfc", "ideal", "chained", "tilt-vimfc", "tilt-direct"};
-/// The controller's servo loops run (vimfc, tilt-vimfc); otherwise the servo passes the feed-forward.
+/// "plugin:NAME" names the controller plugin NAME (libhdrive_controller_NAME.so, docs/controllers.md).
+inline constexpr std::string_view kPluginPrefix = "plugin:";
+/// A controller as the command line and the deployment file name it.
+struct ControllerChoice {
+  ControllerKind kind = ControllerKind::vimfc;
+  std::string plugin;  ///< kind = plugin: its NAME
+};
+/// One of kControllerNames or "plugin:NAME" (NAME not empty); std::nullopt for anything else. Whether
+/// the plugin exists is found out when it is loaded.
+[[nodiscard]] std::optional<ControllerChoice> controller_choice(std::string_view name);
+/// "vimfc, ideal, ..., plugin:NAME": every name controller_choice() takes, for messages.
+[[nodiscard]] std::string controller_choices();
+/// The controller's servo loops run (vimfc, tilt-vimfc, a plugin); otherwise the servo passes the feed-forward.
 [[nodiscard]] constexpr bool uses_servo_loops(ControllerKind k) {
-  return k == ControllerKind::vimfc || k == ControllerKind::tilt_vimfc;
+  return k == ControllerKind::vimfc || k == ControllerKind::tilt_vimfc || k == ControllerKind::plugin;
 }
 
 struct SimulationConfig {
   std::string experiment = "periodic";   ///< periodic | constant (chapter 4)
   ControllerKind controller = ControllerKind::vimfc;
+  std::string controller_plugin;         ///< controller = plugin: the plugin's NAME
+  std::string controller_config;         ///< controller = plugin: its configuration (YAML text; empty: none)
   PlantKind plant = PlantKind::rigid3;
   double rate = 2000.0;                  ///< control rate [Hz]
   double duration = 0.0;                 ///< [s]; 0: the experiment's own length

@@ -1,0 +1,213 @@
+// Controller plugins (docs/controllers.md): the example plugin examples/controllers/vimfc_example
+// (built by this folder's CMakeLists into bin/../lib/hdrive/controllers, where the loader looks
+// by default) runs the closed loop sample for sample as the built-in vimfc does with the same
+// gains; the controller loader's refusals each name the file and what to do.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+
+#include "hdrive/controller_loader/controller_loader.h"
+#include "hdrive/control/controller_plugin.h"
+#include "hdrive/sim/closed_loop.h"
+#include "sample_bits.h"
+
+namespace hdrive::sim {
+namespace {
+
+/// HDRIVE_CONTROLLER_PATH set (or unset) for one scope.
+class ControllerPath {
+ public:
+  explicit ControllerPath(const char* value) {
+    if (const char* old = std::getenv("HDRIVE_CONTROLLER_PATH")) old_ = old;
+    if (value) {
+      setenv("HDRIVE_CONTROLLER_PATH", value, 1);
+    } else {
+      unsetenv("HDRIVE_CONTROLLER_PATH");
+    }
+  }
+  ControllerPath(const ControllerPath&) = delete;
+  ControllerPath& operator=(const ControllerPath&) = delete;
+  ~ControllerPath() {
+    if (old_) {
+      setenv("HDRIVE_CONTROLLER_PATH", old_->c_str(), 1);
+    } else {
+      unsetenv("HDRIVE_CONTROLLER_PATH");
+    }
+  }
+
+ private:
+  std::optional<std::string> old_;
+};
+
+SimulationConfig periodic(ControllerKind kind, const std::string& plugin = "", const std::string& config = "") {
+  SimulationConfig c;
+  c.experiment = "periodic";
+  c.duration = 1.0;  // 2000 samples: the start's saturated transient and the approach to the circle
+  c.controller = kind;
+  c.controller_plugin = plugin;
+  c.controller_config = config;
+  return c;
+}
+
+/// Runs a and b side by side; the number of samples whose records differ in any bit (0: identical).
+std::size_t differing_samples(const SimulationConfig& a, const SimulationConfig& b, bool expect_identical) {
+  ClosedLoop la(a), lb(b);
+  SampleRecord ra, rb;
+  std::size_t k = 0, differ = 0;
+  while (true) {
+    const bool more_a = la.step(ra), more_b = lb.step(rb);
+    EXPECT_EQ(more_a, more_b);
+    if (!more_a || !more_b) break;
+    if (expect_identical) {
+      expect_same_bits(ra, rb, k);
+      if (::testing::Test::HasFatalFailure()) return 1;
+    } else {
+      if (test::message_bits(ra.setpoint) != test::message_bits(rb.setpoint)) ++differ;
+    }
+    EXPECT_EQ(ra.supervisor.state, signals::SupervisorState::running) << "sample " << k;
+    ++k;
+  }
+  EXPECT_EQ(k, 2000u);
+  return differ;
+}
+
+std::string load_error(const std::string& name, const std::string& config = "") {
+  try {
+    (void)load_controller(name, ControllerContext{}, config);
+  } catch (const ControllerLoadError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "plugin " << name << " loaded";
+  return "";
+}
+
+TEST(ControllerPlugin, ExampleRunsSampleForSampleAsTheBuiltinVimfc) {
+  const ControllerPath none(nullptr);  // found next to the executable: bin/../lib/hdrive/controllers
+  differing_samples(periodic(ControllerKind::vimfc), periodic(ControllerKind::plugin, "vimfc_example"), true);
+}
+
+// The plugin's gains from its configuration act as the built-in's supervisor.k0, k1 set before
+// the first sample; and they matter: the default gains give other set-points.
+TEST(ControllerPlugin, ExampleGainsFromItsConfigurationActAsTheSupervisorGains) {
+  const ControllerPath none(nullptr);
+  SimulationConfig builtin = periodic(ControllerKind::vimfc);
+  builtin.schedule = {tuning::parse_scheduled_set("0:supervisor.k0=60"), tuning::parse_scheduled_set("0:supervisor.k1=900")};
+  const SimulationConfig plugin = periodic(ControllerKind::plugin, "vimfc_example", "{k0: 60, k1: 900}");
+  differing_samples(builtin, plugin, true);
+  EXPECT_GT(differing_samples(periodic(ControllerKind::vimfc), plugin, false), 1900u);
+}
+
+TEST(ControllerPlugin, DeclaresItsTunablesAndSetTakesOnlyValuesWithinThem) {
+  const ControllerPath none(nullptr);
+  auto configured = load_controller("vimfc_example", ControllerContext{}, "k0: 60");
+  auto tuned = load_controller("vimfc_example", ControllerContext{});
+  Controller& c = tuned->controller();
+  ASSERT_EQ(c.tunables().size(), 2u);
+  EXPECT_STREQ(c.tunables()[0].name, "k0");
+  EXPECT_STREQ(c.tunables()[1].name, "k1");
+  EXPECT_EQ(c.setpoint_lead(), 1u);
+  EXPECT_FALSE(c.set("k0", 0.5));     // below its min
+  EXPECT_FALSE(c.set("k0", 1001.0));  // above its max
+  EXPECT_FALSE(c.set("k0", NAN));
+  EXPECT_FALSE(c.set("kp", 60.0));
+  EXPECT_TRUE(c.set("k0", 60.0));
+  // From the start on, the tuned and the configured controller compute the same.
+  ControllerInput in;
+  in.measured << 0.01, -0.02, 0.1, 0.0, 0.0, 0.0;
+  in.reference.position = Vec2{0.05, 0.0};
+  EXPECT_EQ(configured->controller().start(in), c.start(in));
+  for (int k = 1; k < 5; ++k) {
+    in.sample = static_cast<std::uint64_t>(k);
+    const ControllerOutput a = configured->controller().step(in), b = c.step(in);
+    EXPECT_EQ(a.acceleration, b.acceleration);
+    EXPECT_NE(a.acceleration, Vec2::Zero());
+    EXPECT_EQ(a.feed_forward.i_x, b.feed_forward.i_x);
+  }
+  in.measured(0) = NAN;
+  EXPECT_EQ(c.step(in).status, ControlStatus::invalid_input);
+}
+
+TEST(ControllerPlugin, ChosenByName) {
+  EXPECT_EQ(controller_choice("vimfc")->kind, ControllerKind::vimfc);
+  EXPECT_EQ(controller_choice("ideal")->kind, ControllerKind::ideal);
+  const auto p = controller_choice("plugin:vimfc_example");
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->kind, ControllerKind::plugin);
+  EXPECT_EQ(p->plugin, "vimfc_example");
+  EXPECT_FALSE(controller_choice("plugin:"));
+  EXPECT_FALSE(controller_choice("plugin"));
+  EXPECT_FALSE(controller_choice("vimfc_example"));
+  EXPECT_EQ(controller_library_name("x"), "libhdrive_controller_x.so");
+}
+
+TEST(ControllerLoader, SearchesTheEnvironmentsDirectoriesThenTheExecutables) {
+  const ControllerPath path("/tmp/a::/tmp/b:");
+  const auto dirs = controller_search_path();
+  ASSERT_EQ(dirs.size(), 3u);
+  EXPECT_EQ(dirs[0], "/tmp/a");
+  EXPECT_EQ(dirs[1], "/tmp/b");
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe");
+  EXPECT_EQ(dirs[2], (exe.parent_path().parent_path() / "lib" / "hdrive" / "controllers").string());
+}
+
+TEST(ControllerLoader, NotFoundListsThePathsSearched) {
+  const ControllerPath path("/nonexistent-a:/nonexistent-b");
+  const std::string e = load_error("no_such_controller");
+  EXPECT_NE(e.find("libhdrive_controller_no_such_controller.so not found"), std::string::npos) << e;
+  for (const auto& d : controller_search_path()) EXPECT_NE(e.find("\n  " + d), std::string::npos) << e;
+  EXPECT_NE(e.find("HDRIVE_CONTROLLER_PATH"), std::string::npos) << e;
+  EXPECT_NE(load_error("../vimfc_example").find("is not a name"), std::string::npos);
+}
+
+TEST(ControllerLoader, RefusesAnotherAbiVersion) {
+  const ControllerPath path(HDRIVE_CONTROLLER_FIXTURES);
+  const std::string e = load_error("wrong_abi");
+  EXPECT_NE(e.find(std::string(HDRIVE_CONTROLLER_FIXTURES) + "/libhdrive_controller_wrong_abi.so"), std::string::npos) << e;
+  EXPECT_NE(e.find("ABI version 999, this hdrive needs " + std::to_string(kControllerAbiVersion)), std::string::npos) << e;
+  EXPECT_NE(e.find("rebuild the plugin"), std::string::npos) << e;
+}
+
+TEST(ControllerLoader, NamesAMissingSymbol) {
+  const ControllerPath path(HDRIVE_CONTROLLER_FIXTURES);
+  const std::string e = load_error("no_create");
+  EXPECT_NE(e.find("libhdrive_controller_no_create.so does not export hdrive_controller_create"), std::string::npos) << e;
+  EXPECT_NE(e.find("HDRIVE_CONTROLLER_PLUGIN"), std::string::npos) << e;
+}
+
+TEST(ControllerLoader, RefusesAFileThatIsNoLibrary) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "hdrive_controller_garbage";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "libhdrive_controller_garbage.so") << "not an ELF file\n";
+  const ControllerPath path(dir.c_str());
+  const std::string e = load_error("garbage");
+  EXPECT_NE(e.find((dir / "libhdrive_controller_garbage.so").string() + " cannot be loaded"), std::string::npos) << e;
+}
+
+TEST(ControllerLoader, PassesThePluginsRefusalOfItsConfiguration) {
+  const ControllerPath none(nullptr);
+  std::string e = load_error("vimfc_example", "{k0: -1}");
+  EXPECT_NE(e.find("libhdrive_controller_vimfc_example.so refused its configuration: vimfc_example: k0 = -1 outside"),
+            std::string::npos) << e;
+  e = load_error("vimfc_example", "{kp: 1}");
+  EXPECT_NE(e.find("unknown key 'kp'"), std::string::npos) << e;
+}
+
+// A plugin runs as vimfc does (the servo of a graph takes lead 1 from the deployment): the
+// supervisor refuses a lead-0 plugin when it is built.
+TEST(ControllerLoader, SupervisorRefusesAPluginWithLeadZero) {
+  const ControllerPath path(HDRIVE_CONTROLLER_FIXTURES);
+  try {
+    const ClosedLoop loop(periodic(ControllerKind::plugin, "ideal_lead0"));
+    ADD_FAILURE() << "a lead-0 plugin ran";
+  } catch (const ControllerLoadError& e) {
+    EXPECT_NE(std::string(e.what()).find("has set-point lead 0"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace hdrive::sim
