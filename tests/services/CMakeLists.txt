@@ -30,6 +30,7 @@ set(_tests
     "chained_lockstep 45 180"
     "twin_lockstep 46 180"
     "tuning_schedule_lockstep 47 180"
+    "controller_plugin_lockstep 55 180"
     "live_tuning 48 300"
     "repeatable_under_load 32 150"
     "kill_supervisor_and_restart 33 90"

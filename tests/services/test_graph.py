@@ -168,6 +168,50 @@ def twin_lockstep(g, c):
                 "graph on sim-twin.yaml vs hdrive simulate --params sim/params/rig.yaml")
 
 
+PLUGIN_GAINS = "{k0: 80, k1: 1600}"
+
+
+def controller_plugin_lockstep(g, c):
+    """The example controller plugin chosen in the deployment file (services.servo.controller:
+    plugin:vimfc_example, its gains in services.servo.controller_config; docs/controllers.md), 4 s
+    lockstep: the graph's supervisor loads it (from bin/../lib/hdrive/controllers) and logs what
+    `hdrive simulate --controller plugin:vimfc_example --controller-config ...` computes, which is
+    what the built-in vimfc computes with the same gains set before the first sample; other gains
+    give other commands. A deployment naming a missing plugin is refused before anything starts."""
+    duration = 4.0
+    plugin = {"servo": {"controller": "plugin:vimfc_example", "controller_config": PLUGIN_GAINS}}
+    log = launch_lockstep(g, "plugin", "periodic", duration, extra=plugin)
+    common_lockstep_checks(c, log, duration)
+    c.check(log.meta("controller") == "plugin:vimfc_example" and log.meta("controller_config") == PLUGIN_GAINS,
+            "the log names the plugin and its configuration (%s, %s)" % (log.meta("controller"), log.meta("controller_config")))
+    sim = simulate(g, "plugin-simulate", "periodic", duration,
+                   ("--controller", "plugin:vimfc_example", "--controller-config", PLUGIN_GAINS))
+    same_tables(c, log, sim, "graph vs hdrive simulate --controller plugin:vimfc_example")
+    builtin = simulate(g, "builtin-simulate", "periodic", duration,
+                       ("--set-at", "0:supervisor.k0=80", "--set-at", "0:supervisor.k1=1600"))
+    same_tables(c, sim, builtin, "plugin vs the built-in vimfc with the same gains")
+    plain = simulate(g, "default-gains-simulate", "periodic", duration)
+    # Other gains give another nu from the start sample on, so other set-points and feed-forward for
+    # every sample from 1 (lead 1); only the start's clamp at the 5 A limit on all three axes can hide it.
+    n = int(round(duration * 2000))
+    a = log.rows("SELECT measured_seq, i_x, i_y1, i_y2 FROM current_command ORDER BY rowid LIMIT ?", n)
+    b = plain.rows("SELECT measured_seq, i_x, i_y1, i_y2 FROM current_command ORDER BY rowid LIMIT ?", n)
+    unclamped = [(x, y) for x, y in zip(a, b) if x[0] >= 1 and not all(abs(v) == LIMIT for v in x[1:] + y[1:])]
+    same = [x[0] for x, y in unclamped if x[1:] == y[1:]]
+    c.check(len(unclamped) > 0 and same == [], "the configured gains act: each of %d unclamped commands differs from the "
+            "default gains' (equal at %s)" % (len(unclamped), same[:5]))
+    path = os.path.join(g.work, "missing-plugin.yaml")
+    db = os.path.join(g.work, "missing-plugin.db")
+    write_config(path, g.domain, "lockstep", log=db, extra={"servo": {"controller": "plugin:no_such_controller"}})
+    r = subprocess.run([os.path.join(g.bin, "hdrive"), "launch", path, "--domain", str(g.domain)], capture_output=True,
+                       text=True, timeout=30)
+    out = r.stdout + r.stderr
+    c.check(r.returncode == 2 and path in out and "libhdrive_controller_no_such_controller.so not found" in out
+            and "HDRIVE_CONTROLLER_PATH" in out, "a missing plugin: launch exits 2 naming the file and the search (exit %d: %s)"
+            % (r.returncode, out.strip()[-300:]))
+    c.check(not os.path.exists(db), "a missing plugin: nothing started (no log written)")
+
+
 def constant_lockstep(g, c):
     """Constant experiment (third-order move, 30 s): the outputs rest at the target and the link,
     set spinning by the move, is brought to rest by friction (zero dynamics (3.16)): |theta'|
@@ -1009,7 +1053,7 @@ def secured_graph(g, c):
     c.check(faults == 0, "no supervisor fault under security (%d fault rows)" % faults)
 
 
-GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, tuning_schedule_lockstep, live_tuning, constant_lockstep, chained_lockstep, twin_lockstep, repeatable_under_load, kill_supervisor_and_restart,
+GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, controller_plugin_lockstep, tuning_schedule_lockstep, live_tuning, constant_lockstep, chained_lockstep, twin_lockstep, repeatable_under_load, kill_supervisor_and_restart,
                                   kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs, hostile_parameters, logger_disk_full, roudi_killed, roudi_stuck, secured_graph,
                                   realtime_2min_no_gaps)}
 

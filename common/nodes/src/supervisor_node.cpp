@@ -153,21 +153,24 @@ tuning::Applied SupervisorNode::apply(const SupervisorTuning& t, std::uint64_t s
   return a;
 }
 
+std::unique_ptr<LoadedController> load_controller_plugin(const SupervisorNodeConfig& c) {
+  if (c.law != HighLevelLaw::io_linearizing || c.controller_plugin.empty()) return nullptr;
+  const ControllerContext context{c.controller.sample_period, c.controller.model, c.controller.geometry};
+  auto plugin = load_controller(c.controller_plugin, context, c.controller_plugin_config);
+  if (const std::uint64_t lead = plugin->controller().setpoint_lead(); lead != supervisor_lead(c)) {
+    throw ControllerLoadError("controller plugin " + plugin->path() + " has set-point lead " + std::to_string(lead) +
+                              "; a plugin runs as vimfc does, through the servo loops with lead 1 (docs/controllers.md)");
+  }
+  return plugin;
+}
+
 SupervisorNode::SupervisorNode(const SupervisorNodeConfig& config)
     : config_(config),
       builtin_(config.controller),
       params_(supervisor_params(config)),
       lead_(supervisor_lead(config)),
       source_(config.source) {
-  if (config.law == HighLevelLaw::io_linearizing && !config.controller_plugin.empty()) {
-    const ControllerContext context{config.controller.sample_period, config.controller.model, config.controller.geometry};
-    plugin_ = load_controller(config.controller_plugin, context, config.controller_plugin_config);
-    if (plugin_->controller().setpoint_lead() != lead_) {
-      throw ControllerLoadError("controller plugin " + plugin_->path() + " has set-point lead " +
-                                std::to_string(plugin_->controller().setpoint_lead()) +
-                                "; a plugin runs as vimfc does, through the servo loops with lead 1 (docs/controllers.md)");
-    }
-  }
+  plugin_ = load_controller_plugin(config);
   if (config.law == HighLevelLaw::chained_form) chained_.emplace(config.chained);
   if (config.law == HighLevelLaw::tilt_io) {
     TiltHighLevelConfig tilt = config.tilt;  // gains, period and geometry are the supervisor's

@@ -377,6 +377,15 @@ DeploymentConfig load_deployment(const std::string& path) {
   // limit): refused before any process starts, by the rules a live set obeys.
   if (const auto r = sim::configured_refusal(c, lists_in(d.services, "supervisor"), lists_in(d.services, "servo")))
     services.fail(r->service, r->message);
+  // A controller plugin is found, loaded and configured as the supervisor will do it (ABI, its
+  // configuration, its lead), so a missing or broken one is refused before any process starts.
+  if (c.controller == sim::ControllerKind::plugin && lists_in(d.services, "supervisor")) {
+    try {
+      (void)nodes::load_controller_plugin(sim::supervisor_node_config(c));
+    } catch (const ControllerLoadError& e) {
+      servo.fail("controller", e.what());
+    }
+  }
   {
     tuning::ParamValues v = tuning::telemetry_table().defaults();
     v[tuning::telemetry_param::rate] = d.telemetry_rate;

@@ -37,6 +37,11 @@ std::optional<ControllerChoice> controller_choice(std::string_view name) {
   return std::nullopt;
 }
 
+std::string controller_label(const SimulationConfig& c) {
+  if (c.controller == ControllerKind::plugin) return std::string(kPluginPrefix) + c.controller_plugin;
+  return controller_name(c.controller);
+}
+
 std::string controller_choices() {
   std::string s;
   for (const char* n : kControllerNames) s += std::string(n) + ", ";

@@ -111,6 +111,12 @@ struct SupervisorNodeConfig {
   return setpoint_lead(c.law == HighLevelLaw::tilt_io ? c.tilt.feedback : c.controller.feedback);
 }
 
+/// The controller plugin `c` names (c.controller_plugin, law io_linearizing), loaded and created
+/// for c.controller's period, model and geometry, its lead checked; nullptr when it names none.
+/// What SupervisorNode's constructor does; a deployment is checked with it before any process
+/// starts. Throws ControllerLoadError.
+[[nodiscard]] std::unique_ptr<LoadedController> load_controller_plugin(const SupervisorNodeConfig& c);
+
 struct SupervisorNodeOutput {
   signals::ServoSetpoint setpoint{};
   signals::SupervisorTelemetry telemetry{};

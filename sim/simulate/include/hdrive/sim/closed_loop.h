@@ -89,6 +89,9 @@ struct SimulationConfig {
   std::vector<tuning::ScheduledSet> schedule;
 };
 
+/// The name `config`'s controller goes by (the log's _meta controller): controller_name(), or
+/// plugin:NAME for a plugin.
+[[nodiscard]] std::string controller_label(const SimulationConfig& config);
 
 /// Everything one sample produced, as the graph's topics carry it.
 struct SampleRecord {
