@@ -130,6 +130,12 @@ int simulate(int argc, const char* const* argv) {
     std::cerr << "hdrive simulate: " << r->service << ": " << r->message << "\n";
     return 2;
   }
+  try {  // a controller plugin loaded and configured before anything runs, as the supervisor will
+    (void)nodes::load_controller_plugin(sim::supervisor_node_config(c));
+  } catch (const ControllerLoadError& e) {
+    std::cerr << "hdrive simulate: " << e.what() << "\n";
+    return 2;
+  }
   try {  // validated before anything runs: a refused change is a usage error
     sim::validate_schedule(c);
   } catch (const std::invalid_argument& e) {

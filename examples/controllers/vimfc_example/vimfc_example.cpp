@@ -7,6 +7,7 @@
 //
 // Configuration (YAML, every key optional): {k0: 100, k1: 2500} [1/s, 1/s^2], Table 4.1's.
 #include <array>
+#include <cstdio>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -85,8 +86,10 @@ double gain(const YAML::Node& config, const ControllerTunable& t) {
   if (!config || !config[t.name]) return t.default_value;
   const double v = config[t.name].as<double>();
   if (!(v >= t.min && v <= t.max)) {
+    char bounds[64];
+    std::snprintf(bounds, sizeof bounds, " outside [%g, %g] ", t.min, t.max);
     throw std::invalid_argument(std::string("vimfc_example: ") + t.name + " = " + config[t.name].as<std::string>() +
-                                " outside [" + std::to_string(t.min) + ", " + std::to_string(t.max) + "] " + t.unit);
+                                bounds + t.unit);
   }
   return v;
 }
