@@ -1,6 +1,10 @@
 # Deployment across hosts: hosts:/placement validation, sd_notify readiness and watchdog, and
 # three network namespaces running the graph (needs root for ip netns; CI runs as root).
 hdrive_gtest(test_multihost SOURCES test_deployment_hosts.cpp test_sd_notify.cpp LIBS hdrive_service LABELS multihost)
+# DeploymentController loads the example controller plugin tests/sim builds.
+if(TARGET hdrive_controller_vimfc_example)
+  add_dependencies(test_multihost hdrive_controller_vimfc_example)
+endif()
 find_program(HDRIVE_MH_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME multihost.sd_notify
   COMMAND ${HDRIVE_MH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/sd_notify_test.py $<TARGET_FILE_DIR:hdrive-servo>

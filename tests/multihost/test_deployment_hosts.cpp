@@ -151,6 +151,29 @@ TEST(DeploymentTuning, SetAtScheduleAndLiveParameterBounds) {
   EXPECT_NE(error_of("rate", "services:\n  telemetry: {rate: 0.5}\n").find("rate"), std::string::npos);
 }
 
+// services.servo.controller: a built-in name or plugin:NAME with its controller_config
+// (docs/controllers.md). The plugin is loaded and configured at load, as the supervisor will do
+// it (the example is built into bin/../lib/hdrive/controllers, where the loader looks from here).
+TEST(DeploymentController, BuiltinOrPluginWithItsConfiguration) {
+  const auto d = load_deployment(write("plugin", "services:\n  sim: {}\n  servo: {controller: 'plugin:vimfc_example', "
+                                                 "controller_config: '{k0: 80, k1: 1600}'}\n  supervisor: {}\n"));
+  EXPECT_EQ(d.simulation.controller, sim::ControllerKind::plugin);
+  EXPECT_EQ(d.simulation.controller_plugin, "vimfc_example");
+  EXPECT_EQ(d.simulation.controller_config, "{k0: 80, k1: 1600}");
+  EXPECT_EQ(sim::controller_label(d.simulation), "plugin:vimfc_example");
+  const std::string unknown = error_of("bogus", "services:\n  servo: {controller: bogus}\n");
+  EXPECT_NE(unknown.find("services.servo.controller"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("plugin:NAME"), std::string::npos) << unknown;
+  const std::string builtin = error_of("config-builtin", "services:\n  servo: {controller: vimfc, controller_config: '{k0: 1}'}\n");
+  EXPECT_NE(builtin.find("services.servo.controller_config"), std::string::npos) << builtin;
+  const std::string missing = error_of("missing", "services:\n  servo: {controller: 'plugin:no_such'}\n  supervisor: {}\n");
+  EXPECT_NE(missing.find("services.servo.controller"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("libhdrive_controller_no_such.so not found"), std::string::npos) << missing;
+  const std::string refused = error_of("refused", "services:\n  servo: {controller: 'plugin:vimfc_example', "
+                                                  "controller_config: '{k0: -1}'}\n  supervisor: {}\n");
+  EXPECT_NE(refused.find("refused its configuration: vimfc_example: k0 = -1"), std::string::npos) << refused;
+}
+
 // The configuration through the rules a live set obeys, not only the bounds (issue 13): at
 // 500 Hz no servo design meets the default 30 Hz crossover (fs/20), so the file is refused at
 // load, naming the servo and the rule, before a servo process would fail its design at start.
