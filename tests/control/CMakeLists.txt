@@ -5,6 +5,7 @@ hdrive_gtest(hdrive_control_tests
     test_outer_loop.cpp
     test_virtual_model.cpp
     test_high_level_controller.cpp
+    test_io_linearizing_controller.cpp
     test_servo_design.cpp
     test_servo_filter.cpp
     test_servo_loop3.cpp
