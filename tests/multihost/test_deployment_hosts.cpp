@@ -161,6 +161,10 @@ TEST(DeploymentController, BuiltinOrPluginWithItsConfiguration) {
   EXPECT_EQ(d.simulation.controller_plugin, "vimfc_example");
   EXPECT_EQ(d.simulation.controller_config, "{k0: 80, k1: 1600}");
   EXPECT_EQ(sim::controller_label(d.simulation), "plugin:vimfc_example");
+  // A mapping is handed on as YAML text.
+  const auto m = load_deployment(write("plugin-map", "services:\n  sim: {}\n  servo:\n    controller: plugin:vimfc_example\n"
+                                                     "    controller_config:\n      k0: 80\n      k1: 1600\n  supervisor: {}\n"));
+  EXPECT_EQ(m.simulation.controller_config, "k0: 80\nk1: 1600");
   const std::string unknown = error_of("bogus", "services:\n  servo: {controller: bogus}\n");
   EXPECT_NE(unknown.find("services.servo.controller"), std::string::npos) << unknown;
   EXPECT_NE(unknown.find("plugin:NAME"), std::string::npos) << unknown;

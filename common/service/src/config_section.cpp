@@ -78,6 +78,15 @@ std::string ConfigSection::text(const std::string& key, const std::string& fallb
   return got->Scalar();
 }
 
+std::string ConfigSection::yaml_text(const std::string& key, const std::string& fallback) {
+  const auto got = get(key);
+  if (!got) return fallback;
+  if (got->IsScalar()) return got->Scalar();
+  YAML::Emitter out;
+  out << *got;
+  return out.c_str();
+}
+
 std::string ConfigSection::choice(const std::string& key, const std::string& fallback,
                                   const std::vector<std::string>& choices) {
   const std::string v = text(key, fallback);

@@ -328,7 +328,7 @@ DeploymentConfig load_deployment(const std::string& path) {
   }
   c.controller = choice->kind;
   c.controller_plugin = choice->plugin;
-  c.controller_config = servo.text("controller_config", "");
+  c.controller_config = servo.yaml_text("controller_config", "");
   if (!c.controller_config.empty() && c.controller != sim::ControllerKind::plugin) {
     servo.fail("controller_config", "configures a controller plugin: set controller: plugin:NAME or remove it");
   }

@@ -7,7 +7,8 @@
 // The interface crosses the library boundary as a C++ class, so plugin and hdrive must be built
 // with the same compiler ABI and the same controller_interface.h: the loader refuses a plugin
 // whose hdrive_controller_abi_version() is not kControllerAbiVersion. Bump it whenever
-// controller_interface.h or this header changes a type or a virtual function.
+// controller_interface.h or this header changes a type or a virtual function, or a type they
+// carry changes its layout (Rigid3Params, MachineGeometry, TrajectorySample, MachineCurrents).
 #pragma once
 
 #include <cstddef>

@@ -30,6 +30,9 @@ class ConfigSection {
                             std::optional<int> max = {});
   [[nodiscard]] bool boolean(const std::string& key, bool fallback);
   [[nodiscard]] std::string text(const std::string& key, const std::string& fallback);
+  /// The value as YAML text, whatever it holds (a text value as it is, a mapping or list emitted
+  /// again): configuration handed on to another reader (a controller plugin's).
+  [[nodiscard]] std::string yaml_text(const std::string& key, const std::string& fallback);
   [[nodiscard]] std::string choice(const std::string& key, const std::string& fallback,
                                    const std::vector<std::string>& choices);
   [[nodiscard]] std::vector<int> integers(const std::string& key);
