@@ -37,6 +37,9 @@ install(FILES ${_web}/node_modules/uplot/dist/uPlot.iife.min.js ${_web}/node_mod
         DESTINATION ${HDRIVE_INSTALL_DATADIR}/dashboard/node_modules/uplot/dist OPTIONAL)
 install(FILES ${_web}/node_modules/uplot/LICENSE DESTINATION ${HDRIVE_INSTALL_DATADIR}/dashboard/node_modules/uplot OPTIONAL)
 
+# Controller plugins go here (the controller loader's default search folder, docs/controllers.md).
+install(DIRECTORY DESTINATION lib/hdrive/controllers)  # literally lib/: the loader looks in <bin>/../lib
+
 # --- systemd units with the installed paths: written at install time, so that `--prefix` and
 # CPack's packaging prefix are the ones they name
 foreach(_unit hdrive@.service iox-roudi.service)

@@ -8,3 +8,7 @@ add_test(NAME package.deb_clean_root COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/de
 set_tests_properties(package.deb_clean_root PROPERTIES LABELS "package;deb" TIMEOUT 900 SKIP_RETURN_CODE 77
                      RESOURCE_LOCK domain_58)
 set_tests_properties(package.install_run PROPERTIES RESOURCE_LOCK domain_58)
+# A controller plugin built out of tree against the installed package (docs/controllers.md).
+add_test(NAME package.out_of_tree_controller
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_controller.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(package.out_of_tree_controller PROPERTIES LABELS package TIMEOUT 300 SKIP_RETURN_CODE 77)

@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "hdrive/control/controller_plugin.h"
+#include "hdrive/runtime/data_dir.h"
 
 namespace hdrive {
 namespace {
@@ -22,12 +23,6 @@ bool valid_name(std::string_view name) {
     if (!ok) return false;
   }
   return true;
-}
-
-std::string executable_directory() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string() : exe.parent_path().string();
 }
 
 std::string listed(const std::vector<std::string>& dirs) {
@@ -71,9 +66,7 @@ std::vector<std::string> controller_search_path() {
       begin = end + 1;
     }
   }
-  if (const std::string exe = executable_directory(); !exe.empty()) {
-    dirs.push_back((fs::path(exe) / ".." / "lib" / "hdrive" / "controllers").lexically_normal().string());
-  }
+  dirs.push_back((fs::path(runtime::executable_dir()) / ".." / "lib" / "hdrive" / "controllers").lexically_normal().string());
   return dirs;
 }
 
