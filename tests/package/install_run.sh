@@ -5,16 +5,9 @@
 #   install_run.sh SRC BUILD DOMAIN
 set -euo pipefail
 SRC=$1 BUILD=$2 DOMAIN=$3
-fail() { echo "FAIL: $*"; exit 1; }
-if [[ $(id -u) -ne 0 ]] || ! unshare -m true 2> /dev/null; then
-  echo "SKIP: needs root for a private mount namespace (unshare -m)"; exit 77
-fi
-WORK=$(mktemp -d /var/tmp/hdrive-package.XXXXXX)
-trap 'rm -rf "$WORK"' EXIT
-PREFIX=$WORK/prefix
+source "$(dirname "$0")/lib.sh"
 FLAGS="--domain $DOMAIN --interface lo --multicast off --peer 127.0.0.1 --shm off"
 
-cmake --install "$BUILD" --prefix "$PREFIX" > "$WORK/install.log" || { cat "$WORK/install.log"; fail "cmake --install"; }
 for f in bin/hdrive bin/hdrive-sim bin/hdrive-servo bin/hdrive-supervisor bin/hdrive-logger bin/hdrive-telemetry \
          bin/hdrive-bridge share/hdrive/deploy/sim-graph.yaml share/hdrive/deploy/roudi.toml \
          share/hdrive/sim/params/rigid3-table-4-1.yaml share/hdrive/scripts/plot_run.py share/hdrive/idl/hdrive.idl \
@@ -33,13 +26,8 @@ if grep -rlF "$(realpath "$BUILD")" "$PREFIX" > "$WORK/named"; then fail "instal
 # The build tree's run, then the installed one with both trees hidden.
 "$BUILD/bin/hdrive" demo --lockstep --duration 3 --out "$WORK/built" $FLAGS > "$WORK/built.out" 2>&1 \
   || { cat "$WORK/built.out"; fail "build tree's demo"; }
-unshare -m --propagation private bash -c "
-  mount -t tmpfs -o ro,size=1m none '$SRC'
-  [[ -d '$BUILD/bin' ]] && mount -t tmpfs -o ro,size=1m none '$BUILD'
-  [[ -z \$(ls -A '$SRC') ]] || { echo 'source tree still visible'; exit 3; }
-  cd '$WORK'
-  '$PREFIX/bin/hdrive' --help > '$WORK/help.out' && \
-  '$PREFIX/bin/hdrive' demo --lockstep --duration 3 --out '$WORK/installed' $FLAGS" > "$WORK/installed.out" 2>&1 \
+hidden "$PREFIX/bin/hdrive" --help > "$WORK/help.out" 2>&1 || { cat "$WORK/help.out"; fail "installed hdrive --help"; }
+hidden "$PREFIX/bin/hdrive" demo --lockstep --duration 3 --out "$WORK/installed" $FLAGS > "$WORK/installed.out" 2>&1 \
   || { cat "$WORK/installed.out"; fail "installed demo (source tree hidden)"; }
 grep -q "usage: hdrive" "$WORK/help.out" || fail "installed hdrive --help: $(head -3 "$WORK/help.out")"
 grep -q "samples  *6000 over 3.000 s" "$WORK/installed.out" || { cat "$WORK/installed.out"; fail "installed demo: not 6000 samples"; }

@@ -9,14 +9,7 @@
 #   out_of_tree_controller.sh SRC BUILD
 set -euo pipefail
 SRC=$1 BUILD=$2
-fail() { echo "FAIL: $*"; exit 1; }
-if [[ $(id -u) -ne 0 ]] || ! unshare -m true 2> /dev/null; then
-  echo "SKIP: needs root for a private mount namespace (unshare -m)"; exit 77
-fi
-WORK=$(mktemp -d /var/tmp/hdrive-plugin.XXXXXX)
-trap 'rm -rf "$WORK"' EXIT
-PREFIX=$WORK/prefix
-cmake --install "$BUILD" --prefix "$PREFIX" > "$WORK/install.log" || { cat "$WORK/install.log"; fail "cmake --install"; }
+source "$(dirname "$0")/lib.sh"
 cp -r "$SRC/examples/controllers/vimfc_example" "$WORK/plugin-src"
 # No path into the source or build tree: only the installed package is found.
 (cmake -S "$WORK/plugin-src" -B "$WORK/plugin-build" -DCMAKE_PREFIX_PATH="$PREFIX" -DCMAKE_BUILD_TYPE=Release \
@@ -24,16 +17,10 @@ cp -r "$SRC/examples/controllers/vimfc_example" "$WORK/plugin-src"
 grep -q "hdrive_DIR:PATH=$PREFIX/lib/cmake/hdrive" "$WORK/plugin-build/CMakeCache.txt" || fail "find_package(hdrive) did not find the installed package"
 [[ -f $WORK/plugin-build/libhdrive_controller_vimfc_example.so ]] || fail "no libhdrive_controller_vimfc_example.so"
 
-run() {  # NAME ARGS...: the installed hdrive simulate with the trees hidden
+run() {  # NAME ARGS...: the installed hdrive simulate, the trees hidden
   local name=$1; shift
-  unshare -m --propagation private bash -c '
-    src=$1 build=$2; shift 2
-    mount -t tmpfs -o ro,size=1m none "$src"
-    [[ -d $build/bin ]] && mount -t tmpfs -o ro,size=1m none "$build"
-    [[ -z $(ls -A "$src") ]] || { echo "source tree still visible"; exit 3; }
-    exec "$@"' run "$SRC" "$BUILD" env HDRIVE_CONTROLLER_PATH="$WORK/plugin-build" \
-    "$PREFIX/bin/hdrive" simulate --experiment periodic --duration 2 --out "$WORK/$name.db" "$@" > "$WORK/$name.out" 2>&1 \
-    || { cat "$WORK/$name.out"; fail "installed hdrive simulate $*"; }
+  hidden env HDRIVE_CONTROLLER_PATH="$WORK/plugin-build" "$PREFIX/bin/hdrive" simulate --experiment periodic \
+    --duration 2 --out "$WORK/$name.db" "$@" > "$WORK/$name.out" 2>&1 || { cat "$WORK/$name.out"; fail "installed hdrive simulate $*"; }
 }
 run builtin --controller vimfc
 run plugin --controller plugin:vimfc_example
