@@ -42,7 +42,7 @@
 
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/control/experiments.h"
-#include "hdrive/log/stop_signal.h"
+#include "hdrive/runtime/stop_signal.h"
 #include "hdrive/nodes/sim_node.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/runtime/realtime.h"
@@ -127,7 +127,7 @@ bool wait_for_graph(PlantIo& io, const service::DeploymentConfig& d, double time
   const std::int32_t writers = service::lists(d, "servo") ? 1 : 0;
   while (io.measured.writer().status().matched_readers < readers ||
          io.commands.reader().status().matched_writers < writers) {
-    if (log::stop_requested() || runtime::monotonic_now() > give_up) return false;
+    if (runtime::stop_requested() || runtime::monotonic_now() > give_up) return false;
     std::this_thread::sleep_for(milliseconds(10));
   }
   return true;
@@ -227,7 +227,7 @@ int run(int argc, char** argv) {
   if (lockstep) service::deepen_histories(d);  // as run_service does for every service
   const double period = 1.0 / d.simulation.rate;
 
-  log::install_stop_handlers();
+  runtime::install_stop_handlers();
   struct sigaction sa {};
   sa.sa_handler = on_usr1;
   sigaction(SIGUSR1, &sa, nullptr);
@@ -272,7 +272,7 @@ int run(int argc, char** argv) {
   const std::size_t recorders = service::lockstep_recorders(d);
   bool pace_by_logger = lockstep && recorders > 0;
   nodes::LogBackpressure backpressure(service::lockstep_log_window(d), recorders > 0 ? recorders : 1);
-  while (!log::stop_requested() && n < rec.size()) {
+  while (!runtime::stop_requested() && n < rec.size()) {
     Cycle c;
     if (pace_by_logger &&
         !service::wait_for_logger(io.progress, backpressure, [&] { return backpressure.may_publish(node.seq()); }, d.lockstep_timeout)) {

@@ -24,7 +24,7 @@
 #include "dashboard_server.h"
 #include "hdrive/runtime/data_dir.h"
 #include "hdrive/cli/arg_parser.h"
-#include "hdrive/log/stop_signal.h"
+#include "hdrive/runtime/stop_signal.h"
 #include "hdrive/nodes/supervisor_node.h"
 #include "hdrive/service/deployment.h"
 #include "hdrive/service/endpoints.h"
@@ -192,7 +192,7 @@ int dashboard(int argc, const char* const* argv) {
     std::fprintf(stderr, "hdrive dashboard: --bind %s is reachable from other hosts: give --token T\n", bind.c_str());
     return 2;
   }
-  log::install_stop_handlers();
+  runtime::install_stop_handlers();
   transport::Participant participant(tc);
   View view;
   // Kept by time; the count bounds it at services.telemetry.rate's maximum, 1 kHz.
@@ -358,7 +358,7 @@ int dashboard(int argc, const char* const* argv) {
     service::Subscriber<signals::ServiceStatus> status(participant);
     service::Subscriber<signals::Event> events(participant);
     auto next_status = steady_clock::now();
-    while (!log::stop_requested()) {
+    while (!runtime::stop_requested()) {
       std::this_thread::sleep_for(milliseconds(5));
       auto samples = std::make_shared<std::vector<signals::Telemetry>>();
       telemetry.take_each([&](const signals::Telemetry& s) { samples->push_back(s); });

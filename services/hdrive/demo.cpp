@@ -16,7 +16,7 @@
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/log/log_reader.h"
 #include "hdrive/log/run_quality.h"
-#include "hdrive/log/stop_signal.h"
+#include "hdrive/runtime/stop_signal.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/deployment.h"
 #include "hdrive/sim/run_summary.h"
@@ -106,7 +106,7 @@ bool operate(transport::Participant& participant, const std::string& experiment,
   signals::ServiceStatus st;
   const auto up_deadline = steady_clock::now() + seconds(30);
   while (!latest_supervisor_status(status, st) || st.cycles == 0) {
-    if (steady_clock::now() > up_deadline || log::stop_requested()) {
+    if (steady_clock::now() > up_deadline || runtime::stop_requested()) {
       std::fprintf(stderr, "hdrive demo: the supervisor handled no sample within 30 s (is the simulator running?)\n");
       return false;
     }
@@ -125,7 +125,7 @@ bool operate(transport::Participant& participant, const std::string& experiment,
   const auto started = steady_clock::now();
   const auto deadline = started + duration<double>(length + 30.0);
   auto next_progress = started + seconds(5);
-  while (!log::stop_requested() && steady_clock::now() < deadline) {
+  while (!runtime::stop_requested() && steady_clock::now() < deadline) {
     std::this_thread::sleep_for(milliseconds(50));
     if (!latest_supervisor_status(status, st)) continue;
     const std::string_view detail = st.detail.view();
@@ -175,7 +175,7 @@ int demo(int argc, const char* const* argv) {
   const std::string graph = write_graph_file(out, duration, lockstep, experiment, !no_realtime);
   service::DeploymentConfig d = service::load_deployment(graph);
   d.transport = tc;
-  log::install_stop_handlers();
+  runtime::install_stop_handlers();
   std::printf("hdrive demo: %s %s experiment, %.1f s, graph %s\n", lockstep ? "lockstep" : "real-time",
               experiment.c_str(), duration, graph.c_str());
   const double wall0 = runtime::monotonic_now();
@@ -191,7 +191,7 @@ int demo(int argc, const char* const* argv) {
     client_tc.shm = transport::ShmMode::off;
     transport::Participant participant(client_tc);
     ok = operate(participant, experiment, duration);
-    log::request_stop();
+    runtime::request_stop();
   }
   supervisor.join();
   const double wall = runtime::monotonic_now() - wall0;

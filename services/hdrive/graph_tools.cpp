@@ -6,7 +6,7 @@
 #include <thread>
 
 #include "hdrive/cli/arg_parser.h"
-#include "hdrive/log/stop_signal.h"
+#include "hdrive/runtime/stop_signal.h"
 #include "hdrive/nodes/supervisor_node.h"
 #include "hdrive/service/deployment.h"
 #include "hdrive/service/endpoints.h"
@@ -73,7 +73,7 @@ int echo_topic(transport::Participant& participant, double rate, int count, doub
   auto last_data = steady_clock::now();
   int printed = 0;
   T msg{};
-  while (!log::stop_requested() && (count <= 0 || printed < count)) {
+  while (!runtime::stop_requested() && (count <= 0 || printed < count)) {
     std::this_thread::sleep_for(tick);
     if (!sub.take_latest(msg)) {
       if (timeout > 0 && steady_clock::now() - last_data > duration<double>(timeout)) {
@@ -124,7 +124,7 @@ int launch(int argc, const char* const* argv) {
     std::cerr << "hdrive launch: " << e.what() << "\n";
     return 2;
   }
-  log::install_stop_handlers();
+  runtime::install_stop_handlers();
   LaunchOptions options{file, forwarded, executable_dir(), 5.0, host};
   Launcher launcher(d, options);
   try {
@@ -178,7 +178,7 @@ int echo(int argc, const char* const* argv) {
   p.option("timeout", &timeout, "S", "give up after S seconds without a sample (0: never; default 10)", 0.0, 86400.0);
   p.epilog(kTransportHelp);
   if (const auto r = parse_rest(p, rest); !r.run) return r.exit_code;
-  log::install_stop_handlers();
+  runtime::install_stop_handlers();
   transport::Participant participant(tc);
   int code = -1;
   signals::for_each_message([&]<typename T>() {

@@ -17,7 +17,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "hdrive/log/stop_signal.h"
+#include "hdrive/runtime/stop_signal.h"
 #include "hdrive/runtime/data_dir.h"
 #include "hdrive/runtime/realtime.h"
 #include "hdrive/transport/roudi.h"
@@ -336,7 +336,7 @@ void Launcher::restart_after_roudi(const std::string& what) {
 int Launcher::supervise() {
   const bool lockstep = deployment_.timing == service::Timing::lockstep;
   int code = 0;
-  while (!log::stop_requested()) {
+  while (!runtime::stop_requested()) {
     pump_output(100);
     if (!lockstep && roudi_restarts_ < kMaxRoudiRestarts && roudi_stuck_too_long(std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count())) {
       for (auto& c : children_) {

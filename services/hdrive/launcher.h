@@ -34,7 +34,7 @@ class Launcher {
   /// Starts RouDi if needed and every listed service (of options.host when set); throws
   /// std::runtime_error (or service::ConfigError for an unknown host) on failure.
   void start();
-  /// Supervises until a stop is requested (SIGINT/SIGTERM via hdrive/log/stop_signal.h), a
+  /// Supervises until a stop is requested (SIGINT/SIGTERM via hdrive/runtime/stop_signal.h), a
   /// service fails, or (lockstep) the plant source finished its run. Returns the exit code:
   /// 0 stopped or completed, 1 a service failed. Always stops every child before returning.
   /// A RouDi this launcher started that dies, or stops reading its socket for kRoudiStuckSeconds

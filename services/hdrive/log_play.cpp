@@ -15,7 +15,7 @@
 
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/log/log_reader.h"
-#include "hdrive/log/stop_signal.h"
+#include "hdrive/runtime/stop_signal.h"
 #include "hdrive/nodes/log_backpressure.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/logger_pacing.h"
@@ -115,7 +115,7 @@ int play(int argc, const char* const* argv) {
       return 2;
     }
   }
-  log::install_stop_handlers();
+  runtime::install_stop_handlers();
   // Deep histories, as the logger's readers have (service::deepen_histories): a burst of the
   // replay is repaired from them instead of lost.
   transport::TransportConfig deep = tc;
@@ -175,7 +175,7 @@ int play(int argc, const char* const* argv) {
   const auto wall0 = steady_clock::now();
   std::size_t published = 0;
   for (const Sample& s : order) {
-    if (log::stop_requested()) break;
+    if (runtime::stop_requested()) break;
     if (step > 0 && published % static_cast<std::size_t>(step) == 0 && published > 0) {
       std::fprintf(stderr, "hdrive log play: t = %.4f s, %zu of %zu samples: Enter for %d more\n", s.t, published, order.size(), step);
       std::string line;

@@ -6,7 +6,7 @@
 #include <thread>
 
 #include "hdrive/log/log_reader.h"
-#include "hdrive/log/stop_signal.h"
+#include "hdrive/runtime/stop_signal.h"
 #include "log_test_util.h"
 
 namespace hdrive::log {
@@ -155,13 +155,13 @@ TEST(AsyncLogWriter, BadPathNamesThePath) {
 TEST(StopSignal, SigtermSetsTheFlagAndTheMainThreadFinishesTheLog) {
   TempDir dir;
   const std::string path = dir.file("run.db");
-  clear_stop_request();
-  install_stop_handlers();
+  runtime::clear_stop_request();
+  runtime::install_stop_handlers();
   AsyncLogWriter writer(path);
   const TableHandle table = writer.add_table(telemetry("servo_telemetry"));
   writer.start();
   int pushed = 0;
-  while (!stop_requested()) {  // the service's main loop
+  while (!runtime::stop_requested()) {  // the service's main loop
     const double row[] = {pushed * 1.0, static_cast<double>(pushed), 0.0, 0.0};
     ASSERT_EQ(writer.push(table, row), PushStatus::ok);
     if (++pushed == 1000) std::raise(SIGTERM);
@@ -169,9 +169,9 @@ TEST(StopSignal, SigtermSetsTheFlagAndTheMainThreadFinishesTheLog) {
   writer.stop();
   EXPECT_EQ(LogReader(path).read("servo_telemetry").rows(), 1000U);
   std::raise(SIGINT);
-  EXPECT_TRUE(stop_requested());
-  clear_stop_request();
-  EXPECT_FALSE(stop_requested());
+  EXPECT_TRUE(runtime::stop_requested());
+  runtime::clear_stop_request();
+  EXPECT_FALSE(runtime::stop_requested());
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
 }

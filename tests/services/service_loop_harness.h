@@ -12,7 +12,7 @@
 #include <string>
 #include <thread>
 
-#include "hdrive/log/stop_signal.h"
+#include "hdrive/runtime/stop_signal.h"
 #include "hdrive/service/service_main.h"
 #include "hdrive/service/wire.h"
 #include "hdrive/transport/reader.h"
@@ -22,7 +22,7 @@ namespace hdrive::test {
 
 /// The context a service's main would build, on deployment `d` (its transport: memory).
 inline void init_context(service::ServiceContext& ctx, const std::string& name, const service::DeploymentConfig& d) {
-  log::clear_stop_request();
+  runtime::clear_stop_request();
   ctx.name = name;
   ctx.deployment = d;
   ctx.participant = std::make_unique<transport::Participant>(ctx.deployment.transport);
@@ -38,9 +38,9 @@ class LoopThread {
     if (thread_.joinable()) (void)stop();
   }
   int stop() {
-    log::request_stop();
+    runtime::request_stop();
     thread_.join();
-    log::clear_stop_request();
+    runtime::clear_stop_request();
     return exit_code_;
   }
 

@@ -14,7 +14,7 @@
 #include <thread>
 #include <vector>
 
-#include "hdrive/log/stop_signal.h"
+#include "hdrive/runtime/stop_signal.h"
 #include "hdrive/service/service_main.h"
 #include "hdrive/service/wire.h"
 #include "hdrive/signals/event_codes.h"

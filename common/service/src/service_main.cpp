@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "hdrive/cli/arg_parser.h"
-#include "hdrive/log/stop_signal.h"
+#include "hdrive/runtime/stop_signal.h"
 #include "hdrive/service/config_section.h"
 #include "hdrive/service/graph_wiring.h"
 
@@ -21,7 +21,7 @@ bool ServiceContext::stop_requested() const {
     if (!refused.empty()) std::cerr << "hdrive-" << name << ": " << refused << "\n";
   }
   if (heartbeat) heartbeat->beat();
-  return log::stop_requested();
+  return runtime::stop_requested();
 }
 
 int run_service(const std::string& name, const std::string& summary, int argc, char** argv,
@@ -75,7 +75,7 @@ int run_service(const std::string& name, const std::string& summary, int argc, c
     return 2;
   }
 
-  log::install_stop_handlers();
+  runtime::install_stop_handlers();
   if (const auto it = ctx.deployment.settings.find(name); it != ctx.deployment.settings.end()) {
     ctx.realtime = it->second.realtime;
   }

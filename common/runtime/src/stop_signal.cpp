@@ -1,4 +1,4 @@
-#include "hdrive/log/stop_signal.h"
+#include "hdrive/runtime/stop_signal.h"
 
 #include <atomic>
 #include <csignal>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace hdrive::log {
+namespace hdrive::runtime {
 
 namespace {
 
@@ -36,4 +36,4 @@ void install_stop_handlers() {
   }
 }
 
-}  // namespace hdrive::log
+}  // namespace hdrive::runtime

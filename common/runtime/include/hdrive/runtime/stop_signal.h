@@ -3,7 +3,7 @@
 // calls AsyncLogWriter::stop() (which drains and closes) outside the handler.
 #pragma once
 
-namespace hdrive::log {
+namespace hdrive::runtime {
 
 /// Sets the stop flag. Async-signal-safe (a lock-free atomic store): call it from a service's
 /// own SIGINT/SIGTERM handler.
@@ -16,4 +16,4 @@ void clear_stop_request() noexcept;
 /// Throws std::runtime_error if sigaction fails.
 void install_stop_handlers();
 
-}  // namespace hdrive::log
+}  // namespace hdrive::runtime
