@@ -19,7 +19,7 @@
 
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/log/async_log_writer.h"
-#include "hdrive/signals/log_rows.h"
+#include "hdrive/log/log_rows.h"
 #include "hdrive/signals/messages.h"
 #include "pingpong.h"
 
@@ -43,7 +43,7 @@ struct Tables {
 Tables add_tables(lg::AsyncLogWriter& w, int n) {
   Tables t;
   for (int i = 0; i < n; ++i) {
-    lg::TableSpec spec = hdrive::signals::table_spec<hdrive::signals::MeasuredState>();
+    lg::TableSpec spec = hdrive::log::table_spec<hdrive::signals::MeasuredState>();
     spec.name.append(1, '_').append(std::to_string(i));
     t.columns = spec.columns.size();
     t.handles.push_back(w.add_table(spec));

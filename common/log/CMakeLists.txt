@@ -4,5 +4,5 @@ file(GLOB log_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(hdrive_log ${log_sources})
 target_include_directories(hdrive_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(hdrive_log PUBLIC SQLite::SQLite3 Threads::Threads PRIVATE PkgConfig::MATIO ZLIB::ZLIB)
+target_link_libraries(hdrive_log PUBLIC hdrive_signals SQLite::SQLite3 Threads::Threads PRIVATE PkgConfig::MATIO ZLIB::ZLIB)
 hdrive_warnings(hdrive_log)

@@ -1,6 +1,6 @@
 // hdrive log play: publishes a run log onto DDS again, at the run's pace, faster, as fast as
 // possible or stepped, so the dashboard, `hdrive echo` and any DDS tool review a run as if it
-// were live. Every table of a known message type is a topic (signals::RowDecoder reads rows back
+// were live. Every table of a known message type is a topic (log::RowDecoder reads rows back
 // as messages); samples go out in the order of their t.
 #include <algorithm>
 #include <cmath>
@@ -19,7 +19,7 @@
 #include "hdrive/nodes/log_backpressure.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/logger_pacing.h"
-#include "hdrive/signals/log_rows.h"
+#include "hdrive/log/log_rows.h"
 #include "operator_client.h"
 #include "subcommands.h"
 #include "tool_transport.h"
@@ -68,7 +68,7 @@ class TableTrack final : public Track {
 
  private:
   log::TableData table_;
-  signals::RowDecoder<T> decode_;
+  log::RowDecoder<T> decode_;
   const log::ColumnData& t_;
   service::Publisher<T> writer_;
 };

@@ -17,7 +17,7 @@
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/graph_wiring.h"
 #include "hdrive/signals/event_codes.h"
-#include "hdrive/signals/log_rows.h"
+#include "hdrive/log/log_rows.h"
 
 namespace hdrive::services {
 namespace {
@@ -39,7 +39,7 @@ template <typename T>
 class TopicRecorder {
  public:
   TopicRecorder(transport::Participant& p, log::AsyncLogWriter& w, std::size_t ring_rows)
-      : sub_(p), writer_(w), table_(w.add_table(signals::table_spec<T>(), ring_rows)) {}
+      : sub_(p), writer_(w), table_(w.add_table(log::table_spec<T>(), ring_rows)) {}
 
   /// Moves every pending sample into the log; `now` stamps messages without a t field.
   std::size_t drain(double now) {
@@ -55,7 +55,7 @@ class TopicRecorder {
           seen_ = true;
         }
       }
-      (void)writer_.push(table_, signals::to_row(msg, row_, now));
+      (void)writer_.push(table_, log::to_row(msg, row_, now));
       ++rows_;
       if constexpr (std::is_same_v<T, signals::MeasuredState>) newest_ = msg.seq;
     });
@@ -70,7 +70,7 @@ class TopicRecorder {
   service::Subscriber<T> sub_;
   log::AsyncLogWriter& writer_;
   log::TableHandle table_;
-  signals::Row row_{};
+  log::Row row_{};
   std::uint64_t expected_ = 0, gaps_ = 0, rows_ = 0;
   std::optional<std::uint64_t> newest_;
   bool seen_ = false;

@@ -13,7 +13,7 @@
 #include "fuzz_support.h"
 #include "hdrive/nodes/supervisor_node.h"
 #include "hdrive/service/wire.h"
-#include "hdrive/signals/log_rows.h"
+#include "hdrive/log/log_rows.h"
 
 namespace {
 
@@ -68,9 +68,9 @@ void parameter_update(const hdrive_msg_ParameterUpdate& w) {
   if (u.target.view() != std::string_view(w.target) || u.name.view() != std::string_view(w.name)) {
     finding("from_wire changed a text field");
   }
-  hdrive::signals::Row row;
-  const auto cells = hdrive::signals::to_row(u, row, 1.0);
-  if (cells.size() != hdrive::signals::table_spec<hdrive::signals::ParameterUpdate>().columns.size()) {
+  hdrive::log::Row row;
+  const auto cells = hdrive::log::to_row(u, row, 1.0);
+  if (cells.size() != hdrive::log::table_spec<hdrive::signals::ParameterUpdate>().columns.size()) {
     finding("log row width differs from the table");
   }
 }

@@ -1,12 +1,12 @@
 // Writes the log_reader seed (corpus/log_reader/seed-run.db): a tiny run log made by LogWriter
-// with the tables `hdrive log quality` reads, in the logger's schema (signals::table_spec), a
+// with the tables `hdrive log quality` reads, in the logger's schema (log::table_spec), a
 // few rows each and one gap. scripts/fuzz does not need it; it documents where the seed came
 // from. Usage: make_log_seed OUT.db, then shrink it (docs/fuzzing.md "Seeds").
 #include <cstdio>
 #include <exception>
 
 #include "hdrive/log/log_writer.h"
-#include "hdrive/signals/log_rows.h"
+#include "hdrive/log/log_rows.h"
 
 namespace {
 
@@ -14,12 +14,12 @@ using namespace hdrive;
 
 template <typename T, typename F>
 void table(log::LogWriter& w, int rows, F&& fill) {
-  const log::TableHandle h = w.add_table(signals::table_spec<T>());
-  signals::Row row;
+  const log::TableHandle h = w.add_table(log::table_spec<T>());
+  log::Row row;
   for (int k = 0; k < rows; ++k) {
     T msg{};
     fill(msg, k);
-    w.append(h, signals::to_row(msg, row, 0.001 * k));
+    w.append(h, log::to_row(msg, row, 0.001 * k));
   }
 }
 

@@ -1,6 +1,6 @@
 hdrive_gtest(log_tests
   SOURCES test_table_spec.cpp test_log_writer.cpp test_row_ring.cpp test_async_log_writer.cpp
-          test_export.cpp test_storage_failure.cpp
+          test_export.cpp test_storage_failure.cpp test_log_rows.cpp
   LIBS hdrive_log hdrive_runtime SQLite::SQLite3 PkgConfig::MATIO
   LABELS log)
 hdrive_gtest(log_quality_tests SOURCES test_run_quality.cpp LIBS hdrive_log hdrive_signals LABELS log)

@@ -8,7 +8,7 @@
 #include <limits>
 
 #include "hdrive/log/log_writer.h"
-#include "hdrive/signals/log_rows.h"
+#include "hdrive/log/log_rows.h"
 
 int main(int argc, char** argv) {
   using namespace hdrive;
@@ -20,8 +20,8 @@ int main(int argc, char** argv) {
     log::LogWriter w(argv[1]);
     w.set_meta("config", "graph: {rate: 1000}\n");
     w.set_meta("note", "fixture of tests/log/test_mcap_export.py");
-    signals::Row row;
-    const log::TableHandle measured = w.add_table(signals::table_spec<signals::MeasuredState>());
+    log::Row row;
+    const log::TableHandle measured = w.add_table(log::table_spec<signals::MeasuredState>());
     for (int k = 0; k < 50; ++k) {
       signals::MeasuredState m{};
       m.seq = static_cast<signals::u64>(k);
@@ -29,9 +29,9 @@ int main(int argc, char** argv) {
       m.source = signals::PlantSource::sim;
       m.x = 0.3 + 1e-3 * std::sin(0.1 * k);
       m.theta = k == 7 ? std::numeric_limits<double>::quiet_NaN() : 0.01 * k;  // a NaN sample
-      w.append(measured, signals::to_row(m, row));
+      w.append(measured, log::to_row(m, row));
     }
-    const log::TableHandle events = w.add_table(signals::table_spec<signals::Event>());
+    const log::TableHandle events = w.add_table(log::table_spec<signals::Event>());
     const char* texts[] = {"sim: plant source sim active", "supervisor: fault latched: \"tracking\"\nsecond line"};
     for (int k = 0; k < 2; ++k) {
       signals::Event e{};
@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
       e.severity = k ? signals::Severity::error : signals::Severity::info;
       e.code = static_cast<signals::u32>(10 + k);
       e.message.assign(texts[k]);
-      w.append(events, signals::to_row(e, row));
+      w.append(events, log::to_row(e, row));
     }
     w.close();
   } catch (const std::exception& e) {

@@ -1,5 +1,5 @@
 // run_quality on small synthetic runs written with the real log writer and the real topic
-// schemas (signals::table_spec), read back from the SQLite file: every count is known by
+// schemas (log::table_spec), read back from the SQLite file: every count is known by
 // construction, and each scenario is built so that a wrong rule gives a different number.
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include "hdrive/log/log_reader.h"
 #include "hdrive/log/log_writer.h"
 #include "hdrive/log/run_quality.h"
-#include "hdrive/signals/log_rows.h"
+#include "hdrive/log/log_rows.h"
 #include "hdrive/signals/messages.h"
 #include "log_test_util.h"
 
@@ -59,22 +59,22 @@ sg::CurrentCommand command_for(std::uint64_t s, const Scenario& sc) {
 std::string write_run(const TempDir& dir, const Scenario& sc) {
   const std::string path = dir.file("run.db");
   LogWriter w(path);
-  const TableHandle measured = w.add_table(sg::table_spec<sg::MeasuredState>());
-  const TableHandle commands = w.add_table(sg::table_spec<sg::CurrentCommand>());
-  const TableHandle truth = w.add_table(sg::table_spec<sg::PlantTruth>());
-  const TableHandle sup = w.add_table(sg::table_spec<sg::SupervisorTelemetry>());
-  sg::Row row{};
+  const TableHandle measured = w.add_table(table_spec<sg::MeasuredState>());
+  const TableHandle commands = w.add_table(table_spec<sg::CurrentCommand>());
+  const TableHandle truth = w.add_table(table_spec<sg::PlantTruth>());
+  const TableHandle sup = w.add_table(table_spec<sg::SupervisorTelemetry>());
+  Row row{};
   sg::PlantTruth held{};  // what the plant holds (its previous currents for a late command)
   for (std::uint64_t s = 0; s < 5002; ++s) {
     const double t = static_cast<double>(s) / kRate;
     sg::MeasuredState m;
     m.seq = s;
     m.t = t;
-    w.append(measured, sg::to_row(m, row));
+    w.append(measured, to_row(m, row));
     if (s >= 5000) continue;  // the graph stopping: the servo answered up to 4999 only
     const sg::CurrentCommand c = command_for(s, sc);
     const bool answered = !sc.no_answer.count(s);
-    if (answered && sc.with_commands) w.append(commands, sg::to_row(c, row));
+    if (answered && sc.with_commands) w.append(commands, to_row(c, row));
     if (answered && !sc.plant_held_old.count(s)) {
       const bool on = c.enable && s != sc.refused;
       held.i_x = on ? c.i_x : 0.0;
@@ -93,14 +93,14 @@ std::string write_run(const TempDir& dir, const Scenario& sc) {
     // The supervisor's own e_r differs from the plant's truth (3 * e along y): the source is visible.
     st.e_r_x = 0.0;
     st.e_r_y = 3.0 * e;
-    w.append(sup, sg::to_row(st, row));
+    w.append(sup, to_row(st, row));
     if (sc.with_truth) {
       sg::PlantTruth pt = held;
       pt.seq = s;
       pt.t = t;
       pt.r_x = st.r_x_ref + 0.6 * e;  // ||(0.6 e, 0.8 e)|| = e
       pt.r_y = st.r_y_ref - 0.8 * e;
-      w.append(truth, sg::to_row(pt, row));
+      w.append(truth, to_row(pt, row));
     }
   }
   // The servo's zero-current command on its way out repeats the last measured_seq: the first
@@ -109,7 +109,7 @@ std::string write_run(const TempDir& dir, const Scenario& sc) {
   off.seq = 5000;
   off.measured_seq = 4999;
   off.t = 4.999;
-  if (sc.with_commands) w.append(commands, sg::to_row(off, row));
+  if (sc.with_commands) w.append(commands, to_row(off, row));
   w.close();
   return path;
 }

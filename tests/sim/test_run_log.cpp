@@ -13,7 +13,7 @@
 
 #include "hdrive/log/log_reader.h"
 #include "hdrive/log/log_writer.h"
-#include "hdrive/signals/log_rows.h"
+#include "hdrive/log/log_rows.h"
 #include "hdrive/sim/closed_loop.h"
 #include "hdrive/sim/logged_run.h"
 #include "hdrive/sim/run_log.h"
@@ -51,9 +51,9 @@ template <typename T>
 void expect_table_holds(const log::LogReader& reader, const std::vector<SampleRecord>& records, T SampleRecord::*member) {
   const log::TableData table = reader.read(signals::table_name(signals::Reflect<T>::topic));
   ASSERT_EQ(table.rows(), records.size()) << table.topic;
-  signals::Row row{};
+  log::Row row{};
   for (std::size_t k = 0; k < records.size(); ++k) {
-    const auto cells = signals::to_row(records[k].*member, row);
+    const auto cells = log::to_row(records[k].*member, row);
     ASSERT_EQ(cells.size(), table.columns.size());
     for (std::size_t col = 0; col < cells.size(); ++col) {
       const double expected = std::holds_alternative<double>(cells[col]) ? std::get<double>(cells[col])
@@ -227,7 +227,7 @@ TEST(RunSummary, NamesWhatAnIncompleteLogLacks) {
   const fs::path path = temp_log("incomplete.db");
   {
     log::LogWriter writer(path.string());
-    (void)writer.add_table(signals::table_spec<signals::PlantTruth>());
+    (void)writer.add_table(log::table_spec<signals::PlantTruth>());
     writer.close();
   }
   const log::LogReader reader(path.string());

@@ -20,15 +20,15 @@ LoggedRun run_logged(const SimulationConfig& config, const std::string& path, co
   RunLog runlog(writer, options.log);
   // Scheduled parameter changes (issue 13): the parameter_change table, as the graph's logger has it.
   std::optional<log::TableHandle> changes;
-  if (!config.schedule.empty()) changes = writer.add_table(signals::table_spec<signals::ParameterChange>());
-  signals::Row change_row{};
+  if (!config.schedule.empty()) changes = writer.add_table(log::table_spec<signals::ParameterChange>());
+  log::Row change_row{};
   SampleRecord record;
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_progress = wall0;
   while (loop.step(record)) {
     runlog.write(record);
     if (changes) {
-      for (const signals::ParameterChange& c : loop.changes()) writer.append(*changes, signals::to_row(c, change_row));
+      for (const signals::ParameterChange& c : loop.changes()) writer.append(*changes, log::to_row(c, change_row));
     }
     if (options.progress) {
       const auto now = std::chrono::steady_clock::now();

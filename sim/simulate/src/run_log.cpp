@@ -24,17 +24,17 @@ RunLog::RunLog(log::LogWriter& writer, const RunLogOptions& options) : writer_(w
     handles_[i] = writer.add_table(spec);
     return &handles_[i];
   };
-  measured_ = add(0, signals::table_spec<signals::MeasuredState>());
-  setpoint_ = add(1, signals::table_spec<signals::ServoSetpoint>());
-  supervisor_ = add(2, signals::table_spec<signals::SupervisorTelemetry>());
-  servo_ = add(3, signals::table_spec<signals::ServoTelemetry>());
-  command_ = add(4, signals::table_spec<signals::CurrentCommand>());
-  truth_ = add(5, signals::table_spec<signals::PlantTruth>());
+  measured_ = add(0, log::table_spec<signals::MeasuredState>());
+  setpoint_ = add(1, log::table_spec<signals::ServoSetpoint>());
+  supervisor_ = add(2, log::table_spec<signals::SupervisorTelemetry>());
+  servo_ = add(3, log::table_spec<signals::ServoTelemetry>());
+  command_ = add(4, log::table_spec<signals::CurrentCommand>());
+  truth_ = add(5, log::table_spec<signals::PlantTruth>());
 }
 
 template <typename T>
 void RunLog::write_one(const log::TableHandle* table, const T& msg) {
-  if (table != nullptr) writer_.append(*table, signals::to_row(msg, row_));
+  if (table != nullptr) writer_.append(*table, log::to_row(msg, row_));
 }
 
 void RunLog::write_all(const SampleRecord& r) {

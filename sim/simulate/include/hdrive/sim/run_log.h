@@ -8,7 +8,7 @@
 
 #include "hdrive/log/log_writer.h"
 #include "hdrive/sim/closed_loop.h"
-#include "hdrive/signals/log_rows.h"
+#include "hdrive/log/log_rows.h"
 
 namespace hdrive::sim {
 
@@ -40,7 +40,7 @@ class RunLog {
   void write_all(const SampleRecord& record);
 
   log::LogWriter& writer_;
-  signals::Row row_{};
+  log::Row row_{};
   std::uint64_t every_;
   bool last_written_ = false;
   bool wrote_any_ = false;

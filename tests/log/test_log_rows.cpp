@@ -1,11 +1,11 @@
 #include <gtest/gtest.h>
 
-#include "hdrive/signals/log_rows.h"
+#include "hdrive/log/log_rows.h"
 
 namespace {
 
 using namespace hdrive::signals;
-using hdrive::log::ColumnType;
+using namespace hdrive::log;
 
 TEST(LogRows, SpecPutsTFirstAndKeepsIdlOrder) {
   const auto spec = table_spec<ServoTelemetry>();

@@ -1,4 +1,4 @@
-// Messages as log rows: the table schema of a topic and one message as one row, both from the
+// Messages as log rows (the log's view of hdrive/signals messages; signals knows nothing of the log): the table schema of a topic and one message as one row, both from the
 // message's field list, so `hdrive simulate` and the logger service write identical tables.
 // Column order is t first, then the remaining fields in IDL order (the log requires t first).
 #pragma once
@@ -16,25 +16,25 @@
 #include "hdrive/log/value.h"
 #include "hdrive/signals/reflect.h"
 
-namespace hdrive::signals {
+namespace hdrive::log {
 
 template <typename Field>
-constexpr log::ColumnType column_type() {
+constexpr ColumnType column_type() {
   if constexpr (std::is_same_v<Field, double>) {
-    return log::ColumnType::real;
-  } else if constexpr (is_text_v<Field>) {
-    return log::ColumnType::text;
+    return ColumnType::real;
+  } else if constexpr (signals::is_text_v<Field>) {
+    return ColumnType::text;
   } else {
     static_assert(std::is_integral_v<Field> || std::is_enum_v<Field>, "unsupported field type");
-    return log::ColumnType::integer;
+    return ColumnType::integer;
   }
 }
 
 template <typename Field>
-log::Value cell(const Field& field) {
+Value cell(const Field& field) {
   if constexpr (std::is_same_v<Field, double>) {
     return field;
-  } else if constexpr (is_text_v<Field>) {
+  } else if constexpr (signals::is_text_v<Field>) {
     return field.view();
   } else if constexpr (std::is_enum_v<Field>) {
     return static_cast<std::int64_t>(static_cast<std::underlying_type_t<Field>>(field));
@@ -46,11 +46,11 @@ log::Value cell(const Field& field) {
 /// Table schema of message T. Every table starts with t; for messages without a t field
 /// (status, commands) it holds the time the row was recorded (to_row's `t_fallback`).
 template <typename T>
-log::TableSpec table_spec() {
-  log::TableSpec spec{std::string(table_name(Reflect<T>::topic)), {}};
-  spec.columns.push_back({"t", log::ColumnType::real, "s", "time"});
+TableSpec table_spec() {
+  TableSpec spec{std::string(signals::table_name(signals::Reflect<T>::topic)), {}};
+  spec.columns.push_back({"t", ColumnType::real, "s", "time"});
   T probe{};
-  Reflect<T>::visit(probe, [&](const char* name, const char* unit, const char* doc, const auto& f) {
+  signals::Reflect<T>::visit(probe, [&](const char* name, const char* unit, const char* doc, const auto& f) {
     if (std::string_view(name) == "t") {
       spec.columns.front().description = doc;
       return;
@@ -61,15 +61,15 @@ log::TableSpec table_spec() {
   return spec;
 }
 
-using Row = std::array<log::Value, log::kMaxColumns>;
+using Row = std::array<Value, kMaxColumns>;
 
 /// Fills `row` with msg in table_spec<T>() order; returns the used part. `t_fallback` is the
 /// time written for messages without a t field (status, commands: the receive time).
 template <typename T>
-std::span<const log::Value> to_row(const T& msg, Row& row, double t_fallback = 0.0) {
+std::span<const Value> to_row(const T& msg, Row& row, double t_fallback = 0.0) {
   std::size_t n = 1;
   row[0] = t_fallback;
-  Reflect<T>::visit(msg, [&](const char* name, const char*, const char*, const auto& f) {
+  signals::Reflect<T>::visit(msg, [&](const char* name, const char*, const char*, const auto& f) {
     if (std::string_view(name) == "t") {
       row[0] = cell(f);
     } else {
@@ -86,10 +86,10 @@ template <typename T>
 class RowDecoder {
  public:
   /// Throws std::invalid_argument naming the column when `table` lacks one of T's fields.
-  explicit RowDecoder(const log::TableData& table) : table_(&table) {
+  explicit RowDecoder(const TableData& table) : table_(&table) {
     std::size_t n = 0;
     T probe{};
-    Reflect<T>::visit(probe, [&](const char* name, const char*, const char*, const auto&) {
+    signals::Reflect<T>::visit(probe, [&](const char* name, const char*, const char*, const auto&) {
       index_[n++] = index_of(std::string_view(name));
     });
   }
@@ -97,12 +97,12 @@ class RowDecoder {
   [[nodiscard]] T operator()(std::size_t row) const {
     T msg{};
     std::size_t n = 0;
-    Reflect<T>::visit(msg, [&](const char*, const char*, const char*, auto& f) {
-      const log::ColumnData& c = table_->columns[index_[n++]];
+    signals::Reflect<T>::visit(msg, [&](const char*, const char*, const char*, auto& f) {
+      const ColumnData& c = table_->columns[index_[n++]];
       using Field = std::remove_cvref_t<decltype(f)>;
       if constexpr (std::is_same_v<Field, double>) {
         f = c.values[row];
-      } else if constexpr (is_text_v<Field>) {
+      } else if constexpr (signals::is_text_v<Field>) {
         f.assign(c.text[row]);
       } else if constexpr (std::is_enum_v<Field>) {
         f = static_cast<Field>(static_cast<std::underlying_type_t<Field>>(std::llround(c.values[row])));
@@ -119,8 +119,8 @@ class RowDecoder {
       if (table_->columns[i].spec.name == name) return i;
     throw std::invalid_argument("table " + table_->topic + " has no column " + std::string(name));
   }
-  const log::TableData* table_;
-  std::array<std::size_t, log::kMaxColumns> index_{};
+  const TableData* table_;
+  std::array<std::size_t, kMaxColumns> index_{};
 };
 
-}  // namespace hdrive::signals
+}  // namespace hdrive::log
