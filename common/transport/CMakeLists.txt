@@ -31,7 +31,6 @@ add_library(hdrive_transport STATIC
   src/memory_backend.cpp)
 target_include_directories(hdrive_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hdrive_transport PUBLIC hdrive_msg_cyclone PRIVATE hdrive_msg_fastdds fastrtps CycloneDDS::ddsc iceoryx_posh::iceoryx_posh yaml-cpp Threads::Threads)
-# The X-macro field lists of hdrive/signals/messages.h drive the Fast DDS converters (header only;
-# no link to hdrive_signals, which would pull in hdrive_log).
-target_include_directories(hdrive_transport PRIVATE $<TARGET_PROPERTY:hdrive_signals,INTERFACE_INCLUDE_DIRECTORIES>)
+# The X-macro field lists of hdrive/signals/messages.h drive the Fast DDS converters (header only).
+target_link_libraries(hdrive_transport PRIVATE hdrive_signals)
 hdrive_warnings(hdrive_transport)
