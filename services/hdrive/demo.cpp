@@ -13,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "hdrive/runtime/data_dir.h"
+#include "hdrive/runtime/process.h"
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/log/log_reader.h"
 #include "hdrive/log/run_quality.h"
@@ -54,28 +55,16 @@ std::string write_graph_file(const std::string& dir, double duration, bool locks
 }
 
 int run_plots(const std::string& db, const std::string& dir) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const std::string self = executable_dir() + "/hdrive";
-    execl(self.c_str(), self.c_str(), "log", "plot", db.c_str(), "--out", dir.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  if (pid < 0) {
-    std::perror("hdrive demo: cannot start hdrive log plot");
+  runtime::ExitStatus s;
+  try {
+    s = runtime::run({executable_dir() + "/hdrive", "log", "plot", db, "--out", dir});
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hdrive demo: cannot start hdrive log plot: %s\n", e.what());
     return 1;
   }
-  int status = 0;
-  if (waitpid(pid, &status, 0) != pid) {
-    std::perror("hdrive demo: waiting for hdrive log plot");
-    return 1;
-  }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return 0;
-  if (WIFEXITED(status)) {
-    std::fprintf(stderr, "hdrive demo: hdrive log plot exited with code %d%s\n", WEXITSTATUS(status),
-                 WEXITSTATUS(status) == 127 ? " (could not run it)" : "");
-  } else if (WIFSIGNALED(status)) {
-    std::fprintf(stderr, "hdrive demo: hdrive log plot was killed by signal %d\n", WTERMSIG(status));
-  }
+  if (s.success()) return 0;
+  std::fprintf(stderr, "hdrive demo: hdrive log plot ended with %s%s\n", runtime::describe(s).c_str(),
+               s.exited && s.code == 127 ? " (could not run it)" : "");
   return 1;
 }
 

@@ -17,19 +17,16 @@
 #include <stdexcept>
 #include <thread>
 
-#include "hdrive/runtime/stop_signal.h"
 #include "hdrive/runtime/data_dir.h"
+#include "hdrive/runtime/process.h"
 #include "hdrive/runtime/realtime.h"
+#include "hdrive/runtime/stop_signal.h"
 #include "hdrive/transport/roudi.h"
 
 namespace hdrive::tool {
 namespace {
 
-std::string describe_status(int status) {
-  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return std::string("killed by signal ") + strsignal(WTERMSIG(status));
-  return "stopped";
-}
+std::string describe_status(int status) { return runtime::describe(runtime::exit_status(status)); }
 
 }  // namespace
 
@@ -88,16 +85,11 @@ std::vector<int> loop_cpus(const service::DeploymentConfig& d, const std::string
 }  // namespace
 
 void Launcher::spawn(Child& c, const std::vector<std::string>& argv) {
-  int fds[2];
-  if (pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-  if (pid == 0) {
-    dup2(fds[1], STDOUT_FILENO);
-    dup2(fds[1], STDERR_FILENO);
-    close(fds[0]);
-    close(fds[1]);
-    setpgid(0, 0);  // Ctrl-C reaches the launcher only; it stops the children in order
+  runtime::SpawnOptions options;
+  options.capture = true;
+  options.own_process_group = true;  // Ctrl-C reaches the launcher only; it stops the children in order
+  options.env = c.env;
+  options.in_child = [&] {
     // Children start with SCHED_OTHER whatever the launcher runs with (chrt): services set their
     // loop thread only. RouDi gets FIFO above the loops, off the loop CPU, where permitted:
     // iceoryx 2.0's discovery locks each publisher port's (non-PI) mutex that publish() takes
@@ -110,18 +102,11 @@ void Launcher::spawn(Child& c, const std::vector<std::string>& argv) {
       (void)sched_setscheduler(0, SCHED_OTHER, &normal);
       if (!housekeeping_.empty()) pin_process(housekeeping_);
     }
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    for (const auto& e : c.env) putenv(const_cast<char*>(e.c_str()));  // the child's copy of the strings
-    execv(args[0], args.data());
-    std::fprintf(stderr, "cannot run %s: %s\n", args[0], std::strerror(errno));
-    _exit(127);
-  }
-  close(fds[1]);
-  fcntl(fds[0], F_SETFL, O_NONBLOCK);
-  c.pid = pid;
-  c.out_fd = fds[0];
+  };
+  const runtime::Spawned s = runtime::spawn(argv, options);
+  fcntl(s.out_fd, F_SETFL, O_NONBLOCK);
+  c.pid = s.pid;
+  c.out_fd = s.out_fd;
   c.running = true;
 }
 

@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 
 #include "hdrive/runtime/data_dir.h"
+#include "hdrive/runtime/process.h"
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/log/csv_export.h"
 #include "hdrive/log/log_reader.h"
@@ -100,22 +101,12 @@ int plot(int argc, const char* const* argv) {
     std::fprintf(stderr, "hdrive log plot: no spectrum.png: %s\n", e.what());
     spectrum_csv.clear();
   }
-  const pid_t pid = fork();
-  if (pid == 0) {
-    // Debian's interpreter has python3-matplotlib; a python3 earlier on PATH (pyenv, venv) may not.
-    const char* python = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
-    if (spectrum_csv.empty()) {
-      execlp(python, python, script.c_str(), file.c_str(), "--out", out.c_str(), static_cast<char*>(nullptr));
-    } else {
-      execlp(python, python, script.c_str(), file.c_str(), "--out", out.c_str(), "--spectrum",
-             spectrum_csv.c_str(), static_cast<char*>(nullptr));
-    }
-    std::perror("hdrive log plot: cannot run python3");
-    _exit(127);
-  }
-  int status = 0;
-  if (pid < 0 || waitpid(pid, &status, 0) < 0) throw std::runtime_error("cannot start python3");
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+  // Debian's interpreter has python3-matplotlib; a python3 earlier on PATH (pyenv, venv) may not.
+  const char* python = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
+  std::vector<std::string> command{python, script, file, "--out", out};
+  if (!spectrum_csv.empty()) command.insert(command.end(), {"--spectrum", spectrum_csv});
+  const runtime::ExitStatus s = runtime::run(command);
+  return s.exited ? s.code : 1;
 }
 
 int quality(int argc, const char* const* argv) {

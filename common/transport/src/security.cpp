@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "hdrive/runtime/process.h"
 #include "hdrive/transport/participant.h"
 
 namespace hdrive::transport {
@@ -65,37 +66,14 @@ SecurityFiles security_files(const SecurityConfig& s) {
 }
 
 int run_program(const std::vector<std::string>& argv, std::string* output) {
-  int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) return -1;
-  const pid_t pid = fork();
-  if (pid < 0) {
-    close(fds[0]);
-    close(fds[1]);
+  std::string out;
+  try {
+    const runtime::ExitStatus s = runtime::run(argv, &out);
+    if (output != nullptr) *output = out;
+    return s.exited ? s.code : -1;
+  } catch (const std::runtime_error&) {
     return -1;
   }
-  if (pid == 0) {
-    dup2(fds[1], STDOUT_FILENO);
-    dup2(fds[1], STDERR_FILENO);
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execv(args[0], args.data());
-    _exit(127);
-  }
-  close(fds[1]);
-  std::string out;
-  char buf[4096];
-  for (;;) {
-    const ssize_t n = read(fds[0], buf, sizeof buf);
-    if (n > 0) out.append(buf, static_cast<std::size_t>(n));
-    else if (n == 0 || errno != EINTR) break;
-  }
-  close(fds[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (output != nullptr) *output = out;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 void check_security_files(const SecurityFiles& f) {
