@@ -21,6 +21,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include "fast_detail.h"
+#include "hdrive/transport/domain_ports.h"
 #include "hdrive/transport/security.h"
 
 namespace hdrive::transport::detail::fast {
@@ -30,9 +31,7 @@ namespace {
 using eprosima::fastrtps::rtps::IPLocator;
 using eprosima::fastrtps::rtps::Locator_t;
 
-constexpr std::uint32_t kPortBase = 7400;    // RTPS well-known ports (same formula as Cyclone)
-constexpr std::uint32_t kDomainGain = 250;
-constexpr std::uint32_t kMetaUnicastOffset = 10;
+constexpr std::uint32_t kMetaUnicastOffset = 10;  // RTPS well-known ports within the domain's block (domain_ports.h)
 constexpr std::uint32_t kParticipantGain = 2;
 constexpr std::uint32_t kPeerIndices = 16;   // participant indices probed per peer (0..15)
 
@@ -91,13 +90,14 @@ dds::DomainParticipantQos participant_qos(const TransportConfig& c, bool shm) {
   q.transport().user_transports.push_back(udp);
   if (shm) q.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
 
-  const std::uint32_t meta_base = kPortBase + kDomainGain * c.domain + kMetaUnicastOffset;
+  const auto block = static_cast<std::uint32_t>(domain_port_range(static_cast<int>(c.domain)).first);
+  const std::uint32_t meta_base = block + kMetaUnicastOffset;
   if (!c.multicast) {
     // A unicast metatraffic locator disables the default multicast ones; port 0 = the
     // well-known port of this participant's index.
     builtin.metatrafficUnicastLocatorList.push_back(udp_locator(local.empty() ? "0.0.0.0" : local, 0));
   } else if (!c.peers.empty()) {
-    builtin.initialPeersList.push_back(udp_locator("239.255.0.1", kPortBase + kDomainGain * c.domain));
+    builtin.initialPeersList.push_back(udp_locator("239.255.0.1", block));
   }
   for (const std::string& peer : c.peers) {
     const std::string a = ipv4_of(peer, false);
