@@ -230,7 +230,11 @@ int dashboard(int argc, const char* const* argv) {
                {"telemetry_batch", view.telemetry_batches},
                {"history", rows},
                {"events", json(view.events)},
-               {"acks", json(view.acks)}};
+               {"acks", json(view.acks)},
+               // The enumerations' names from signals/enums.h, so the page holds no copy of them.
+               {"names", {{"lifecycle", signals::kLifecycleNames},
+                          {"supervisor_state", signals::kSupervisorStateNames},
+                          {"severity", signals::kSeverityNames}}}};
     return std::vector<Message>{text(hello), text(status_json())};
   };
   handlers.on_message = [&](std::uint64_t client, WsProtocol protocol, const std::string& body) {
@@ -330,7 +334,7 @@ int dashboard(int argc, const char* const* argv) {
         a["error"] = "no supervisor answered within " + std::to_string(ack_timeout) + " s";
       } else if (const auto ack = client.send(r->kind, r->argument, wait)) {
         a["accepted"] = ack->accepted;
-        a["state"] = nodes::state_name(ack->state);
+        a["state"] = signals::name_of(ack->state);
         a["reason"] = std::string(ack->reason.view());
       } else {
         a["accepted"] = false;

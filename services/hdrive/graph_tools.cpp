@@ -42,16 +42,8 @@ cli::ParseOutcome parse_rest(cli::ArgParser& p, const std::vector<std::string>& 
 
 namespace {
 
-const char* lifecycle_name(signals::Lifecycle l) {
-  switch (l) {
-    case signals::Lifecycle::unconfigured: return "unconfigured";
-    case signals::Lifecycle::inactive: return "inactive";
-    case signals::Lifecycle::active: return "active";
-    case signals::Lifecycle::fault: return "FAULT";
-    case signals::Lifecycle::finalized: return "finalized";
-  }
-  return "?";
-}
+// A fault stands out in the table.
+const char* lifecycle_name(signals::Lifecycle l) { return l == signals::Lifecycle::fault ? "FAULT" : signals::name_of(l); }
 
 template <typename Field>
 void print_field(const char* name, const char* unit, const Field& f) {

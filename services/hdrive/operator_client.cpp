@@ -13,11 +13,7 @@ namespace hdrive::tool {
 using namespace std::chrono;
 
 std::optional<signals::CommandKind> command_kind(const std::string& name) {
-  using K = signals::CommandKind;
-  for (K k : {K::enable, K::disable, K::hold, K::start, K::stop, K::estop, K::reset, K::select_plant}) {
-    if (name == nodes::command_name(k)) return k;
-  }
-  return std::nullopt;
+  return signals::enum_from_name<signals::CommandKind>(name);
 }
 
 OperatorClient::OperatorClient(transport::Participant& participant)

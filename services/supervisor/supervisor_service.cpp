@@ -91,7 +91,7 @@ void handle_commands(SupervisorIo& io, nodes::SupervisorNode& node, service::Ser
     }
     std::fprintf(stderr, "hdrive-supervisor: command %llu from %u: %s\n",
                  static_cast<unsigned long long>(c.command_id), c.client_id, std::string(ack.reason.view()).c_str());
-    ctx.status->set_detail(nodes::state_name(node.state()));
+    ctx.status->set_detail(signals::name_of(node.state()));
   });
 }
 
@@ -141,7 +141,7 @@ int run_supervisor(service::ServiceContext& ctx) {
                                        period));
 
   if (!service::await_wiring(ctx)) return 0;
-  ctx.status->set_detail(nodes::state_name(node.state()));
+  ctx.status->set_detail(signals::name_of(node.state()));
   runtime::LoopStats stats(period);
   signals::MeasuredState m;
   const double timeout_s = duration<double>(sample_timeout).count();
@@ -171,7 +171,7 @@ int run_supervisor(service::ServiceContext& ctx) {
       if (node.take_swap_completed()) {
         ctx.status->post_event(signals::Severity::info, signals::code(signals::EventCode::plant_feeds), feeds_message(m.source), m.t);
         std::fprintf(stderr, "hdrive-supervisor: plant source %s feeds the loop from seq %llu (x %.4f, y1 %.4f, y2 %.4f m)\n",
-                     nodes::plant_source_name(m.source), static_cast<unsigned long long>(m.seq), m.x, m.y1, m.y2);
+                     signals::name_of(m.source), static_cast<unsigned long long>(m.seq), m.x, m.y1, m.y2);
       }
       io.setpoints.publish(out.setpoint);
       io.telemetry.publish(out.telemetry);
@@ -207,7 +207,7 @@ int run_supervisor(service::ServiceContext& ctx) {
     }
     if (node.state() != last_state) {
       last_state = node.state();
-      ctx.status->set_detail(nodes::state_name(last_state));
+      ctx.status->set_detail(signals::name_of(last_state));
       if (last_state == signals::SupervisorState::fault) {
         ctx.status->set_fault(signals::code(signals::EventCode::supervisor_fault), "supervisor fault latched (see hdrive/event); send reset");
         // The cause in the event itself: the log of a run that faulted must say why.
@@ -215,7 +215,7 @@ int run_supervisor(service::ServiceContext& ctx) {
         std::snprintf(message, sizeof message, "fault latched: %s", node.fault_reason().c_str());
         ctx.status->post_event(signals::Severity::error, signals::code(signals::EventCode::supervisor_fault), message, m.t);
       } else {
-        ctx.status->set_fault(0, nodes::state_name(last_state));
+        ctx.status->set_fault(0, signals::name_of(last_state));
       }
     }
   }

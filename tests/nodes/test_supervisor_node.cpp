@@ -89,7 +89,7 @@ void expect_refused(const signals::CommandAck& ack, SupervisorState state, const
   EXPECT_EQ(ack.state, state);
   const std::string reason(ack.reason.view());
   EXPECT_NE(reason.find("refused"), std::string::npos) << reason;
-  EXPECT_NE(reason.find(state_name(state)), std::string::npos) << "reason names the state: " << reason;
+  EXPECT_NE(reason.find(signals::name_of(state)), std::string::npos) << "reason names the state: " << reason;
   EXPECT_NE(reason.find(must_contain), std::string::npos) << reason;
 }
 
@@ -322,7 +322,7 @@ TEST_F(Supervisor, StopAndHoldFromRunningLatchTheMeasuredPosition) {
     ASSERT_TRUE(n.handle(cmd(CommandKind::start, "constant")).accepted);
     (void)n.on_sample(sample(k++, q));
     const auto ack = n.handle(cmd(kind));
-    EXPECT_TRUE(ack.accepted) << command_name(kind);
+    EXPECT_TRUE(ack.accepted) << signals::name_of(kind);
     EXPECT_EQ(n.state(), SupervisorState::hold);
     EXPECT_FALSE(n.experiment().has_value());
     const Vec3 moved = q + Vec3{-0.01, 0.01, 0.0};
@@ -476,7 +476,7 @@ TEST_F(Supervisor, UnknownPlantsAndUnknownKindsAreRefused) {
   EXPECT_FALSE(ack.accepted);
   EXPECT_NE(std::string(ack.reason.view()).find("99"), std::string::npos) << ack.reason.view();
   EXPECT_EQ(node.state(), SupervisorState::idle);
-  EXPECT_STREQ(command_name(static_cast<CommandKind>(99)), "unknown");
+  EXPECT_STREQ(signals::name_of(static_cast<CommandKind>(99)), "unknown");
 }
 
 TEST_F(Supervisor, NonFiniteSampleFaultsOnlyWhileEnabled) {
@@ -555,10 +555,10 @@ TEST_F(Supervisor, CycleCountersAdvanceOnEverySample) {
 
 TEST(SupervisorNames, EveryKindAndStateHasAName) {
   for (int kind = 0; kind <= static_cast<int>(CommandKind::select_plant); ++kind) {
-    EXPECT_STRNE(command_name(static_cast<CommandKind>(kind)), "unknown") << kind;
+    EXPECT_STRNE(signals::name_of(static_cast<CommandKind>(kind)), "unknown") << kind;
   }
   for (int s = 0; s <= static_cast<int>(SupervisorState::fault); ++s) {
-    EXPECT_STRNE(state_name(static_cast<SupervisorState>(s)), "unknown") << s;
+    EXPECT_STRNE(signals::name_of(static_cast<SupervisorState>(s)), "unknown") << s;
   }
 }
 

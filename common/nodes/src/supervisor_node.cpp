@@ -55,43 +55,10 @@ signals::OperatorCommand operator_command(signals::CommandKind kind, const std::
   return c;
 }
 
-const char* command_name(CommandKind kind) {
-  switch (kind) {
-    case CommandKind::enable: return "enable";
-    case CommandKind::disable: return "disable";
-    case CommandKind::hold: return "hold";
-    case CommandKind::start: return "start";
-    case CommandKind::stop: return "stop";
-    case CommandKind::estop: return "estop";
-    case CommandKind::reset: return "reset";
-    case CommandKind::select_plant: return "select-plant";
-  }
-  return "unknown";
-}
-
 std::optional<signals::PlantSource> plant_source_from_name(std::string_view name) {
-  if (name == "sim") return signals::PlantSource::sim;
-  if (name == "hardware" || name == "bridge") return signals::PlantSource::hardware;
-  return std::nullopt;
-}
-
-const char* plant_source_name(signals::PlantSource source) {
-  switch (source) {
-    case signals::PlantSource::none: return "none";
-    case signals::PlantSource::sim: return "sim";
-    case signals::PlantSource::hardware: return "hardware";
-  }
-  return "unknown";
-}
-
-const char* state_name(SupervisorState state) {
-  switch (state) {
-    case SupervisorState::idle: return "idle";
-    case SupervisorState::hold: return "hold";
-    case SupervisorState::running: return "running";
-    case SupervisorState::fault: return "fault";
-  }
-  return "unknown";
+  if (name == "bridge") return signals::PlantSource::hardware;  // the hardware source's other name
+  const auto s = signals::enum_from_name<signals::PlantSource>(name);
+  return s == signals::PlantSource::none ? std::nullopt : s;
 }
 
 tuning::ParamValues supervisor_params(const SupervisorNodeConfig& c) {
@@ -208,7 +175,7 @@ signals::CommandAck SupervisorNode::handle(const signals::OperatorCommand& c) {
   auto refuse = [&](const std::string& why) {
     ack.accepted = false;
     ack.state = state_;
-    ack.reason.assign(std::string(command_name(c.kind)) + " refused in state " + state_name(state_) +
+    ack.reason.assign(std::string(signals::name_of(c.kind)) + " refused in state " + signals::name_of(state_) +
                       ": " + why);
     return ack;
   };
@@ -218,7 +185,7 @@ signals::CommandAck SupervisorNode::handle(const signals::OperatorCommand& c) {
       if (state_ == SupervisorState::fault) return refuse("a fault is latched (" + fault_reason_ + "); send reset first");
       if (state_ != SupervisorState::idle) return refuse("already enabled");
       if (swap_pending_) {
-        return refuse(std::string("no sample from the newly selected plant source (") + plant_source_name(source_) + ") yet");
+        return refuse(std::string("no sample from the newly selected plant source (") + signals::name_of(source_) + ") yet");
       }
       enter_hold();
       break;
@@ -259,7 +226,7 @@ signals::CommandAck SupervisorNode::handle(const signals::OperatorCommand& c) {
       if (*source == source_) {
         ack.accepted = true;
         ack.state = state_;
-        ack.reason.assign(std::string("select-plant: ") + plant_source_name(source_) + " is already the plant source");
+        ack.reason.assign(std::string("select-plant: ") + signals::name_of(source_) + " is already the plant source");
         return ack;
       }
       source_ = *source;
@@ -269,7 +236,7 @@ signals::CommandAck SupervisorNode::handle(const signals::OperatorCommand& c) {
       swap_completed_ = false;
       ack.accepted = true;
       ack.state = state_;
-      ack.reason.assign(std::string("select-plant done: ") + plant_source_name(source_) +
+      ack.reason.assign(std::string("select-plant done: ") + signals::name_of(source_) +
                         " selected, amplifiers off; enable once its first sample arrived");
       return ack;
     }
@@ -278,7 +245,7 @@ signals::CommandAck SupervisorNode::handle(const signals::OperatorCommand& c) {
   }
   ack.accepted = true;
   ack.state = state_;
-  ack.reason.assign(std::string(command_name(c.kind)) + " done, state " + state_name(state_));
+  ack.reason.assign(std::string(signals::name_of(c.kind)) + " done, state " + signals::name_of(state_));
   return ack;
 }
 

@@ -12,9 +12,8 @@ const PLOTS = [
 ];
 const COLORS = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b"];
 const KEEP_S = 600;           // what the page keeps, the longest window
-const LIFECYCLE = ["unconfigured", "inactive", "active", "FAULT", "finalized"];
-const SUPERVISOR = ["idle", "hold", "running", "fault"];
-const SEVERITY = ["info", "warning", "error", "fatal"];
+// Enumeration names: the server's (signals/enums.h), from its hello message.
+let LIFECYCLE = [], SUPERVISOR = [], SEVERITY = [];
 
 const state = {
   fields: [], index: {},       // telemetry field names, name -> column
@@ -265,6 +264,9 @@ function connect() {
     const m = JSON.parse(ev.data);
     switch (m.type) {
       case "hello":
+        LIFECYCLE = m.names.lifecycle.map((n) => (n === "fault" ? "FAULT" : n));
+        SUPERVISOR = m.names.supervisor_state;
+        SEVERITY = m.names.severity;
         state.fields = m.telemetry_fields.map((f) => f.name);
         state.index = Object.fromEntries(state.fields.map((n, i) => [n, i]));
         state.cols = state.fields.map(() => []);

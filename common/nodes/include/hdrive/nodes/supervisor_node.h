@@ -224,12 +224,8 @@ class SupervisorNode {
   bool swap_completed_ = false;  // the first sample of the new source arrived, not yet reported
 };
 
-/// "sim" / "hardware" (also "bridge") -> source; nullopt for another name.
+/// "sim" / "hardware" (also "bridge") -> source; nullopt for another name. Names of states,
+/// sources and command kinds: signals::name_of (signals/enums.h).
 [[nodiscard]] std::optional<signals::PlantSource> plant_source_from_name(std::string_view name);
-[[nodiscard]] const char* plant_source_name(signals::PlantSource source);
-
-/// "enable", "start", ...: the operator-facing name of a command kind.
-[[nodiscard]] const char* command_name(signals::CommandKind kind);
-[[nodiscard]] const char* state_name(signals::SupervisorState state);
 
 }  // namespace hdrive::nodes
