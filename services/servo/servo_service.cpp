@@ -61,17 +61,6 @@ void collect_setpoints(ServoIo& io, SetpointIntake& intake, service::StatusRepor
   }
 }
 
-/// A set-point whose positions lie outside the travel the supervisor allows (|r_x|, |r_y| up to
-/// travel_limit about the machine centre, machine_coordinates.h) cannot come from a healthy
-/// supervisor: the servo refuses it (treats it as invalid and holds) instead of driving there.
-/// Non-finite set-points are refused by ServoNode itself; huge feed-forward is clipped there.
-bool within_travel(const signals::ServoSetpoint& s, const nodes::SupervisorNodeConfig& limits) {
-  const MachineGeometry& g = limits.controller.geometry;
-  const double bound = limits.travel_limit;
-  auto inside = [&](double v, double centre) { return std::abs(v - centre) <= bound; };  // false for NaN
-  return inside(s.x_pos, g.x_centre) && inside(s.y1_pos, g.y_centre) && inside(s.y2_pos, g.y_centre);
-}
-
 /// The limit the servo's current limit may never exceed (tuning rule above_hardware_limit): the
 /// simulated amplifier's when the graph has the simulator, the bridge configuration's clamp
 /// (safety.current_limit) when it has the bridge, the lower of both when it has both.
@@ -136,16 +125,13 @@ int run_servo(service::ServiceContext& ctx) {
     last_good = start;
     if (with_supervisor) collect_setpoints(io, setpoint_intake, *ctx.status, m.seq, setpoint_wait, setpoints);
     const signals::ServoSetpoint* sp = setpoints.select(m.seq);
-    signals::ServoSetpoint used = sp != nullptr ? *sp : signals::ServoSetpoint{};
-    const bool refuse = sp != nullptr && sp->valid && !within_travel(*sp, limits);
-    if (refuse) used.valid = false;  // hold where the rig is
-    if (refuse && !refusing) {
-      ctx.status->post_event(signals::Severity::error, signals::code(signals::EventCode::setpoint_beyond_travel), "set-point outside the travel limit refused: holding", m.t);
-    }
-    refusing = refuse;
     schedule.apply_due(node, m.seq, m.t, [&](const tuning::Applied& a) { param_server.scheduled(a); });
     param_server.at_boundary(m.seq, m.t, node.params(), apply_tuning);
-    const auto out = node.on_sample(m, sp != nullptr ? &used : nullptr);
+    const auto out = node.on_sample(m, sp);
+    if (node.refusing_travel() && !refusing) {
+      ctx.status->post_event(signals::Severity::error, signals::code(signals::EventCode::setpoint_beyond_travel), "set-point outside the travel limit refused: holding", m.t);
+    }
+    refusing = node.refusing_travel();
     if (!node.faulted()) measured.accepted(m, from, start);
     last_command_seq = out.command.seq;
     io.commands.publish(out.command);

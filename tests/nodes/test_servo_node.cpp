@@ -151,6 +151,33 @@ TEST(ServoNode, InvalidOrNonFiniteSetpointHolds) {
   }
 }
 
+// A set-point beyond the supervisor's travel (travel_limit about the machine centre) holds where
+// the rig is, in the servo itself (so hdrive simulate and the graph refuse alike); the ideal mode,
+// which never drives to the positions, passes it.
+TEST(ServoNode, SetpointBeyondTheTravelHolds) {
+  const MachineGeometry g{};
+  const double limit = ServoNodeConfig{}.travel_limit;
+  for (const auto& [dx, dy] : {std::pair{limit + 1e-3, 0.0}, std::pair{0.0, -limit - 1e-3}}) {
+    Driven d;
+    d.run(5);
+    const auto far = setpoint(d.seq, g.x_centre + dx, g.y_centre + dy);
+    const auto out = d.servo.on_sample(measured(d.seq++), &far);
+    EXPECT_TRUE(d.servo.refusing_travel());
+    EXPECT_TRUE(d.servo.holding());
+    EXPECT_TRUE(out.command.enable);
+    EXPECT_EQ(out.telemetry.e_x, 0.0) << "holds where it is";
+    const auto near = setpoint(d.seq, g.x_centre + limit - 1e-3, g.y_centre);
+    (void)d.servo.on_sample(measured(d.seq++), &near);
+    EXPECT_FALSE(d.servo.refusing_travel()) << "just inside the travel is served";
+    EXPECT_FALSE(d.servo.holding());
+  }
+  ServoNode ideal{config(ServoMode::ideal)};
+  const auto far = setpoint(0, g.x_centre + 2.0 * limit, g.y_centre, 0.5);
+  const auto out = ideal.on_sample(measured(0), &far);
+  EXPECT_FALSE(ideal.refusing_travel());
+  EXPECT_EQ(out.command.i_x, 0.5) << "the ideal mode passes the feed-forward";
+}
+
 TEST(ServoNode, NonFiniteSampleFaultsWithZeroCurrent) {
   for (int field = 0; field < 9; ++field) {
     Driven d;

@@ -83,8 +83,18 @@ ServoNodeOutput ServoNode::zero_output(std::uint32_t status) const {
   return out;
 }
 
+bool ServoNode::within_travel(const signals::ServoSetpoint& sp) const {
+  // Only where the positions are servoed: the ideal mode passes the feed-forward and never drives
+  // to them (a direct-drive law's set-point positions are not targets).
+  if (config_.mode != ServoMode::vimfc) return true;
+  const double bound = config_.travel_limit;
+  auto inside = [&](double v, double centre) { return std::abs(v - centre) <= bound; };  // false for NaN
+  return inside(sp.x_pos, config_.geometry.x_centre) && inside(sp.y1_pos, config_.geometry.y_centre) &&
+         inside(sp.y2_pos, config_.geometry.y_centre);
+}
+
 bool ServoNode::setpoint_usable(const signals::MeasuredState& m, const signals::ServoSetpoint* sp) const {
-  if (sp == nullptr || !sp->valid || !signals::all_finite(*sp)) return false;
+  if (sp == nullptr || !sp->valid || !signals::all_finite(*sp) || !within_travel(*sp)) return false;
   if (sp->measured_seq > m.seq) return false;
   // A feed-forward far beyond anything the amplifiers can give is a broken set-point, not a
   // saturating one: hold instead of driving the rig at the current limit.
@@ -106,6 +116,7 @@ ServoNodeOutput ServoNode::on_missing_sample() {
 
 ServoNodeOutput ServoNode::on_sample(const signals::MeasuredState& m, const signals::ServoSetpoint* sp) {
   ++cycle_;
+  travel_refused_ = sp != nullptr && sp->valid && !within_travel(*sp);
   // Another source is adopted only while nothing drives: servo disabled and set-point disabling.
   const bool other_source = source_ && m.source != *source_;
   const bool adopt = other_source && !enabled_ && (sp == nullptr || !sp->enable);

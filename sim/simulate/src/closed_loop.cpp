@@ -110,6 +110,10 @@ nodes::ServoNodeConfig servo_node_config(const SimulationConfig& c) {
   s.loop.current_limit = sim_node_config(c).current_limit;
   s.mode = uses_servo_loops(c.controller) ? nodes::ServoMode::vimfc : nodes::ServoMode::ideal;
   s.feed_forward_scale = c.feed_forward_scale;
+  // The supervisor's travel: a set-point beyond it is refused by the servo too (servo_node.h).
+  const nodes::SupervisorNodeConfig sup = supervisor_node_config(c);
+  s.travel_limit = sup.travel_limit;
+  s.geometry = sup.controller.geometry;
   return s;
 }
 

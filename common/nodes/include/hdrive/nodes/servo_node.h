@@ -46,6 +46,12 @@ struct ServoNodeConfig {
   ServoMode mode = ServoMode::vimfc;
   int setpoint_timeout = 20;  ///< samples after which a set-point is stale
   double feed_forward_scale = 1.0;  ///< share of the set-point's feed-forward added in mode vimfc, [0, 1]
+  /// A set-point whose positions lie beyond this about the machine centre (|r_x|, |r_y|, the
+  /// supervisor's own travel_limit, machine_coordinates.h) cannot come from a healthy supervisor:
+  /// refused, the servo holds where the rig is (refusing_travel()). Mode vimfc only: the ideal
+  /// mode never drives to the positions. [m]
+  double travel_limit = 0.35;
+  MachineGeometry geometry{};  ///< the machine centre the travel is measured from
 };
 
 struct ServoNodeOutput {
@@ -93,6 +99,9 @@ class ServoNode {
 
   [[nodiscard]] bool faulted() const { return fault_; }
   [[nodiscard]] bool holding() const { return holding_; }
+  /// The last sample's set-point was refused for lying outside the travel (the service reports
+  /// the first of a run of them).
+  [[nodiscard]] bool refusing_travel() const { return travel_refused_; }
   /// The plant source the servo follows (none before the first valid sample).
   [[nodiscard]] signals::PlantSource source() const { return source_.value_or(signals::PlantSource::none); }
 
@@ -112,7 +121,10 @@ class ServoNode {
   bool fault_ = false;
   bool enabled_ = false;
   bool holding_ = false;
+  bool travel_refused_ = false;
   MachinePosition hold_position_{};
+  /// The set-point's positions lie within the travel (false for NaN).
+  [[nodiscard]] bool within_travel(const signals::ServoSetpoint& sp) const;
 };
 
 }  // namespace hdrive::nodes
