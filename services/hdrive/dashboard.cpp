@@ -22,10 +22,10 @@
 
 #include "dashboard_foxglove.h"
 #include "dashboard_server.h"
-#include "hdrive/runtime/data_dir.h"
 #include "hdrive/cli/arg_parser.h"
-#include "hdrive/runtime/stop_signal.h"
 #include "hdrive/nodes/supervisor_node.h"
+#include "hdrive/runtime/data_dir.h"
+#include "hdrive/runtime/stop_signal.h"
 #include "hdrive/service/deployment.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/signals/event_codes.h"

@@ -12,13 +12,13 @@
 #include <sys/wait.h>
 #include <yaml-cpp/yaml.h>
 
-#include "hdrive/runtime/data_dir.h"
-#include "hdrive/runtime/process.h"
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/log/log_reader.h"
 #include "hdrive/log/run_quality.h"
-#include "hdrive/runtime/stop_signal.h"
+#include "hdrive/runtime/data_dir.h"
 #include "hdrive/runtime/periodic_timer.h"
+#include "hdrive/runtime/process.h"
+#include "hdrive/runtime/stop_signal.h"
 #include "hdrive/service/deployment.h"
 #include "hdrive/sim/run_summary.h"
 #include "launcher.h"
@@ -57,7 +57,7 @@ std::string write_graph_file(const std::string& dir, double duration, bool locks
 int run_plots(const std::string& db, const std::string& dir) {
   runtime::ExitStatus s;
   try {
-    s = runtime::run({executable_dir() + "/hdrive", "log", "plot", db, "--out", dir});
+    s = runtime::run({runtime::executable_dir() + "/hdrive", "log", "plot", db, "--out", dir});
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hdrive demo: cannot start hdrive log plot: %s\n", e.what());
     return 1;
@@ -168,7 +168,7 @@ int demo(int argc, const char* const* argv) {
   std::printf("hdrive demo: %s %s experiment, %.1f s, graph %s\n", lockstep ? "lockstep" : "real-time",
               experiment.c_str(), duration, graph.c_str());
   const double wall0 = runtime::monotonic_now();
-  Launcher launcher(d, {graph, forwarded, executable_dir(), 5.0});
+  Launcher launcher(d, {graph, forwarded, runtime::executable_dir(), 5.0});
   launcher.start();
   int graph_code = 0;
   std::thread supervisor([&] { graph_code = launcher.supervise(); });

@@ -6,8 +6,9 @@
 #include <thread>
 
 #include "hdrive/cli/arg_parser.h"
-#include "hdrive/runtime/stop_signal.h"
 #include "hdrive/nodes/supervisor_node.h"
+#include "hdrive/runtime/data_dir.h"
+#include "hdrive/runtime/stop_signal.h"
 #include "hdrive/service/deployment.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/signals/event_codes.h"
@@ -117,7 +118,7 @@ int launch(int argc, const char* const* argv) {
     return 2;
   }
   runtime::install_stop_handlers();
-  LaunchOptions options{file, forwarded, executable_dir(), 5.0, host};
+  LaunchOptions options{file, forwarded, runtime::executable_dir(), 5.0, host};
   Launcher launcher(d, options);
   try {
     launcher.start();

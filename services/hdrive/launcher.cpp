@@ -30,12 +30,13 @@ std::string describe_status(int status) { return runtime::describe(runtime::exit
 
 }  // namespace
 
-std::string executable_dir() { return runtime::executable_dir(); }
-
 std::string roudi_config_path() {
-  const auto dir = runtime::find_data_dir(std::getenv("HDRIVE_DATA_DIR"), runtime::executable_dir());
-  const std::string p = dir ? *dir + "/deploy/roudi.toml" : "";
-  return !p.empty() && std::filesystem::exists(p) ? p : "";
+  try {
+    const std::string p = runtime::data_path("deploy/roudi.toml");
+    return std::filesystem::exists(p) ? p : "";
+  } catch (const std::runtime_error&) {  // no data folder: the caller says RouDi's config is missing
+    return "";
+  }
 }
 
 Launcher::Launcher(service::DeploymentConfig deployment, LaunchOptions options)

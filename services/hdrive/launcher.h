@@ -79,9 +79,7 @@ class Launcher {
 /// The log file of the graph restarted for the n-th time: run.db -> run.restart-n.db.
 [[nodiscard]] std::string restart_log_path(const std::string& log_path, int n);
 
-/// Directory of the running executable (for sibling binaries).
-[[nodiscard]] std::string executable_dir();
-/// Locates deploy/roudi.toml (source tree), or "" when absent.
+/// Locates the data folder's deploy/roudi.toml (runtime/data_dir.h), or "" when absent.
 [[nodiscard]] std::string roudi_config_path();
 
 }  // namespace hdrive::tool

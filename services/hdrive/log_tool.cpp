@@ -9,14 +9,14 @@
 #include <unistd.h>
 #include <sys/wait.h>
 
-#include "hdrive/runtime/data_dir.h"
-#include "hdrive/runtime/process.h"
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/log/csv_export.h"
 #include "hdrive/log/log_reader.h"
 #include "hdrive/log/mat_export.h"
 #include "hdrive/log/mcap_export.h"
 #include "hdrive/log/run_quality.h"
+#include "hdrive/runtime/data_dir.h"
+#include "hdrive/runtime/process.h"
 #include "hdrive/sim/closed_loop.h"
 #include "subcommands.h"
 

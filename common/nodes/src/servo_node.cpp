@@ -94,7 +94,7 @@ bool ServoNode::within_travel(const signals::ServoSetpoint& sp) const {
 }
 
 bool ServoNode::setpoint_usable(const signals::MeasuredState& m, const signals::ServoSetpoint* sp) const {
-  if (sp == nullptr || !sp->valid || !signals::all_finite(*sp) || !within_travel(*sp)) return false;
+  if (sp == nullptr || !sp->valid || !signals::all_finite(*sp) || travel_refused_) return false;
   if (sp->measured_seq > m.seq) return false;
   // A feed-forward far beyond anything the amplifiers can give is a broken set-point, not a
   // saturating one: hold instead of driving the rig at the current limit.

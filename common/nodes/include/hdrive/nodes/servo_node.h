@@ -107,6 +107,7 @@ class ServoNode {
 
  private:
   ServoNodeOutput zero_output(std::uint32_t status) const;
+  /// After on_sample has set travel_refused_ for this `sp`.
   [[nodiscard]] bool setpoint_usable(const signals::MeasuredState& m,
                                      const signals::ServoSetpoint* sp) const;
 
