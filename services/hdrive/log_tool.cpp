@@ -25,7 +25,7 @@
 namespace hdrive::tool {
 namespace {
 
-int topics(int argc, const char* const* argv) {
+int log_topics(int argc, const char* const* argv) {
   std::string file;
   cli::ArgParser p("hdrive log topics", "Lists the topic tables of a run log with their row counts.");
   p.positional("FILE", &file, "run log (SQLite)");
@@ -156,7 +156,7 @@ double logged_current_limit(const log::LogReader& reader) {
 
 int log(int argc, const char* const* argv) {
   const std::string what = argc > 1 ? argv[1] : "";
-  if (what == "topics") return topics(argc - 1, argv + 1);
+  if (what == "topics") return log_topics(argc - 1, argv + 1);
   if (what == "export") return export_topic(argc - 1, argv + 1);
   if (what == "plot") return plot(argc - 1, argv + 1);
   if (what == "quality") return quality(argc - 1, argv + 1);

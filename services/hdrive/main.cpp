@@ -26,6 +26,7 @@ constexpr Subcommand kSubcommands[] = {
     {"cmd", hdrive::tool::cmd, "send an operator command to the supervisor"},
     {"param", hdrive::tool::param, "list, get and set the services' live parameters; doc: their table"},
     {"events", hdrive::tool::events, "the event and fault codes the services send: number, name, meaning"},
+    {"topics", hdrive::tool::topics, "every topic: type, QoS profile, logged or not, who may publish; --doc: fields"},
     {"dashboard", hdrive::tool::dashboard, "a web page: live plots, services, events, operator commands"},
     {"demo", hdrive::tool::demo, "the main job: the graph on the simulator runs the periodic experiment"},
     {"security", hdrive::tool::security, "init: the lab's DDS Security CAs, identities and signed documents"},

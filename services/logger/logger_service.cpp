@@ -11,13 +11,14 @@
 #include <tuple>
 
 #include "hdrive/log/async_log_writer.h"
+#include "hdrive/log/log_rows.h"
 #include "hdrive/nodes/log_backpressure.h"
 #include "hdrive/params/plant_params.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/graph_wiring.h"
 #include "hdrive/signals/event_codes.h"
-#include "hdrive/log/log_rows.h"
+#include "hdrive/signals/reflect.h"
 
 namespace hdrive::services {
 namespace {
@@ -123,17 +124,12 @@ int run_logger(service::ServiceContext& ctx) {
   writer.set_meta("controller_params", to_yaml(d.simulation.controller_model));
 
   transport::Participant& p = *ctx.participant;
+  // One recorder per topic the topic table marks logged (idl/topics.table).
   auto recorders = std::apply(
-      [&](auto... tag) {
-        return std::make_tuple(std::make_unique<TopicRecorder<typename decltype(tag)::type>>(p, writer, 0)...);
+      [&](auto... msg) {
+        return std::make_tuple(std::make_unique<TopicRecorder<decltype(msg)>>(p, writer, 0)...);
       },
-      std::tuple<std::type_identity<signals::MeasuredState>, std::type_identity<signals::CurrentCommand>,
-                 std::type_identity<signals::ServoSetpoint>, std::type_identity<signals::ServoTelemetry>,
-                 std::type_identity<signals::SupervisorTelemetry>, std::type_identity<signals::PlantTruth>,
-                 std::type_identity<signals::ServiceStatus>, std::type_identity<signals::OperatorCommand>,
-                 std::type_identity<signals::CommandAck>, std::type_identity<signals::ParameterUpdate>,
-                 std::type_identity<signals::Event>, std::type_identity<signals::Telemetry>,
-                 std::type_identity<signals::ParameterChange>>{});
+      signals::LoggedMessages{});
   // Progress for the lockstep plant source; the file writer keeps up while no table ring is more
   // than half full.
   service::Publisher<signals::LoggerProgress> progress(p);
@@ -149,7 +145,7 @@ int run_logger(service::ServiceContext& ctx) {
     return n;
   };
   nodes::ProgressReporter reporter;
-  const auto& measured = *std::get<0>(recorders);
+  const auto& measured = *std::get<std::unique_ptr<TopicRecorder<signals::MeasuredState>>>(recorders);
   auto report = [&](bool idle) {
     // A failed file does not hold a lockstep plant source back: its rows are lost either way.
     const bool queue_ok = writer.failure() != log::StorageFailure::none || writer.fullest_ring() < 0.5;

@@ -22,7 +22,7 @@ import time
 import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from graph_lib import FAST_TABLES, PARAMS, W, Checks, Graph, Log, wait_until, write_config  # noqa: E402
+from graph_lib import FAST_TABLES, PARAMS, SRC, W, Checks, Graph, Log, wait_until, write_config  # noqa: E402
 
 STALE, HOLDING = 4, 8  # servo_telemetry status bits (signals/enums.h)
 RUNNING = 2            # SupervisorState::running
@@ -138,6 +138,26 @@ def periodic_lockstep(g, c):
     c.check(rms_late < 0.8 * rms_early, "libration decays: RMS(theta' + w) %.3f (30..40 s) < 0.8 * %.3f (10..20 s)"
             % (rms_late, rms_early))
     same_tables(c, log, simulate(g, "periodic-simulate", "periodic", duration), "graph vs hdrive simulate")
+    logged_topics_checks(c, log)
+
+
+def logged_topics_checks(c, log):
+    """The logger records exactly the topics idl/topics.table marks logged, each in its own table
+    (read here from the table itself, not from the code derived from it)."""
+    logged, unlogged = set(), set()
+    with open(os.path.join(SRC, "idl", "topics.table")) as f:
+        for line in f:
+            cells = [x.strip() for x in line.split("|")]
+            if line.startswith("#") or len(cells) != 7:
+                continue
+            (logged if cells[3] == "yes" else unlogged).add(cells[0][len("hdrive/"):])
+    tables = {r[0] for r in log.rows("SELECT name FROM sqlite_master WHERE type = 'table'")}
+    c.check(len(logged) >= 15 and logged <= tables, "a table for every logged topic (missing: %s)" % sorted(logged - tables))
+    c.check(not (unlogged & tables), "no table for a topic not logged (%s)" % sorted(unlogged & tables))
+    # Both were missing from the log before the logger followed the table.
+    for table in ("plant_selection", "logger_progress"):
+        n = log.one('SELECT COUNT(*) FROM "%s"' % table)
+        c.check(n > 0, "%s logged (%d rows)" % (table, n))
 
 
 def chained_lockstep(g, c):

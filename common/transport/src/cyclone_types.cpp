@@ -1,4 +1,4 @@
-// Descriptor table of the Cyclone backend, in the order of kTopics (topics.h).
+// Descriptor table of the Cyclone backend, in the order of kTopics (both from idl/topics.table).
 
 #include <array>
 #include <string_view>
@@ -10,25 +10,9 @@ namespace hdrive::transport::detail {
 
 namespace {
 
-const std::array<const dds_topic_descriptor_t*, kTopics.size()> kDescriptors{{
-    &hdrive_msg_MeasuredState_desc,
-    &hdrive_msg_CurrentCommand_desc,
-    &hdrive_msg_ServoSetpoint_desc,
-    &hdrive_msg_ServoTelemetry_desc,
-    &hdrive_msg_SupervisorTelemetry_desc,
-    &hdrive_msg_PlantTruth_desc,
-    &hdrive_msg_ServiceStatus_desc,
-    &hdrive_msg_OperatorCommand_desc,
-    &hdrive_msg_CommandAck_desc,
-    &hdrive_msg_ParameterUpdate_desc,
-    &hdrive_msg_Event_desc,
-    &hdrive_msg_Telemetry_desc,
-    &hdrive_msg_PlantSelection_desc,
-    &hdrive_msg_LoggerProgress_desc,
-    &hdrive_msg_ParameterRequest_desc,
-    &hdrive_msg_ParameterAnswer_desc,
-    &hdrive_msg_ParameterChange_desc,
-}};
+#define HDRIVE_DESCRIPTOR(Name, topic, profile, logged, writers, rate, readers, doc) &hdrive_msg_##Name##_desc,
+const std::array<const dds_topic_descriptor_t*, kTopics.size()> kDescriptors{{HDRIVE_TOPICS(HDRIVE_DESCRIPTOR)}};
+#undef HDRIVE_DESCRIPTOR
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <string_view>
+#include <tuple>
 #include <type_traits>
 
 #include "hdrive/signals/messages.h"
@@ -36,6 +37,20 @@ void for_each_message(F&& f) {
   HDRIVE_MESSAGES(HDRIVE_CALL)
 #undef HDRIVE_CALL
 }
+
+/// True when the topic table (idl/topics.table) says the logger records every sample of T.
+template <typename T>
+inline constexpr bool is_logged = false;
+#define HDRIVE_LOGGED(Name, topic, profile, logged, writers, rate, readers, doc) \
+  template <>                                                                      \
+  inline constexpr bool is_logged<Name> = logged;
+HDRIVE_TOPICS(HDRIVE_LOGGED)
+#undef HDRIVE_LOGGED
+
+/// std::tuple of the message types the logger records (is_logged), in topic-table order.
+#define HDRIVE_IF_LOGGED(Name, LIST, idl_name, topic) std::conditional_t<is_logged<Name>, std::tuple<Name>, std::tuple<>>{},
+using LoggedMessages = decltype(std::tuple_cat(HDRIVE_MESSAGES(HDRIVE_IF_LOGGED) std::tuple<>{}));
+#undef HDRIVE_IF_LOGGED
 
 /// True when every floating-point field of `msg` is finite: a NaN or an infinity anywhere in a
 /// sample makes it invalid (the servo and supervisor refuse such samples). Real-time safe.
