@@ -9,6 +9,8 @@ hdrive_warnings(hdrive-graph-injector)
 target_link_libraries(hdrive-graph-injector PRIVATE hdrive_service)
 set_target_properties(hdrive-graph-injector PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
+# The loop runner (service/loop_runner.h) on fakes: pacing order, timeouts, fault edges.
+hdrive_gtest(test_loop_runner SOURCES test_loop_runner.cpp LIBS hdrive_service LABELS nodes)
 hdrive_gtest(test_graph_wiring SOURCES test_graph_wiring.cpp LIBS hdrive_service LABELS nodes)
 # The parameter protocol's service side over the in-memory backend (the test is client and loop).
 hdrive_gtest(test_param_server SOURCES test_param_server.cpp LIBS hdrive_service LABELS "nodes;memory")
