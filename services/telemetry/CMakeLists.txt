@@ -1,8 +1,3 @@
-add_library(hdrive_telemetry_combiner STATIC telemetry_combiner.cpp)
-target_include_directories(hdrive_telemetry_combiner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hdrive_telemetry_combiner PUBLIC hdrive_signals)
-hdrive_warnings(hdrive_telemetry_combiner)
-
 add_executable(hdrive-telemetry main.cpp telemetry_service.cpp)
-target_link_libraries(hdrive-telemetry PRIVATE hdrive_service hdrive_telemetry_combiner)
+target_link_libraries(hdrive-telemetry PRIVATE hdrive_service hdrive_nodes)
 hdrive_warnings(hdrive-telemetry)

@@ -6,12 +6,12 @@
 #include <thread>
 
 #include "hdrive/nodes/log_backpressure.h"
+#include "hdrive/nodes/telemetry_combiner.h"
 #include "hdrive/runtime/loop_stats.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/graph_wiring.h"
 #include "hdrive/service/param_server.h"
-#include "telemetry_combiner.h"
 
 namespace hdrive::services {
 namespace {
@@ -31,7 +31,7 @@ struct TelemetryIo {
 
 int run_telemetry(service::ServiceContext& ctx) {
   const service::DeploymentConfig& d = ctx.deployment;
-  TelemetryCombiner combiner(d.telemetry_rate, service::lists(d, "supervisor"), service::lists(d, "servo"));
+  nodes::TelemetryCombiner combiner(d.telemetry_rate, service::lists(d, "supervisor"), service::lists(d, "servo"));
   TelemetryIo io(*ctx.participant);
   // Live tuning of the rate (hdrive param set telemetry rate HZ), taken between batches.
   struct RateTuning {

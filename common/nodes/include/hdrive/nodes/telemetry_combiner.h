@@ -1,6 +1,6 @@
 // The decimated viewer stream (hdrive/telemetry): combines the per-cycle topics into one
-// Telemetry sample every 1/rate seconds of the source clock. Pure logic, no middleware: the
-// service (telemetry_service.cpp) feeds it what it takes and publishes what it returns.
+// Telemetry sample every 1/rate seconds of the source clock. Pure logic, no middleware: hdrive-telemetry
+// (services/telemetry) feeds it what it takes and publishes what it returns.
 #pragma once
 
 #include <array>
@@ -9,7 +9,7 @@
 
 #include "hdrive/signals/messages.h"
 
-namespace hdrive::services {
+namespace hdrive::nodes {
 
 class TelemetryCombiner {
  public:
@@ -53,4 +53,4 @@ class TelemetryCombiner {
   std::uint64_t newest_supervisor_ = 0, newest_servo_ = 0;
 };
 
-}  // namespace hdrive::services
+}  // namespace hdrive::nodes

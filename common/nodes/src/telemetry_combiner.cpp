@@ -1,9 +1,9 @@
-#include "telemetry_combiner.h"
+#include "hdrive/nodes/telemetry_combiner.h"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace hdrive::services {
+namespace hdrive::nodes {
 
 TelemetryCombiner::TelemetryCombiner(double rate, bool with_supervisor, bool with_servo)
     : period_(1.0 / rate), with_supervisor_(with_supervisor), with_servo_(with_servo) {
@@ -93,4 +93,4 @@ signals::Telemetry TelemetryCombiner::release() noexcept {
   return sample_;
 }
 
-}  // namespace hdrive::services
+}  // namespace hdrive::nodes

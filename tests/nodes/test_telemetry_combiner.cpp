@@ -1,4 +1,4 @@
-// TelemetryCombiner (services/telemetry): which measured samples become hdrive/telemetry samples
+// TelemetryCombiner (nodes/telemetry_combiner.h, used by hdrive-telemetry): which measured samples become hdrive/telemetry samples
 // (the first at or after each 1/rate instant of the source clock) and that each carries the
 // supervisor and servo parts of its own measured sample, whatever order the parts arrive in.
 #include <gtest/gtest.h>
@@ -9,9 +9,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "telemetry_combiner.h"
+#include "hdrive/nodes/telemetry_combiner.h"
 
-namespace hdrive::services {
+namespace hdrive::nodes {
 namespace {
 
 signals::MeasuredState measured(std::uint64_t seq, double fs) {
@@ -111,9 +111,9 @@ TEST(TelemetryCombiner, PartsOfTheSameSampleWhateverTheirOrder) {
 }
 
 }  // namespace
-}  // namespace hdrive::services
+}  // namespace hdrive::nodes
 
-namespace hdrive::services {
+namespace hdrive::nodes {
 namespace {
 
 TEST(TelemetryCombiner, SetRateKeepsTheDueInstantAndFollowsTheNewRate) {
@@ -134,4 +134,4 @@ TEST(TelemetryCombiner, SetRateKeepsTheDueInstantAndFollowsTheNewRate) {
 }
 
 }  // namespace
-}  // namespace hdrive::services
+}  // namespace hdrive::nodes
