@@ -3,14 +3,12 @@
 #include <chrono>
 #include <cstdio>
 #include <optional>
-#include <thread>
 
 #include "hdrive/nodes/log_backpressure.h"
 #include "hdrive/nodes/telemetry_combiner.h"
-#include "hdrive/runtime/loop_stats.h"
-#include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/graph_wiring.h"
+#include "hdrive/service/loop_runner.h"
 #include "hdrive/service/param_server.h"
 
 namespace hdrive::services {
@@ -67,45 +65,41 @@ int run_telemetry(service::ServiceContext& ctx) {
 
   // The service is only a reader of the fast path: best-effort output, no waiting for viewers,
   // nothing it does can hold up the loop's writers (KEEP_LAST histories, see docs/transport.md).
+  // It polls as the logger does: a reader asleep on its WaitSet makes every publish of the loop's
+  // writers pay a wake-up (a futex wake across CPUs, some 10 us on a VM), for a 100 Hz stream.
   runtime::LoopStats stats(combiner.period());
   std::uint64_t published = 0;
   auto publish = [&](const std::optional<signals::Telemetry>& s) {
     if (s && io.out.publish(*s)) ++published;
   };
-  double last_stats = runtime::monotonic_now();
-  nodes::ProgressReporter reporter;
-  std::optional<std::uint64_t> newest_taken;
-  std::size_t taken = 1;
-  while (!ctx.stop_requested()) {
-    // Polls as the logger does: a reader asleep on its WaitSet makes every publish of the loop's
-    // writers pay a wake-up (a futex wake across CPUs, some 10 us on a VM), for a 100 Hz stream.
-    if (taken == 0) std::this_thread::sleep_for(milliseconds(1));
-    const double start = runtime::monotonic_now();
-    std::optional<std::uint64_t> newest;
-    param_server.at_boundary(last_seq + 1, last_t, in_force, apply_rate, true);
-    taken = io.measured.take_each([&](const signals::MeasuredState& m) {
-      param_server.at_boundary(m.seq, m.t, in_force, apply_rate);
-      last_seq = m.seq;
-      last_t = m.t;
-      newest = m.seq;
-      publish(combiner.on_measured(m));
-      // Parts of this sample may already be queued: consume them before the next sample.
-      io.supervisor.take_each([&](const signals::SupervisorTelemetry& s) { combiner.on_supervisor(s); });
-      io.servo.take_each([&](const signals::ServoTelemetry& s) { combiner.on_servo(s); });
-      publish(combiner.take_complete());
-    });
+  auto take_parts = [&] {
     io.supervisor.take_each([&](const signals::SupervisorTelemetry& s) { combiner.on_supervisor(s); });
     io.servo.take_each([&](const signals::ServoTelemetry& s) { combiner.on_servo(s); });
     publish(combiner.take_complete());
-    const double end = runtime::monotonic_now();
-    if (newest) newest_taken = newest;
-    if (auto p = reporter.update(newest_taken, true, taken == 0, end)) io.progress.publish(*p);
-    stats.record(start, end);
-    if (end - last_stats > 0.1) {
-      ctx.status->publish_stats(stats.snapshot());
-      last_stats = end;
-    }
-  }
+  };
+  nodes::ProgressReporter reporter;
+  std::optional<std::uint64_t> newest_taken;
+  service::PollingCycle cycle{
+      .poll =
+          [&](double) {
+            param_server.at_boundary(last_seq + 1, last_t, in_force, apply_rate, true);
+            const std::size_t taken = io.measured.take_each([&](const signals::MeasuredState& m) {
+              param_server.at_boundary(m.seq, m.t, in_force, apply_rate);
+              last_seq = m.seq;
+              last_t = m.t;
+              newest_taken = m.seq;
+              publish(combiner.on_measured(m));
+              take_parts();  // parts of this sample may already be queued: before the next sample
+            });
+            take_parts();
+            return taken;
+          },
+      .polled =
+          [&](std::size_t taken, double end) {
+            if (auto p = reporter.update(newest_taken, true, taken == 0, end)) io.progress.publish(*p);
+          }};
+  service::run_polling(service::stop_flag(ctx), *ctx.status, {.idle_sleep = milliseconds(1), .stats_every = 0.1}, stats,
+                       cycle);
   std::fprintf(stderr, "hdrive-telemetry: %llu samples published\n", static_cast<unsigned long long>(published));
   return 0;
 }
