@@ -9,10 +9,10 @@
 #include "hdrive/nodes/servo_node.h"
 #include "hdrive/nodes/setpoint_ring.h"
 #include "hdrive/nodes/tuning_schedule.h"
-#include "hdrive/runtime/loop_stats.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/graph_wiring.h"
+#include "hdrive/service/loop_runner.h"
 #include "hdrive/service/measured_intake.h"
 #include "hdrive/service/param_server.h"
 #include "hdrive/signals/event_codes.h"
@@ -115,14 +115,17 @@ int run_servo(service::ServiceContext& ctx) {
   const double timeout_s = duration<double>(sample_timeout).count();
   service::MeasuredIntake measured(timeout_s, *ctx.status, signals::EventCode::servo_measured_impostor);
   SetpointIntake setpoint_intake{nodes::WriterLock({.lapse = timeout_s}), {}};
-  bool seen_sample = false, faulted = false, refusing = false;
-  double last_good = 0.0;  // [s] when the last sample of the followed writer arrived
+  bool refusing = false;
   std::uint64_t last_command_seq = 0;
+  service::FaultLatch fault(*ctx.status);
+  auto publish = [&](const auto& out) {
+    last_command_seq = out.command.seq;
+    io.commands.publish(out.command);
+    io.telemetry.publish(out.telemetry);
+  };
   // One sample: its set-point, the servo node, the command and telemetry out.
   auto serve = [&](const signals::MeasuredState& s, const nodes::SenderId& from, double start) {
     m = s;
-    seen_sample = true;
-    last_good = start;
     if (with_supervisor) collect_setpoints(io, setpoint_intake, *ctx.status, m.seq, setpoint_wait, setpoints);
     const signals::ServoSetpoint* sp = setpoints.select(m.seq);
     schedule.apply_due(node, m.seq, m.t, [&](const tuning::Applied& a) { param_server.scheduled(a); });
@@ -133,54 +136,42 @@ int run_servo(service::ServiceContext& ctx) {
     }
     refusing = node.refusing_travel();
     if (!node.faulted()) measured.accepted(m, from, start);
-    last_command_seq = out.command.seq;
-    io.commands.publish(out.command);
-    io.telemetry.publish(out.telemetry);
-    if (faulted && !node.faulted()) {
-      ctx.status->set_fault(0, "measured state back");
-      ctx.status->set_lifecycle(signals::Lifecycle::active);
-      faulted = false;
-    } else if (!faulted && node.faulted()) {
-      ctx.status->set_fault(signals::code(signals::EventCode::measured_invalid), "invalid measured sample: currents zero, amplifiers disabled");
-      ctx.status->post_event(signals::Severity::error, signals::code(signals::EventCode::measured_invalid), "invalid measured sample (non-finite or out of order)", m.t);
-      ctx.status->set_lifecycle(signals::Lifecycle::fault);
-      faulted = true;
+    publish(out);
+    if (!node.faulted()) {
+      (void)fault.clear("measured state back", signals::Lifecycle::active);
+    } else {
+      (void)fault.raise({.code = signals::code(signals::EventCode::measured_invalid),
+                         .detail = "invalid measured sample: currents zero, amplifiers disabled",
+                         .event = "invalid measured sample (non-finite or out of order)",
+                         .lifecycle = signals::Lifecycle::fault},
+                        m.t);
     }
   };
-  while (!ctx.stop_requested()) {
-    // Between samples: a set for the next boundary is taken even while no sample comes.
-    param_server.at_boundary(seen_sample ? m.seq + 1 : 0, m.t, node.params(), apply_tuning, true);
-    bool got = false;
-    double start = 0.0;
-    if (io.measured.wait(seen_sample ? sample_timeout : nanoseconds(milliseconds(100)))) {
-      start = runtime::monotonic_now();
+  service::InputCycle cycle{
+      // Between samples: a set for the next boundary is taken even while no sample comes.
+      .between = [&](bool seen) { param_server.at_boundary(seen ? m.seq + 1 : 0, m.t, node.params(), apply_tuning, true); },
       // Every pending sample in order, as in lockstep: the PI lead/lag filters advance one period
       // per sample, like the plant. A late servo answers stale samples too; the plant source
       // applies the newest answer it holds (nodes/command_gate.h).
-      got = measured.take(io.measured, start, [&](const signals::MeasuredState& s, const nodes::SenderId& f) {
-              serve(s, f, start);
-            }) > 0;
-      // Refused samples alone (an impostor flooding the topic) do not hide a missing one.
-      if (!got && (!seen_sample || start - last_good <= timeout_s)) continue;
-    }
-    if (!got) {
-      if (!seen_sample) continue;  // nothing to guard before the plant source starts
-      if (ctx.stop_requested()) break;  // stopped while waiting: not a missing sample
-      const auto out = node.on_missing_sample();
-      last_command_seq = out.command.seq;
-      io.commands.publish(out.command);
-      io.telemetry.publish(out.telemetry);
-      if (!faulted) {
-        ctx.status->set_fault(signals::code(signals::EventCode::measured_missing), "measured state missing: currents zero, amplifiers disabled");
-        ctx.status->post_event(signals::Severity::error, signals::code(signals::EventCode::measured_missing), "measured state missing: commanding zero current", out.telemetry.t);
-        ctx.status->set_lifecycle(signals::Lifecycle::fault);
-        faulted = true;
-      }
-      continue;
-    }
-    stats.record(start, runtime::monotonic_now());
-    ctx.status->publish_stats(stats.snapshot());
-  }
+      .take =
+          [&](double start) {
+            return measured.take(io.measured, start, [&](const signals::MeasuredState& s, const nodes::SenderId& f) {
+                     serve(s, f, start);
+                   }) > 0;
+          },
+      .missing =
+          [&] {
+            const auto out = node.on_missing_sample();
+            publish(out);
+            (void)fault.raise({.code = signals::code(signals::EventCode::measured_missing),
+                               .detail = "measured state missing: currents zero, amplifiers disabled",
+                               .event = "measured state missing: commanding zero current",
+                               .lifecycle = signals::Lifecycle::fault},
+                              out.telemetry.t);
+            return service::AfterMissing::keep_guarding;  // zero current again after every timeout
+          }};
+  service::run_on_input(service::stop_flag(ctx), *ctx.status, io.measured,
+                        {.first_wait = milliseconds(100), .sample_timeout = sample_timeout}, stats, cycle);
   // Leave the amplifiers off on the way out: the next command number, so the command stream
   // stays gap-free for the logger (seq 0 here was logged as a sequence gap on every clean stop).
   signals::CurrentCommand off;
