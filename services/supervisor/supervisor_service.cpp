@@ -7,12 +7,12 @@
 
 #include "hdrive/nodes/supervisor_node.h"
 #include "hdrive/nodes/tuning_schedule.h"
-#include "hdrive/runtime/loop_stats.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/measured_intake.h"
 #include "hdrive/service/param_server.h"
 #include "hdrive/service/graph_wiring.h"
+#include "hdrive/service/loop_runner.h"
 #include "hdrive/signals/event_codes.h"
 
 namespace hdrive::services {
@@ -147,78 +147,77 @@ int run_supervisor(service::ServiceContext& ctx) {
   const double timeout_s = duration<double>(sample_timeout).count();
   service::MeasuredIntake measured(timeout_s, *ctx.status, signals::EventCode::supervisor_measured_impostor);
   std::uint64_t selection_seen = node.selection();
-  double last_good = 0.0;  // [s] when the last sample of the followed writer arrived
-  bool seen_sample = false;
   signals::SupervisorState last_state = node.state();
-  while (!ctx.stop_requested()) {
-    handle_commands(io, node, ctx, m.t);
+  service::FaultLatch fault(*ctx.status);
+  auto publish = [&](const auto& out) {
+    io.setpoints.publish(out.setpoint);
+    io.telemetry.publish(out.telemetry);
+  };
+  auto serve = [&] {
+    schedule.apply_due(node, m.seq, m.t, [&](const tuning::Applied& a) { param_server.scheduled(a); });
+    param_server.at_boundary(m.seq, m.t, node.params(), apply_tuning);
+    const auto out = node.on_sample(m);
     param_server.set_running(node.running());
-    // Between samples: a set for the next boundary is taken even while no sample comes.
-    param_server.at_boundary(seen_sample ? m.seq + 1 : 0, m.t, node.params(), apply_tuning, true);
-    selection.tick(io, node, runtime::monotonic_now());
-    if (node.selection() != selection_seen) {  // a swap: the new source's writer is locked afresh
-      selection_seen = node.selection();
-      measured.release();
+    if (node.take_swap_completed()) {
+      ctx.status->post_event(signals::Severity::info, signals::code(signals::EventCode::plant_feeds), feeds_message(m.source), m.t);
+      std::fprintf(stderr, "hdrive-supervisor: plant source %s feeds the loop from seq %llu (x %.4f, y1 %.4f, y2 %.4f m)\n",
+                   signals::name_of(m.source), static_cast<unsigned long long>(m.seq), m.x, m.y1, m.y2);
     }
-    bool timed_out = !io.measured.wait(seen_sample ? sample_timeout : nanoseconds(milliseconds(50)));
-    bool got = false;
-    const double start = runtime::monotonic_now();
-    auto serve = [&] {
-      schedule.apply_due(node, m.seq, m.t, [&](const tuning::Applied& a) { param_server.scheduled(a); });
-      param_server.at_boundary(m.seq, m.t, node.params(), apply_tuning);
-      const auto out = node.on_sample(m);
-      param_server.set_running(node.running());
-      if (node.take_swap_completed()) {
-        ctx.status->post_event(signals::Severity::info, signals::code(signals::EventCode::plant_feeds), feeds_message(m.source), m.t);
-        std::fprintf(stderr, "hdrive-supervisor: plant source %s feeds the loop from seq %llu (x %.4f, y1 %.4f, y2 %.4f m)\n",
-                     signals::name_of(m.source), static_cast<unsigned long long>(m.seq), m.x, m.y1, m.y2);
-      }
-      io.setpoints.publish(out.setpoint);
-      io.telemetry.publish(out.telemetry);
-    };
-    if (!timed_out) {
+    publish(out);
+  };
+  service::InputCycle cycle{
+      .between =
+          [&](bool seen) {
+            handle_commands(io, node, ctx, m.t);
+            param_server.set_running(node.running());
+            // Between samples: a set for the next boundary is taken even while no sample comes.
+            param_server.at_boundary(seen ? m.seq + 1 : 0, m.t, node.params(), apply_tuning, true);
+            selection.tick(io, node, runtime::monotonic_now());
+            if (node.selection() != selection_seen) {  // a swap: the new source's writer is locked afresh
+              selection_seen = node.selection();
+              measured.release();
+            }
+          },
       // Only the selected source's samples, from the writer followed, reach the node: every one,
       // in order, in real time as in lockstep (`hdrive simulate`). The high-level law's virtual
       // model advances one period per sample, so a late supervisor that skipped samples would
       // fall behind its reference and kick the servo (docs/control.md "Two hops per cycle").
-      (void)measured.take(io.measured, start, [&](const signals::MeasuredState& s, const nodes::SenderId& from) {
-        if (!node.accepts(s)) return;
-        m = s;
-        got = true;
-        measured.accepted(s, from, start);
-        serve();
-      });
-      // Refused samples alone (an impostor flooding the topic) do not hide a missing one.
-      timed_out = !got && seen_sample && start - last_good > timeout_s;
-    }
-    if (timed_out) {
-      if (!seen_sample) continue;
-      if (ctx.stop_requested()) break;  // stopped while waiting: not a missing sample
-      const auto out = node.on_missing_sample();
-      io.setpoints.publish(out.setpoint);
-      io.telemetry.publish(out.telemetry);
-      seen_sample = false;  // one fault per outage; wait quietly for the source to return
-    } else {
-      if (!got) continue;
-      seen_sample = true;
-      last_good = start;
-      stats.record(start, runtime::monotonic_now());
-      ctx.status->publish_stats(stats.snapshot());
-    }
-    if (node.state() != last_state) {
-      last_state = node.state();
-      ctx.status->set_detail(signals::name_of(last_state));
-      if (last_state == signals::SupervisorState::fault) {
-        ctx.status->set_fault(signals::code(signals::EventCode::supervisor_fault), "supervisor fault latched (see hdrive/event); send reset");
-        // The cause in the event itself: the log of a run that faulted must say why.
-        char message[160];
-        std::snprintf(message, sizeof message, "fault latched: %s", node.fault_reason().c_str());
-        ctx.status->post_event(signals::Severity::error, signals::code(signals::EventCode::supervisor_fault), message, m.t);
-      } else {
-        ctx.status->set_fault(0, signals::name_of(last_state));
-      }
-    }
-  }
+      .take =
+          [&](double start) {
+            bool got = false;
+            (void)measured.take(io.measured, start, [&](const signals::MeasuredState& s, const nodes::SenderId& from) {
+              if (!node.accepts(s)) return;
+              m = s;
+              got = true;
+              measured.accepted(s, from, start);
+              serve();
+            });
+            return got;
+          },
+      .missing =
+          [&] {
+            publish(node.on_missing_sample());
+            return service::AfterMissing::wait_for_return;  // one fault per outage; wait quietly for the source
+          },
+      .after_cycle =
+          [&] {
+            if (node.state() == last_state) return;
+            last_state = node.state();
+            ctx.status->set_detail(signals::name_of(last_state));
+            if (last_state != signals::SupervisorState::fault) {
+              (void)fault.clear(signals::name_of(last_state));
+              return;
+            }
+            // The cause in the event itself: the log of a run that faulted must say why.
+            char message[160];
+            std::snprintf(message, sizeof message, "fault latched: %s", node.fault_reason().c_str());
+            (void)fault.raise({.code = signals::code(signals::EventCode::supervisor_fault),
+                               .detail = "supervisor fault latched (see hdrive/event); send reset",
+                               .event = message},
+                              m.t);
+          }};
+  service::run_on_input(service::stop_flag(ctx), *ctx.status, io.measured,
+                        {.first_wait = milliseconds(50), .sample_timeout = sample_timeout}, stats, cycle);
   std::fprintf(stderr, "hdrive-supervisor: refused %llu measured samples from second writers\n",
                static_cast<unsigned long long>(measured.refused()));
   return 0;
