@@ -10,12 +10,12 @@
 #include "hdrive/nodes/log_backpressure.h"
 #include "hdrive/nodes/sim_node.h"
 #include "hdrive/nodes/source_gate.h"
-#include "hdrive/runtime/loop_stats.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/command_intake.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/graph_wiring.h"
 #include "hdrive/service/logger_pacing.h"
+#include "hdrive/service/loop_runner.h"
 #include "hdrive/signals/event_codes.h"
 
 namespace hdrive::services {
@@ -131,92 +131,99 @@ int run_sim(service::ServiceContext& ctx) {
   service::CommandIntake intake(service::command_gate_config(period, node.config().watchdog_periods, node.config().watchdog_periods), *ctx.status, "hdrive-sim");
   std::uint64_t late = 0, missing = 0;
   double first_sample_at = 0.0, last_sample_at = 0.0;  // [s] monotonic: the steady state, from the first sample to the last step
-  bool watchdog_reported = false;
-  while (!ctx.stop_requested()) {
-    if (lockstep && node.seq() >= steps_total) break;
-    const double start = runtime::monotonic_now();
-    if (gated) {
-      io.selection.take_each([&](const signals::PlantSelection& s) { gate.on_selection(s, start); });
-      if (gate.active(start) != active) {
-        active = !active;
-        ctx.status->set_lifecycle(active ? signals::Lifecycle::active : signals::Lifecycle::inactive);
-        intake.release();  // the selection changed: the servo is locked afresh
-        ctx.status->post_event(signals::Severity::info, active ? signals::code(signals::EventCode::source_active) : signals::code(signals::EventCode::source_inactive),
-                               active ? "plant source sim active (selected by the supervisor)"
-                                      : "plant source sim inactive: no measured state, no current",
-                               node.time());
-      }
-    }
-    if (!active) {  // publishes nothing into the loop, drains and ignores commands, holds zero current
-      stats.record(start, runtime::monotonic_now());
-      timer.wait_next();
-      intake.drain(io.commands);
-      signals::CurrentCommand off;
-      off.measured_seq = node.seq();
-      (void)node.apply(off);
-      (void)node.advance();
-      continue;
-    }
-    if (pace_by_logger &&
-        !service::wait_for_logger(io.progress, backpressure, [&] { return backpressure.may_publish(node.seq()); }, d.lockstep_timeout)) {
-      pace_by_logger = false;
-      ctx.status->post_event(signals::Severity::warning, signals::code(signals::EventCode::logger_stalled),
-                             "a recorder (logger or telemetry) stopped reporting progress: lockstep goes on without waiting for it", node.time());
-      std::fprintf(stderr, "hdrive-sim: the recorders are %llu samples behind for %.1f s: no longer waiting for them\n",
-                   static_cast<unsigned long long>(node.seq() - backpressure.recorded_until()), d.lockstep_timeout);
-    }
-    io.operator_commands.take_each([&](const signals::OperatorCommand& c) {
-      if (c.kind == signals::CommandKind::reset) intake.reset(node.time());
-    });
-    signals::MeasuredState m = node.measure();
-    if (intake.tripped()) m.flags |= signals::flags::foreign_command;
-    if (first_sample_at == 0.0) first_sample_at = runtime::monotonic_now();
-    io.measured.publish(m);
-    signals::CurrentCommand cmd;
-    bool got = false;
-    if (lockstep) {
-      got = wait_command(io, intake, node.seq(), node.time(), d.lockstep_timeout, cmd);
-    } else {
-      stats.record(start, runtime::monotonic_now());
-      timer.wait_next();
-      // The gate passes answers to this or earlier samples only, each newer than the last.
-      intake.take(io.commands, node.seq(), runtime::monotonic_now(), node.time(), [&](const signals::CurrentCommand& c) {
-        cmd = c;
-        got = true;
-      });
-      if (got && cmd.measured_seq != node.seq()) ++late;
-    }
-    if (intake.tripped()) {  // a persistent foreign writer: amplifiers off until reset
-      cmd = signals::CurrentCommand{};
-      cmd.measured_seq = node.seq();
-      got = true;
-    }
-    if (got) {
-      if (node.apply(cmd) != nodes::CommandRejection::none) {
-        ctx.status->post_event(signals::Severity::error, signals::code(signals::EventCode::command_invalid), "command refused (non-finite or over the current limit): currents zeroed", node.time());
-      }
-    } else {
-      ++missing;
-    }
-    io.truth.publish(node.truth());
-    if (!node.advance()) {
-      ctx.status->post_event(signals::Severity::error, signals::code(signals::EventCode::plant_model_failed), "plant model failed (non-finite state): currents zeroed", node.time());
-    }
-    if (intake.tripped()) {
-      // the gate's fault stands; the watchdog cannot trip while the gate holds the currents off
-    } else if (node.watchdog_tripped() && !watchdog_reported) {
-      ctx.status->post_event(signals::Severity::warning, signals::code(signals::EventCode::command_watchdog), "watchdog: no current command, currents zeroed", node.time());
-      ctx.status->set_fault(signals::code(signals::EventCode::command_watchdog), "watchdog: commands stopped, currents zeroed");
-    } else if (!node.watchdog_tripped() && watchdog_reported) {
-      ctx.status->set_fault(0, "commands resumed");
-    }
-    watchdog_reported = node.watchdog_tripped();
-    if (lockstep) {
-      last_sample_at = runtime::monotonic_now();
-      stats.record(start, last_sample_at);
-    }
-    ctx.status->publish_stats(stats.snapshot());
-  }
+  service::FaultLatch watchdog(*ctx.status);
+  service::PacedCycle cycle{
+      .before =
+          [&](double start) {
+            if (gated) {
+              io.selection.take_each([&](const signals::PlantSelection& s) { gate.on_selection(s, start); });
+              if (gate.active(start) != active) {
+                active = !active;
+                ctx.status->set_lifecycle(active ? signals::Lifecycle::active : signals::Lifecycle::inactive);
+                intake.release();  // the selection changed: the servo is locked afresh
+                ctx.status->post_event(signals::Severity::info, active ? signals::code(signals::EventCode::source_active) : signals::code(signals::EventCode::source_inactive),
+                                       active ? "plant source sim active (selected by the supervisor)"
+                                              : "plant source sim inactive: no measured state, no current",
+                                       node.time());
+              }
+            }
+            if (!active) return service::Step::idle;
+            if (pace_by_logger &&
+                !service::wait_for_logger(io.progress, backpressure, [&] { return backpressure.may_publish(node.seq()); }, d.lockstep_timeout)) {
+              pace_by_logger = false;
+              ctx.status->post_event(signals::Severity::warning, signals::code(signals::EventCode::logger_stalled),
+                                     "a recorder (logger or telemetry) stopped reporting progress: lockstep goes on without waiting for it", node.time());
+              std::fprintf(stderr, "hdrive-sim: the recorders are %llu samples behind for %.1f s: no longer waiting for them\n",
+                           static_cast<unsigned long long>(node.seq() - backpressure.recorded_until()), d.lockstep_timeout);
+            }
+            io.operator_commands.take_each([&](const signals::OperatorCommand& c) {
+              if (c.kind == signals::CommandKind::reset) intake.reset(node.time());
+            });
+            signals::MeasuredState m = node.measure();
+            if (intake.tripped()) m.flags |= signals::flags::foreign_command;
+            if (first_sample_at == 0.0) first_sample_at = runtime::monotonic_now();
+            io.measured.publish(m);
+            return service::Step::run;
+          },
+      .after =
+          [&] {
+            signals::CurrentCommand cmd;
+            bool got = false;
+            if (lockstep) {
+              got = wait_command(io, intake, node.seq(), node.time(), d.lockstep_timeout, cmd);
+            } else {
+              // The gate passes answers to this or earlier samples only, each newer than the last.
+              intake.take(io.commands, node.seq(), runtime::monotonic_now(), node.time(), [&](const signals::CurrentCommand& c) {
+                cmd = c;
+                got = true;
+              });
+              if (got && cmd.measured_seq != node.seq()) ++late;
+            }
+            if (intake.tripped()) {  // a persistent foreign writer: amplifiers off until reset
+              cmd = signals::CurrentCommand{};
+              cmd.measured_seq = node.seq();
+              got = true;
+            }
+            if (got) {
+              if (node.apply(cmd) != nodes::CommandRejection::none) {
+                ctx.status->post_event(signals::Severity::error, signals::code(signals::EventCode::command_invalid), "command refused (non-finite or over the current limit): currents zeroed", node.time());
+              }
+            } else {
+              ++missing;
+            }
+            io.truth.publish(node.truth());
+            if (!node.advance()) {
+              ctx.status->post_event(signals::Severity::error, signals::code(signals::EventCode::plant_model_failed), "plant model failed (non-finite state): currents zeroed", node.time());
+            }
+            if (intake.tripped()) {
+              // the gate's fault stands; the watchdog cannot trip while the gate holds the currents off
+              watchdog.assume(node.watchdog_tripped());
+            } else if (node.watchdog_tripped()) {
+              (void)watchdog.raise({.code = signals::code(signals::EventCode::command_watchdog),
+                                    .detail = "watchdog: commands stopped, currents zeroed",
+                                    .severity = signals::Severity::warning,
+                                    .event = "watchdog: no current command, currents zeroed"},
+                                   node.time());
+            } else {
+              (void)watchdog.clear("commands resumed");
+            }
+          },
+      // Inactive: publishes nothing into the loop, drains and ignores commands, holds zero current.
+      .idle =
+          [&] {
+            intake.drain(io.commands);
+            signals::CurrentCommand off;
+            off.measured_seq = node.seq();
+            (void)node.apply(off);
+            (void)node.advance();
+          },
+      .more = [&] { return !lockstep || node.seq() < steps_total; },
+      .recorded =
+          [&](double end) {
+            if (lockstep && active) last_sample_at = end;
+          }};
+  service::run_paced(service::stop_flag(ctx), *ctx.status, lockstep ? service::Pacing::lockstep : service::Pacing::grid,
+                     timer, stats, cycle);
   // The graph stops when the sim exits: first let the logger record the last samples.
   if (pace_by_logger && !ctx.stop_requested() &&
       !service::wait_for_logger(io.progress, backpressure, [&] { return backpressure.recorded_until() >= node.seq(); }, d.lockstep_timeout)) {
