@@ -15,9 +15,9 @@
 #include "hdrive/nodes/source_gate.h"
 #include "hdrive/service/command_intake.h"
 #include "hdrive/params/plant_params.h"
-#include "hdrive/runtime/loop_stats.h"
 #include "hdrive/runtime/periodic_timer.h"
 #include "hdrive/service/endpoints.h"
+#include "hdrive/service/loop_runner.h"
 #include "hdrive/signals/event_codes.h"
 
 namespace hdrive::services {
@@ -172,73 +172,75 @@ int run_bridge(service::ServiceContext& ctx) {
   runtime::LoopStats stats(period);
   runtime::PeriodicTimer timer(period);
   bool active = false;
-  BridgeFault reported = BridgeFault::none;
+  service::FaultLatch fault(*ctx.status);  // raised while the node's interlock fault is latched
   std::uint64_t first_active_seq = 0, foreign = 0;
   signals::MeasuredState m;
-  while (!ctx.stop_requested()) {
-    const double start = runtime::monotonic_now();
-    io.selection.take_each([&](const signals::PlantSelection& s) { gate.on_selection(s, start); });
-    if (gate.active(start) != active) {
-      active = !active;
-      node.set_source_active(active);
-      first_active_seq = node.seq() + 1;  // the first sample published in this activation
-      intake.release();                   // the selection changed: the servo is locked afresh
-      ctx.status->post_event(signals::Severity::info, active ? signals::code(signals::EventCode::source_active) : signals::code(signals::EventCode::source_inactive),
-                             active ? "plant source hardware active (selected by the supervisor)"
-                                    : "plant source hardware inactive: no measured state, amplifiers off",
-                             m.t);
-      ctx.status->set_lifecycle(service_lifecycle(node));
-    }
-    io.operator_commands.take_each([&](const signals::OperatorCommand& c) {
-      if (c.kind != signals::CommandKind::reset || node.lifecycle() != signals::Lifecycle::fault) return;
-      const BridgeStatus r = node.reset();
-      const bool ok = r == BridgeStatus::ok && node.on_activate() == BridgeStatus::ok;
-      if (ok) {
-        intake.reset(m.t);
-        node.set_source_active(active);
-        first_active_seq = node.seq() + 1;
-        reported = BridgeFault::none;
-        ctx.status->set_fault(0, "interlock reset");
-      }
-      ctx.status->post_event(ok ? signals::Severity::info : signals::Severity::warning, ok ? signals::code(signals::EventCode::interlock_reset) : signals::code(signals::EventCode::interlock_reset_refused),
-                             ok ? "interlock reset: bridge active again, amplifiers off until enabled"
-                                : "interlock reset refused: a limit switch or amplifier fault input is still active",
-                             m.t);
-      ctx.status->set_lifecycle(service_lifecycle(node));
-    });
-    if (emulated != nullptr) {
-      io.parameters.take_each([&](const signals::ParameterUpdate& u) { (void)apply_fault_input(*emulated, u); });
-    }
-    const BridgeStatus read = node.read(m);
-    if (intake.tripped()) m.flags |= signals::flags::foreign_command;
-    if (active && read != BridgeStatus::not_homed) io.measured.publish(m);
-    stats.record(start, runtime::monotonic_now());
-    timer.wait_next();
-    if (!active) {
-      foreign += intake.drain(io.commands);
-    } else {
-      intake.take(io.commands, node.seq(), runtime::monotonic_now(), m.t, [&](const signals::CurrentCommand& c) {
-        // Answers to samples before this activation are another source's (or pre-reset): not ours.
-        if (c.measured_seq < first_active_seq) {
-          ++foreign;
-          return;
-        }
-        (void)node.command(c);  // every obeyed command is checked (a bad one trips), the last one is held
-      });
-      if (intake.tripped() && node.fault() == BridgeFault::none) node.on_error(BridgeFault::foreign_writer);
-    }
-    (void)node.write();
-    (void)node.hold_period();
-    if (node.fault() != reported) {
-      reported = node.fault();
-      const char* text = trip_message(reported);
-      ctx.status->post_event(signals::Severity::error, bridge_trip_code(reported), text, m.t);
-      ctx.status->set_fault(bridge_trip_code(reported), text);
-      ctx.status->set_lifecycle(service_lifecycle(node));
-      std::fprintf(stderr, "hdrive-bridge: %s\n", text);
-    }
-    ctx.status->publish_stats(stats.snapshot());
-  }
+  service::PacedCycle cycle{
+      .before =
+          [&](double start) {
+            io.selection.take_each([&](const signals::PlantSelection& s) { gate.on_selection(s, start); });
+            if (gate.active(start) != active) {
+              active = !active;
+              node.set_source_active(active);
+              first_active_seq = node.seq() + 1;  // the first sample published in this activation
+              intake.release();                   // the selection changed: the servo is locked afresh
+              ctx.status->post_event(signals::Severity::info, active ? signals::code(signals::EventCode::source_active) : signals::code(signals::EventCode::source_inactive),
+                                     active ? "plant source hardware active (selected by the supervisor)"
+                                            : "plant source hardware inactive: no measured state, amplifiers off",
+                                     m.t);
+              ctx.status->set_lifecycle(service_lifecycle(node));
+            }
+            io.operator_commands.take_each([&](const signals::OperatorCommand& c) {
+              if (c.kind != signals::CommandKind::reset || node.lifecycle() != signals::Lifecycle::fault) return;
+              const BridgeStatus r = node.reset();
+              const bool ok = r == BridgeStatus::ok && node.on_activate() == BridgeStatus::ok;
+              if (ok) {
+                intake.reset(m.t);
+                node.set_source_active(active);
+                first_active_seq = node.seq() + 1;
+                ctx.status->set_fault(0, "interlock reset");
+              }
+              fault.assume(node.fault() != BridgeFault::none);  // a reset reports itself
+              ctx.status->post_event(ok ? signals::Severity::info : signals::Severity::warning, ok ? signals::code(signals::EventCode::interlock_reset) : signals::code(signals::EventCode::interlock_reset_refused),
+                                     ok ? "interlock reset: bridge active again, amplifiers off until enabled"
+                                        : "interlock reset refused: a limit switch or amplifier fault input is still active",
+                                     m.t);
+              ctx.status->set_lifecycle(service_lifecycle(node));
+            });
+            if (emulated != nullptr) {
+              io.parameters.take_each([&](const signals::ParameterUpdate& u) { (void)apply_fault_input(*emulated, u); });
+            }
+            const BridgeStatus read = node.read(m);
+            if (intake.tripped()) m.flags |= signals::flags::foreign_command;
+            if (active && read != BridgeStatus::not_homed) io.measured.publish(m);
+            return service::Step::run;
+          },
+      .after =
+          [&] {
+            if (!active) {
+              foreign += intake.drain(io.commands);
+            } else {
+              intake.take(io.commands, node.seq(), runtime::monotonic_now(), m.t, [&](const signals::CurrentCommand& c) {
+                // Answers to samples before this activation are another source's (or pre-reset): not ours.
+                if (c.measured_seq < first_active_seq) {
+                  ++foreign;
+                  return;
+                }
+                (void)node.command(c);  // every obeyed command is checked (a bad one trips), the last one is held
+              });
+              if (intake.tripped() && node.fault() == BridgeFault::none) node.on_error(BridgeFault::foreign_writer);
+            }
+            (void)node.write();
+            (void)node.hold_period();
+            // The node latches its first fault until a reset: one report per trip.
+            if (node.fault() == BridgeFault::none) return;
+            const char* text = trip_message(node.fault());
+            if (fault.raise({.code = bridge_trip_code(node.fault()), .detail = text, .event = text, .lifecycle = service_lifecycle(node)},
+                            m.t)) {
+              std::fprintf(stderr, "hdrive-bridge: %s\n", text);
+            }
+          }};
+  service::run_paced(service::stop_flag(ctx), *ctx.status, service::Pacing::grid, timer, stats, cycle);
   node.set_source_active(false);
   (void)node.write();
   node.on_cleanup();
