@@ -88,11 +88,11 @@ constexpr double kLoopPeriod = 5e-4;  // [s] the graph's 2 kHz
 /// The twin as the simulator service builds it from sim/params/rig.yaml: one control period.
 void BM_TwinPlantStepRig(benchmark::State& state, bool tilt4) {
   PlantParams rig = load_plant_params(std::string(HDRIVE_SOURCE_DIR) + "/sim/params/rig.yaml");
-  sim::SimulationConfig c;
-  c.plant = tilt4 ? sim::PlantKind::tilt4 : sim::PlantKind::rigid3;
+  nodes::SimulationConfig c;
+  c.plant = tilt4 ? nodes::PlantKind::tilt4 : nodes::PlantKind::rigid3;
   c.tilt4 = rig.tilt4;
   c.twin = rig.effects;
-  auto plant = sim::make_plant(c);
+  auto plant = nodes::make_plant(c);
   plant->reset(LinkState{Vec3{0.16, 0.24, 1.5}, Vec3{0.0, 0.0, 3.0}});
   const MachineCurrents u{-0.2, 0.3, 0.31};
   for (auto _ : state) {
@@ -111,8 +111,8 @@ BENCHMARK_CAPTURE(BM_TwinPlantStepRig, rigid3, false);
 /// (docs/performance.md): --benchmark_filter=Simulate --benchmark_repetitions=5
 /// --benchmark_enable_random_interleaving=true.
 void simulate_runs(benchmark::State& state, const std::optional<sim::RunLogOptions>& tables, bool direct_pages = true) {
-  sim::SimulationConfig c;
-  c.controller = sim::ControllerKind::chained;
+  nodes::SimulationConfig c;
+  c.controller = nodes::ControllerKind::chained;
   c.experiment = "stabilise";
   const std::string path = (std::filesystem::temp_directory_path() / ("hdrive-bench-run-" + std::to_string(::getpid()) + ".db")).string();
   sim::LoggedRunOptions options;

@@ -233,7 +233,7 @@ int run(int argc, char** argv) {
   sigaction(SIGUSR1, &sa, nullptr);
   if (lockstep) g_record.store(true);
 
-  nodes::SimNode node(sim::make_plant(d.simulation), sim::sim_node_config(d.simulation));
+  nodes::SimNode node(nodes::make_plant(d.simulation), nodes::sim_node_config(d.simulation));
   const auto experiment = experiment_by_name(d.simulation.experiment, period);
   if (!experiment) throw std::runtime_error("unknown experiment " + d.simulation.experiment);
   node.reset(link_state_of(experiment->x0));

@@ -15,9 +15,9 @@
 #include "hdrive/log/mat_export.h"
 #include "hdrive/log/mcap_export.h"
 #include "hdrive/log/run_quality.h"
+#include "hdrive/nodes/simulation_config.h"
 #include "hdrive/runtime/data_dir.h"
 #include "hdrive/runtime/process.h"
-#include "hdrive/sim/closed_loop.h"
 #include "subcommands.h"
 
 #include <yaml-cpp/yaml.h>
@@ -143,15 +143,15 @@ void write_output(const std::string& path, const std::function<void(std::ostream
 double logged_current_limit(const log::LogReader& reader) {
   // The servo's limit as the services derive it (sim_node_config): services.servo of the
   // deployment file the logger stored, else the controller a `hdrive simulate` log names.
-  sim::SimulationConfig c;
+  nodes::SimulationConfig c;
   if (const auto config = reader.meta("config")) {
     const YAML::Node servo = YAML::Load(*config)["services"]["servo"];
     if (servo && servo["current_limit"]) c.current_limit = servo["current_limit"].as<double>();
-    if (servo && servo["controller"] && servo["controller"].as<std::string>() == "ideal") c.controller = sim::ControllerKind::ideal;
+    if (servo && servo["controller"] && servo["controller"].as<std::string>() == "ideal") c.controller = nodes::ControllerKind::ideal;
   } else if (reader.meta("controller") == std::optional<std::string>("ideal")) {
-    c.controller = sim::ControllerKind::ideal;
+    c.controller = nodes::ControllerKind::ideal;
   }
-  return sim::sim_node_config(c).current_limit;
+  return nodes::sim_node_config(c).current_limit;
 }
 
 int log(int argc, const char* const* argv) {

@@ -9,6 +9,7 @@
 
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/log/log_reader.h"
+#include "hdrive/nodes/simulation_config.h"
 #include "hdrive/params/plant_params.h"
 #include "hdrive/sim/closed_loop.h"
 #include "hdrive/sim/logged_run.h"
@@ -90,26 +91,26 @@ int simulate(int argc, const char* const* argv) {
            "         hdrive simulate --set-at 4000:servo.crossover_hz=40 --set-at 4000:servo.phase_margin_deg=45");
   if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
 
-  sim::SimulationConfig c;
-  const auto choice = sim::controller_choice(controller);
+  nodes::SimulationConfig c;
+  const auto choice = nodes::controller_choice(controller);
   if (!choice) {
-    std::cerr << "hdrive simulate: --controller " << controller << ": unknown controller (known: " << sim::controller_choices() << ")\n";
+    std::cerr << "hdrive simulate: --controller " << controller << ": unknown controller (known: " << nodes::controller_choices() << ")\n";
     return 2;
   }
-  if (!controller_config.empty() && choice->kind != sim::ControllerKind::plugin) {
+  if (!controller_config.empty() && choice->kind != nodes::ControllerKind::plugin) {
     std::cerr << "hdrive simulate: --controller-config configures a controller plugin (--controller plugin:NAME)\n";
     return 2;
   }
   c.controller = choice->kind;
   c.controller_plugin = choice->plugin;
   c.controller_config = controller_config;
-  if (experiment.empty()) experiment = c.controller == sim::ControllerKind::chained ? "stabilise" : "periodic";
+  if (experiment.empty()) experiment = c.controller == nodes::ControllerKind::chained ? "stabilise" : "periodic";
   c.experiment = experiment;
   c.chained.target = Vec3{0.0, 0.0, theta_d_deg * std::numbers::pi / 180.0};
   c.chained.alpha = alpha;
   c.chained.switch_off = !no_switch_off;
   c.chained.handover = handover == "hold" ? ChainedHandover::hold : ChainedHandover::amplifiers_off;
-  c.plant = plant == "tilt4" ? sim::PlantKind::tilt4 : sim::PlantKind::rigid3;
+  c.plant = plant == "tilt4" ? nodes::PlantKind::tilt4 : nodes::PlantKind::rigid3;
   c.duration = duration;
   c.rate = rate;
   c.substeps = substeps;
@@ -126,18 +127,18 @@ int simulate(int argc, const char* const* argv) {
       return 2;
     }
   }
-  if (const auto r = sim::configured_refusal(c)) {  // the options through the rules a live set obeys
+  if (const auto r = nodes::configured_refusal(c)) {  // the options through the rules a live set obeys
     std::cerr << "hdrive simulate: " << r->service << ": " << r->message << "\n";
     return 2;
   }
   try {  // a controller plugin loaded and configured before anything runs, as the supervisor will
-    (void)nodes::load_controller_plugin(sim::supervisor_node_config(c));
+    (void)nodes::load_controller_plugin(nodes::supervisor_node_config(c));
   } catch (const ControllerLoadError& e) {
     std::cerr << "hdrive simulate: " << e.what() << "\n";
     return 2;
   }
   try {  // validated before anything runs: a refused change is a usage error
-    sim::validate_schedule(c);
+    nodes::validate_schedule(c);
   } catch (const std::invalid_argument& e) {
     std::cerr << "hdrive simulate: --set-at " << e.what() << "\n";
     return 2;
@@ -146,7 +147,7 @@ int simulate(int argc, const char* const* argv) {
   if (!params.empty()) {
     const PlantParams loaded = load_plant_params(params);
     const bool tilt = loaded.model == ModelKind::tilt4;
-    if (tilt != (c.plant == sim::PlantKind::tilt4)) {
+    if (tilt != (c.plant == nodes::PlantKind::tilt4)) {
       std::cerr << "hdrive simulate: " << params << " holds a " << (tilt ? "tilt4" : "rigid3")
                 << " parameter set but --plant is " << plant << "\n";
       return 2;
@@ -155,12 +156,12 @@ int simulate(int argc, const char* const* argv) {
     c.tilt4 = loaded.tilt4;
     c.twin = loaded.effects;
   }
-  if (c.compensation != CompensationMode::off && !sim::supervisor_node_config(c).compensation_model.any(c.compensation)) {
+  if (c.compensation != CompensationMode::off && !nodes::supervisor_node_config(c).compensation_model.any(c.compensation)) {
     std::cerr << "hdrive simulate: --compensation " << compensation << ": the plant parameters"
               << (params.empty() ? " (built-in)" : " of " + params) << " have no axis friction or cogging to compensate\n";
     return 2;
   }
-  params_yaml = (c.plant == sim::PlantKind::tilt4 ? to_yaml(c.tilt4) : to_yaml(c.rigid3)) + effects_yaml(c.twin);
+  params_yaml = (c.plant == nodes::PlantKind::tilt4 ? to_yaml(c.tilt4) : to_yaml(c.rigid3)) + effects_yaml(c.twin);
 
   sim::LoggedRunOptions run;
   run.overwrite = overwrite;
@@ -173,7 +174,7 @@ int simulate(int argc, const char* const* argv) {
               {"experiment", experiment},
               {"controller", controller},
               {"rate_hz", std::to_string(rate)}};
-  if (c.controller == sim::ControllerKind::chained) {
+  if (c.controller == nodes::ControllerKind::chained) {
     char eps[32];  // the time-varying term's period: hdrive log spectrum marks 1/eps and harmonics
     std::snprintf(eps, sizeof eps, "%.17g", c.chained.gains.eps);
     run.meta.emplace_back("chained_eps", eps);

@@ -84,7 +84,7 @@ int study(int argc, const char* const* argv) {
   if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
 
   sim::StudyConfig c;
-  c.base.controller = sim::ControllerKind::chained;
+  c.base.controller = nodes::ControllerKind::chained;
   c.base.experiment = experiment;
   c.base.duration = duration;
   c.base.chained.target = Vec3{0.0, 0.0, theta_d_deg * std::numbers::pi / 180.0};

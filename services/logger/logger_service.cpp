@@ -115,10 +115,10 @@ int run_logger(service::ServiceContext& ctx) {
   if (!d.launch_note.empty()) writer.set_meta("launch_note", d.launch_note);
   writer.set_meta("timing", service::timing_name(d.timing));
   writer.set_meta("experiment", d.simulation.experiment);
-  writer.set_meta("controller", sim::controller_label(d.simulation));
+  writer.set_meta("controller", nodes::controller_label(d.simulation));
   if (!d.simulation.controller_config.empty()) writer.set_meta("controller_config", d.simulation.controller_config);
   writer.set_meta("rate_hz", std::to_string(d.simulation.rate));
-  writer.set_meta("plant_params", d.simulation.plant == sim::PlantKind::tilt4 ? to_yaml(d.simulation.tilt4)
+  writer.set_meta("plant_params", d.simulation.plant == nodes::PlantKind::tilt4 ? to_yaml(d.simulation.tilt4)
                                                                               : to_yaml(d.simulation.rigid3));
   writer.set_meta("controller_params", to_yaml(d.simulation.controller_model));
 

@@ -8,6 +8,7 @@
 #include "hdrive/bridge/bridge_config.h"
 #include "hdrive/nodes/servo_node.h"
 #include "hdrive/nodes/setpoint_ring.h"
+#include "hdrive/nodes/simulation_config.h"
 #include "hdrive/nodes/tuning_schedule.h"
 #include "hdrive/runtime/loop_stats.h"
 #include "hdrive/runtime/periodic_timer.h"
@@ -16,7 +17,6 @@
 #include "hdrive/service/measured_intake.h"
 #include "hdrive/service/param_server.h"
 #include "hdrive/signals/event_codes.h"
-#include "hdrive/sim/closed_loop.h"
 
 namespace hdrive::services {
 namespace {
@@ -66,7 +66,7 @@ void collect_setpoints(ServoIo& io, SetpointIntake& intake, service::StatusRepor
 /// (safety.current_limit) when it has the bridge, the lower of both when it has both.
 double amplifier_limit(const service::DeploymentConfig& d) {
   const bool sim = service::lists(d, "sim"), bridge = service::lists(d, "bridge") && !d.bridge_config.empty();
-  const double simulated = sim::sim_node_config(d.simulation).current_limit;
+  const double simulated = nodes::sim_node_config(d.simulation).current_limit;
   if (!bridge) return simulated;
   const double clamp = bridge::load_bridge_config(d.bridge_config).safety.current_limit;
   return sim ? std::min(simulated, clamp) : clamp;
@@ -78,7 +78,7 @@ int run_servo(service::ServiceContext& ctx) {
   const service::DeploymentConfig& d = ctx.deployment;
   const bool lockstep = d.timing == service::Timing::lockstep;
   const double period = 1.0 / d.simulation.rate;
-  const nodes::ServoNodeConfig node_config = sim::servo_node_config(d.simulation);
+  const nodes::ServoNodeConfig node_config = nodes::servo_node_config(d.simulation);
   nodes::ServoNode node(node_config);
   const double hardware_current_limit = amplifier_limit(d);
   // Scheduled changes (graph.set_at), applied before the sample they name as sim::ClosedLoop does.
@@ -97,7 +97,7 @@ int run_servo(service::ServiceContext& ctx) {
       },
       service::schedule_horizon(d.simulation.rate));
   auto apply_tuning = [&](const nodes::ServoTuning& t, std::uint64_t seq, double time) { return node.apply(t, seq, time); };
-  const nodes::SupervisorNodeConfig limits = sim::supervisor_node_config(d.simulation);
+  const nodes::SupervisorNodeConfig limits = nodes::supervisor_node_config(d.simulation);
   ServoIo io(*ctx.participant);
   const bool with_supervisor = service::lists(d, "supervisor");
   // Two hops per cycle (docs/control.md): in real time under the virtual model the set-point was

@@ -78,7 +78,7 @@ bool wait_command(SimIo& io, service::CommandIntake& intake, std::uint64_t seq, 
 int run_sim(service::ServiceContext& ctx) {
   const service::DeploymentConfig& d = ctx.deployment;
   const bool lockstep = d.timing == service::Timing::lockstep;
-  nodes::SimNode node(sim::make_plant(d.simulation), sim::sim_node_config(d.simulation));
+  nodes::SimNode node(nodes::make_plant(d.simulation), nodes::sim_node_config(d.simulation));
   const auto experiment = experiment_by_name(d.simulation.experiment, 1.0 / d.simulation.rate);
   node.reset(link_state_of(experiment->x0));
   const double duration = d.simulation.duration > 0.0 ? d.simulation.duration : experiment->duration;
@@ -117,7 +117,7 @@ int run_sim(service::ServiceContext& ctx) {
   std::this_thread::sleep_for(milliseconds(500));
   std::fprintf(stderr, "hdrive-sim: %s at %.0f Hz, %s plant, experiment %s initial state\n",
                service::timing_name(d.timing), d.simulation.rate,
-               d.simulation.plant == sim::PlantKind::tilt4 ? "tilt4" : "rigid3", d.simulation.experiment.c_str());
+               d.simulation.plant == nodes::PlantKind::tilt4 ? "tilt4" : "rigid3", d.simulation.experiment.c_str());
 
   // With the hardware bridge in the graph, the sim feeds the loop only while the supervisor
   // selects it (docs/bridge.md "Runtime swap"); alone, it is the plant source as before.

@@ -101,7 +101,7 @@ int run_supervisor(service::ServiceContext& ctx) {
   const service::DeploymentConfig& d = ctx.deployment;
   const bool lockstep = d.timing == service::Timing::lockstep;
   const double period = 1.0 / d.simulation.rate;
-  nodes::SupervisorNodeConfig config = sim::supervisor_node_config(d.simulation);
+  nodes::SupervisorNodeConfig config = nodes::supervisor_node_config(d.simulation);
   // The plant source selected at start: the simulator when the graph has one, else the rig.
   config.source = service::lists(d, "sim") || !service::lists(d, "bridge") ? signals::PlantSource::sim
                                                                           : signals::PlantSource::hardware;

@@ -157,10 +157,10 @@ TEST(DeploymentTuning, SetAtScheduleAndLiveParameterBounds) {
 TEST(DeploymentController, BuiltinOrPluginWithItsConfiguration) {
   const auto d = load_deployment(write("plugin", "services:\n  sim: {}\n  servo: {controller: 'plugin:vimfc_example', "
                                                  "controller_config: '{k0: 80, k1: 1600}'}\n  supervisor: {}\n"));
-  EXPECT_EQ(d.simulation.controller, sim::ControllerKind::plugin);
+  EXPECT_EQ(d.simulation.controller, nodes::ControllerKind::plugin);
   EXPECT_EQ(d.simulation.controller_plugin, "vimfc_example");
   EXPECT_EQ(d.simulation.controller_config, "{k0: 80, k1: 1600}");
-  EXPECT_EQ(sim::controller_label(d.simulation), "plugin:vimfc_example");
+  EXPECT_EQ(nodes::controller_label(d.simulation), "plugin:vimfc_example");
   // A mapping is handed on as YAML text.
   const auto m = load_deployment(write("plugin-map", "services:\n  sim: {}\n  servo:\n    controller: plugin:vimfc_example\n"
                                                      "    controller_config:\n      k0: 80\n      k1: 1600\n  supervisor: {}\n"));

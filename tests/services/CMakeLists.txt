@@ -13,12 +13,14 @@ hdrive_gtest(test_graph_wiring SOURCES test_graph_wiring.cpp LIBS hdrive_service
 # The parameter protocol's service side over the in-memory backend (the test is client and loop).
 hdrive_gtest(test_param_server SOURCES test_param_server.cpp LIBS hdrive_service LABELS "nodes;memory")
 # The servo's service loop in-process over the in-memory transport backend (no RouDi, no DDS):
-# compiled from the service's own source, so the test runs exactly the loop hdrive-servo runs.
+# compiled from the service's own source, so the test runs exactly the loop hdrive-servo runs
+# (and compares it with sim::ClosedLoop, hence hdrive_sim).
 hdrive_gtest(test_servo_loop_memory SOURCES test_servo_loop_memory.cpp ${PROJECT_SOURCE_DIR}/services/servo/servo_service.cpp
-             LIBS hdrive_service hdrive_bridge LABELS "nodes;memory")
+             LIBS hdrive_service hdrive_bridge hdrive_sim LABELS "nodes;memory")
 target_include_directories(test_servo_loop_memory PRIVATE ${PROJECT_SOURCE_DIR}/services/servo)
 hdrive_gtest(test_supervisor_loop_memory SOURCES test_supervisor_loop_memory.cpp
-             ${PROJECT_SOURCE_DIR}/services/supervisor/supervisor_service.cpp LIBS hdrive_service LABELS "nodes;memory")
+             ${PROJECT_SOURCE_DIR}/services/supervisor/supervisor_service.cpp LIBS hdrive_service hdrive_sim
+             LABELS "nodes;memory")
 target_include_directories(test_supervisor_loop_memory PRIVATE ${PROJECT_SOURCE_DIR}/services/supervisor)
 
 find_program(HDRIVE_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)

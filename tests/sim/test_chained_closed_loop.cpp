@@ -17,8 +17,8 @@ class ChainedClosedLoop : public ::testing::TestWithParam<std::tuple<double, con
 
 TEST_P(ChainedClosedLoop, ConvergesWithinAlphaAndTheAmplifiersGoOffThere) {
   const auto [theta_d_deg, experiment] = GetParam();
-  SimulationConfig c;
-  c.controller = ControllerKind::chained;
+  nodes::SimulationConfig c;
+  c.controller = nodes::ControllerKind::chained;
   c.experiment = experiment;
   c.chained.target = Vec3{0.0, 0.0, theta_d_deg * std::numbers::pi / 180.0};
   ClosedLoop loop(c);
@@ -60,8 +60,8 @@ INSTANTIATE_TEST_SUITE_P(FigureA2, ChainedClosedLoop,
 
 TEST(ChainedClosedLoop, AStateOutsideTheDomainIsAFaultWithTheReason) {
   // The periodic experiment starts at theta = pi/2: outside the chained form's domain.
-  SimulationConfig c;
-  c.controller = ControllerKind::chained;
+  nodes::SimulationConfig c;
+  c.controller = nodes::ControllerKind::chained;
   c.experiment = "periodic";
   c.duration = 0.01;
   ClosedLoop loop(c);

@@ -18,8 +18,9 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-SimulationConfig config(const char* experiment, ControllerKind controller, PlantKind plant, double duration) {
-  SimulationConfig c;
+nodes::SimulationConfig config(const char* experiment, nodes::ControllerKind controller, nodes::PlantKind plant,
+                               double duration) {
+  nodes::SimulationConfig c;
   c.experiment = experiment;
   c.controller = controller;
   c.plant = plant;
@@ -34,8 +35,10 @@ SimulationConfig config(const char* experiment, ControllerKind controller, Plant
 /// x0 may differ from the experiment's initial state (ClosedLoop always uses the experiment's).
 class DocumentedLoop {
  public:
-  DocumentedLoop(const SimulationConfig& c, const LinkState& x0)
-      : plant_(make_plant(c), sim_node_config(c)), supervisor_(supervisor_node_config(c)), servo_(servo_node_config(c)) {
+  DocumentedLoop(const nodes::SimulationConfig& c, const LinkState& x0)
+      : plant_(nodes::make_plant(c), nodes::sim_node_config(c)),
+        supervisor_(nodes::supervisor_node_config(c)),
+        servo_(nodes::servo_node_config(c)) {
     const auto e = experiment_by_name(c.experiment, 1.0 / c.rate);
     steps_ = static_cast<std::uint64_t>(std::llround((c.duration > 0.0 ? c.duration : e->duration) * c.rate));
     plant_.reset(x0);
@@ -76,8 +79,8 @@ class DocumentedLoop {
 LinkState experiment_x0(const char* name) { return link_state_of(experiment_by_name(name)->x0); }
 
 TEST(ClosedLoop, TwoRunsAreBitIdentical) {
-  for (PlantKind plant : {PlantKind::rigid3, PlantKind::tilt4}) {
-    const SimulationConfig c = config("periodic", ControllerKind::vimfc, plant, 0.4);
+  for (nodes::PlantKind plant : {nodes::PlantKind::rigid3, nodes::PlantKind::tilt4}) {
+    const nodes::SimulationConfig c = config("periodic", nodes::ControllerKind::vimfc, plant, 0.4);
     ClosedLoop a(c), b(c);
     SampleRecord ra, rb;
     std::size_t k = 0;
@@ -91,9 +94,9 @@ TEST(ClosedLoop, TwoRunsAreBitIdentical) {
 }
 
 TEST(ClosedLoop, RunsTheDocumentedOrder) {
-  for (ControllerKind controller : {ControllerKind::vimfc, ControllerKind::ideal}) {
-    for (PlantKind plant : {PlantKind::rigid3, PlantKind::tilt4}) {
-      const SimulationConfig c = config("periodic", controller, plant, 0.3);
+  for (nodes::ControllerKind controller : {nodes::ControllerKind::vimfc, nodes::ControllerKind::ideal}) {
+    for (nodes::PlantKind plant : {nodes::PlantKind::rigid3, nodes::PlantKind::tilt4}) {
+      const nodes::SimulationConfig c = config("periodic", controller, plant, 0.3);
       ClosedLoop loop(c);
       DocumentedLoop doc(c, experiment_x0("periodic"));
       SampleRecord a, b;
@@ -108,7 +111,7 @@ TEST(ClosedLoop, RunsTheDocumentedOrder) {
 }
 
 TEST(ClosedLoop, SampleClockAndLength) {
-  SimulationConfig c = config("constant", ControllerKind::vimfc, PlantKind::rigid3, 0.25);
+  nodes::SimulationConfig c = config("constant", nodes::ControllerKind::vimfc, nodes::PlantKind::rigid3, 0.25);
   c.rate = 4000.0;
   ClosedLoop loop(c);
   EXPECT_EQ(loop.steps_total(), 1000u);
@@ -126,23 +129,23 @@ TEST(ClosedLoop, SampleClockAndLength) {
   EXPECT_EQ(k, 1000u);
   EXPECT_FALSE(loop.step(r));  // stays over
   // ideal closes (3.11) on the measured outputs: the set-point of sample k comes from sample k.
-  c.controller = ControllerKind::ideal;
+  c.controller = nodes::ControllerKind::ideal;
   ClosedLoop same(c);
   for (k = 0; same.step(r); ++k) ASSERT_EQ(r.setpoint.measured_seq, k);
   EXPECT_EQ(k, 1000u);
   // The experiment's own length when no duration is given.
-  const ClosedLoop full(config("constant", ControllerKind::vimfc, PlantKind::rigid3, 0.0));
+  const ClosedLoop full(config("constant", nodes::ControllerKind::vimfc, nodes::PlantKind::rigid3, 0.0));
   EXPECT_DOUBLE_EQ(full.duration(), constant_experiment().duration);
 }
 
 TEST(ClosedLoop, RejectsInvalidConfiguration) {
-  EXPECT_THROW(ClosedLoop(config("spiral", ControllerKind::vimfc, PlantKind::rigid3, 1.0)), std::invalid_argument);
-  SimulationConfig c = config("periodic", ControllerKind::vimfc, PlantKind::rigid3, 1.0);
+  EXPECT_THROW(ClosedLoop(config("spiral", nodes::ControllerKind::vimfc, nodes::PlantKind::rigid3, 1.0)), std::invalid_argument);
+  nodes::SimulationConfig c = config("periodic", nodes::ControllerKind::vimfc, nodes::PlantKind::rigid3, 1.0);
   c.rate = 0.5;
   EXPECT_THROW(ClosedLoop{c}, std::invalid_argument);
-  c = config("periodic", ControllerKind::vimfc, PlantKind::rigid3, -1.0);
+  c = config("periodic", nodes::ControllerKind::vimfc, nodes::PlantKind::rigid3, -1.0);
   EXPECT_THROW(ClosedLoop{c}, std::invalid_argument);
-  c = config("periodic", ControllerKind::vimfc, PlantKind::rigid3, 1.0);
+  c = config("periodic", nodes::ControllerKind::vimfc, nodes::PlantKind::rigid3, 1.0);
   c.substeps = 0;
   EXPECT_THROW(ClosedLoop{c}, std::invalid_argument);
   c.substeps = 1;
@@ -163,7 +166,7 @@ TEST(ClosedLoop, RejectsInvalidConfiguration) {
 // w = 2 pi 0.25 (a few %), and closer than over an earlier one (20..40 s), where the libration
 // is about e^(40/46) = 2.4 times larger. The instantaneous rate is not a useful measure.
 TEST(ClosedLoop, IdealPeriodicTracksTheCircleAndTheLinkTurnsWithIt) {
-  const SimulationConfig c = config("periodic", ControllerKind::ideal, PlantKind::rigid3, 80.0);
+  const nodes::SimulationConfig c = config("periodic", nodes::ControllerKind::ideal, nodes::PlantKind::rigid3, 80.0);
   ClosedLoop loop(c);
   const double R = 0.2, w = 2 * kPi * 0.25;
   SampleRecord r;
@@ -222,7 +225,7 @@ struct ConstantRun {
 };
 
 ConstantRun run_constant(double theta0) {
-  const SimulationConfig c = config("constant", ControllerKind::ideal, PlantKind::rigid3, 0.0);
+  const nodes::SimulationConfig c = config("constant", nodes::ControllerKind::ideal, nodes::PlantKind::rigid3, 0.0);
   LinkState x0 = experiment_x0("constant");
   x0.q(2) = theta0;
   DocumentedLoop loop(c, x0);
@@ -276,8 +279,8 @@ struct VimfcResult {
   bool always_running = true;
 };
 
-VimfcResult run_vimfc(const char* experiment, PlantKind plant, double duration) {
-  ClosedLoop loop(config(experiment, ControllerKind::vimfc, plant, duration));
+VimfcResult run_vimfc(const char* experiment, nodes::PlantKind plant, double duration) {
+  ClosedLoop loop(config(experiment, nodes::ControllerKind::vimfc, plant, duration));
   VimfcResult out;
   SampleRecord r;
   while (loop.step(r)) {
@@ -312,18 +315,18 @@ VimfcResult run_vimfc(const char* experiment, PlantKind plant, double duration) 
 TEST(ClosedLoop, VimfcTracksBothExperimentsOnBothPlantsWithBoundedServoError) {
   struct Case {
     const char* experiment;
-    PlantKind plant;
+    nodes::PlantKind plant;
     double duration;  // periodic: one full circle after the transient; constant: move + rest
     double steady_bound;
   };
   const Case cases[] = {
-      {"periodic", PlantKind::rigid3, 6.0, 1e-6},
-      {"periodic", PlantKind::tilt4, 6.0, 10e-6},
-      {"constant", PlantKind::rigid3, 3.0, 1e-6},
-      {"constant", PlantKind::tilt4, 3.0, 1e-6},
+      {"periodic", nodes::PlantKind::rigid3, 6.0, 1e-6},
+      {"periodic", nodes::PlantKind::tilt4, 6.0, 10e-6},
+      {"constant", nodes::PlantKind::rigid3, 3.0, 1e-6},
+      {"constant", nodes::PlantKind::tilt4, 3.0, 1e-6},
   };
   for (const Case& k : cases) {
-    SCOPED_TRACE(std::string(k.experiment) + (k.plant == PlantKind::tilt4 ? " tilt4" : " rigid3"));
+    SCOPED_TRACE(std::string(k.experiment) + (k.plant == nodes::PlantKind::tilt4 ? " tilt4" : " rigid3"));
     const VimfcResult r = run_vimfc(k.experiment, k.plant, k.duration);
     EXPECT_TRUE(r.always_running);
     EXPECT_LE(r.peak_current, 5.0);

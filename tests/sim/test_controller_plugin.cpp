@@ -44,8 +44,8 @@ class ControllerPath {
   std::optional<std::string> old_;
 };
 
-SimulationConfig periodic(ControllerKind kind, const std::string& plugin = "", const std::string& config = "") {
-  SimulationConfig c;
+nodes::SimulationConfig periodic(nodes::ControllerKind kind, const std::string& plugin = "", const std::string& config = "") {
+  nodes::SimulationConfig c;
   c.experiment = "periodic";
   c.duration = 1.0;  // 2000 samples: the start's saturated transient and the approach to the circle
   c.controller = kind;
@@ -55,7 +55,7 @@ SimulationConfig periodic(ControllerKind kind, const std::string& plugin = "", c
 }
 
 /// Runs a and b side by side; the number of samples whose records differ in any bit (0: identical).
-std::size_t differing_samples(const SimulationConfig& a, const SimulationConfig& b, bool expect_identical) {
+std::size_t differing_samples(const nodes::SimulationConfig& a, const nodes::SimulationConfig& b, bool expect_identical) {
   ClosedLoop la(a), lb(b);
   SampleRecord ra, rb;
   std::size_t k = 0, differ = 0;
@@ -88,18 +88,18 @@ std::string load_error(const std::string& name, const std::string& config = "") 
 
 TEST(ControllerPlugin, ExampleRunsSampleForSampleAsTheBuiltinVimfc) {
   const ControllerPath none(nullptr);  // found next to the executable: bin/../lib/hdrive/controllers
-  differing_samples(periodic(ControllerKind::vimfc), periodic(ControllerKind::plugin, "vimfc_example"), true);
+  differing_samples(periodic(nodes::ControllerKind::vimfc), periodic(nodes::ControllerKind::plugin, "vimfc_example"), true);
 }
 
 // The plugin's gains from its configuration act as the built-in's supervisor.k0, k1 set before
 // the first sample; and they matter: the default gains give other set-points.
 TEST(ControllerPlugin, ExampleGainsFromItsConfigurationActAsTheSupervisorGains) {
   const ControllerPath none(nullptr);
-  SimulationConfig builtin = periodic(ControllerKind::vimfc);
+  nodes::SimulationConfig builtin = periodic(nodes::ControllerKind::vimfc);
   builtin.schedule = {tuning::parse_scheduled_set("0:supervisor.k0=60"), tuning::parse_scheduled_set("0:supervisor.k1=900")};
-  const SimulationConfig plugin = periodic(ControllerKind::plugin, "vimfc_example", "{k0: 60, k1: 900}");
+  const nodes::SimulationConfig plugin = periodic(nodes::ControllerKind::plugin, "vimfc_example", "{k0: 60, k1: 900}");
   differing_samples(builtin, plugin, true);
-  EXPECT_GT(differing_samples(periodic(ControllerKind::vimfc), plugin, false), 1900u);
+  EXPECT_GT(differing_samples(periodic(nodes::ControllerKind::vimfc), plugin, false), 1900u);
 }
 
 TEST(ControllerPlugin, DeclaresItsTunablesAndSetTakesOnlyValuesWithinThem) {
@@ -133,15 +133,15 @@ TEST(ControllerPlugin, DeclaresItsTunablesAndSetTakesOnlyValuesWithinThem) {
 }
 
 TEST(ControllerPlugin, ChosenByName) {
-  EXPECT_EQ(controller_choice("vimfc")->kind, ControllerKind::vimfc);
-  EXPECT_EQ(controller_choice("ideal")->kind, ControllerKind::ideal);
-  const auto p = controller_choice("plugin:vimfc_example");
+  EXPECT_EQ(nodes::controller_choice("vimfc")->kind, nodes::ControllerKind::vimfc);
+  EXPECT_EQ(nodes::controller_choice("ideal")->kind, nodes::ControllerKind::ideal);
+  const auto p = nodes::controller_choice("plugin:vimfc_example");
   ASSERT_TRUE(p);
-  EXPECT_EQ(p->kind, ControllerKind::plugin);
+  EXPECT_EQ(p->kind, nodes::ControllerKind::plugin);
   EXPECT_EQ(p->plugin, "vimfc_example");
-  EXPECT_FALSE(controller_choice("plugin:"));
-  EXPECT_FALSE(controller_choice("plugin"));
-  EXPECT_FALSE(controller_choice("vimfc_example"));
+  EXPECT_FALSE(nodes::controller_choice("plugin:"));
+  EXPECT_FALSE(nodes::controller_choice("plugin"));
+  EXPECT_FALSE(nodes::controller_choice("vimfc_example"));
   EXPECT_EQ(controller_library_name("x"), "libhdrive_controller_x.so");
 }
 
@@ -202,7 +202,7 @@ TEST(ControllerLoader, PassesThePluginsRefusalOfItsConfiguration) {
 TEST(ControllerLoader, SupervisorRefusesAPluginWithLeadZero) {
   const ControllerPath path(HDRIVE_CONTROLLER_FIXTURES);
   try {
-    const ClosedLoop loop(periodic(ControllerKind::plugin, "ideal_lead0"));
+    const ClosedLoop loop(periodic(nodes::ControllerKind::plugin, "ideal_lead0"));
     ADD_FAILURE() << "a lead-0 plugin ran";
   } catch (const ControllerLoadError& e) {
     EXPECT_NE(std::string(e.what()).find("has set-point lead 0"), std::string::npos) << e.what();

@@ -40,11 +40,11 @@ constexpr double kAfter = 2.0;
 
 PlantParams rig_params() { return load_plant_params(std::string(HDRIVE_SOURCE_DIR) + "/sim/params/rig.yaml"); }
 
-SimulationConfig twin_config(const PlantParams& rig, ControllerKind controller, const char* experiment, double duration) {
-  SimulationConfig c;
+nodes::SimulationConfig twin_config(const PlantParams& rig, nodes::ControllerKind controller, const char* experiment, double duration) {
+  nodes::SimulationConfig c;
   c.controller = controller;
   c.experiment = experiment;
-  c.plant = PlantKind::tilt4;
+  c.plant = nodes::PlantKind::tilt4;
   c.duration = duration;
   c.tilt4 = rig.tilt4;
   c.twin = rig.effects;
@@ -61,9 +61,9 @@ SimulationConfig twin_config(const PlantParams& rig, ControllerKind controller, 
 // and exponentially small beyond a few eps.
 TEST(AxisCompensation, CancelsTheTwinsFrictionAtTheReferenceVelocity) {
   const PlantParams rig = rig_params();
-  SimulationConfig c = twin_config(rig, ControllerKind::tilt_direct, "periodic", 1.0);
+  nodes::SimulationConfig c = twin_config(rig, nodes::ControllerKind::tilt_direct, "periodic", 1.0);
   c.compensation = CompensationMode::friction;
-  const nodes::SupervisorNodeConfig sup = supervisor_node_config(c);
+  const nodes::SupervisorNodeConfig sup = nodes::supervisor_node_config(c);
   const AxisCompensation& comp = sup.compensation_model;
   ASSERT_TRUE(comp.any(CompensationMode::friction));
   EXPECT_EQ(comp.k_m, rig.tilt4.k_m);
@@ -157,7 +157,7 @@ struct DirectRun {
   bool always_running = true;
 };
 
-DirectRun run(const SimulationConfig& c) {
+DirectRun run(const nodes::SimulationConfig& c) {
   ClosedLoop loop(c);
   DirectRun out;
   SampleRecord r;
@@ -176,7 +176,7 @@ TEST(TiltDirect, TracksBothExperimentsOnTheTwinWithinTheBoundItsEffectsGive) {
   const PlantParams rig = rig_params();
   const Tilt4Params& p = rig.tilt4;
   const twin::TwinEffects& e = rig.effects;
-  const SimulationConfig defaults;
+  const nodes::SimulationConfig defaults;
   const double T = 1.0 / defaults.rate, limit = ServoLoop3Config{}.current_limit;
   const OuterLoopGains g{};
   const double m_ll = p.m_p * p.L * p.L + p.I_p, coupling = (p.m_p * p.L) * (p.m_p * p.L) / m_ll;
@@ -203,7 +203,7 @@ TEST(TiltDirect, TracksBothExperimentsOnTheTwinWithinTheBoundItsEffectsGive) {
                                      (modal_noise(e, 1, p.k_m, limit) + modal_noise(e, 2, p.k_m, limit)) / (2.0 * p.D), g.k0());
     for (const CompensationMode comp : {CompensationMode::off, CompensationMode::friction_and_cogging}) {
       SCOPED_TRACE(compensation_name(comp));
-      SimulationConfig c = twin_config(rig, ControllerKind::tilt_direct, k.experiment, k.duration);
+      nodes::SimulationConfig c = twin_config(rig, nodes::ControllerKind::tilt_direct, k.experiment, k.duration);
       c.compensation = comp;
       const DirectRun r = run(c);
       std::printf("tilt-direct %s, compensation %s: tracking after %.0f s %.3g m (bound %.3g m: E_y %.3g, E_x %.3g; "

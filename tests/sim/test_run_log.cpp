@@ -32,7 +32,7 @@ fs::path temp_log(const std::string& name) {
   return p;
 }
 
-std::vector<SampleRecord> run_and_log(const SimulationConfig& c, const fs::path& path) {
+std::vector<SampleRecord> run_and_log(const nodes::SimulationConfig& c, const fs::path& path) {
   std::vector<SampleRecord> records;
   ClosedLoop loop(c);
   log::LogWriter writer(path.string());
@@ -69,8 +69,8 @@ void expect_table_holds(const log::LogReader& reader, const std::vector<SampleRe
 }
 
 TEST(RunLog, EveryTopicEverySample) {
-  SimulationConfig c;
-  c.plant = PlantKind::tilt4;
+  nodes::SimulationConfig c;
+  c.plant = nodes::PlantKind::tilt4;
   c.duration = 0.2;
   const fs::path path = temp_log("every-topic.db");
   const auto records = run_and_log(c, path);
@@ -111,9 +111,9 @@ std::vector<std::uint64_t> row_bits(const log::TableData& table, std::size_t k) 
 
 /// A chained-form run: 2.1 s at 2 kHz = 4200 samples, 25200 rows: two commits (10000 rows) in
 /// the middle of batches and a last batch of 4200 % 64 = 40 rows.
-SimulationConfig chained_run() {
-  SimulationConfig c;
-  c.controller = ControllerKind::chained;
+nodes::SimulationConfig chained_run() {
+  nodes::SimulationConfig c;
+  c.controller = nodes::ControllerKind::chained;
   c.experiment = "stabilise";
   c.duration = 2.1;
   return c;
@@ -123,7 +123,7 @@ SimulationConfig chained_run() {
 // direct_pages, past SQLite's INSERT) holds the same rows as the row-by-row writer it replaced:
 // every table, every row in order, every cell's bits.
 TEST(RunLog, BatchedLogEqualsRowByRowLog) {
-  const SimulationConfig c = chained_run();
+  const nodes::SimulationConfig c = chained_run();
   const fs::path reference = temp_log("row-by-row.db"), batched = temp_log("batched.db");
   (void)run_and_log(c, reference);
   (void)run_logged(c, batched.string());
@@ -140,7 +140,7 @@ TEST(RunLog, BatchedLogEqualsRowByRowLog) {
 // A reduced log keeps the named tables only, the samples with seq % every == 0 and the last
 // one, each row equal to the full log's row of that sample.
 TEST(RunLog, ReducedLogRowsAreTheFullLogsRows) {
-  const SimulationConfig c = chained_run();
+  const nodes::SimulationConfig c = chained_run();
   const fs::path full = temp_log("full.db"), reduced = temp_log("reduced.db");
   (void)run_logged(c, full.string());
   LoggedRunOptions options;
@@ -172,7 +172,7 @@ TEST(RunLog, ReducedLogRowsAreTheFullLogsRows) {
 }
 
 TEST(RunSummary, ReportsWhatTheSamplesSay) {
-  SimulationConfig c;
+  nodes::SimulationConfig c;
   c.duration = 3.0;
   const fs::path path = temp_log("summary.db");
   const auto records = run_and_log(c, path);

@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 
 StudyConfig small_study(const std::string& name, std::uint64_t seed) {
   StudyConfig c;
-  c.base.controller = ControllerKind::chained;
+  c.base.controller = nodes::ControllerKind::chained;
   c.base.experiment = "stabilise";
   c.base.duration = 1.0;
   c.base.chained.target = Vec3{0.0, 0.0, 5.0 * std::numbers::pi / 180.0};

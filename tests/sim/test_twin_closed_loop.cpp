@@ -127,10 +127,10 @@ struct TwinRun {
 };
 
 TwinRun run_twin(const PlantParams& rig, const char* experiment, double duration) {
-  SimulationConfig c;
+  nodes::SimulationConfig c;
   c.experiment = experiment;
-  c.controller = ControllerKind::vimfc;
-  c.plant = PlantKind::tilt4;
+  c.controller = nodes::ControllerKind::vimfc;
+  c.plant = nodes::PlantKind::tilt4;
   c.duration = duration;
   c.tilt4 = rig.tilt4;
   c.twin = rig.effects;
@@ -153,7 +153,7 @@ TwinRun run_twin(const PlantParams& rig, const char* experiment, double duration
 TEST(TwinClosedLoop, VimfcTracksBothExperimentsOnTheTwinWithinTheBoundItsEffectsGive) {
   const PlantParams rig = load_plant_params(std::string(HDRIVE_SOURCE_DIR) + "/sim/params/rig.yaml");
   ASSERT_TRUE(rig.effects.any());
-  const SimulationConfig defaults;
+  const nodes::SimulationConfig defaults;
   const double T = 1.0 / defaults.rate;
   const ServoLoop3Config servo = default_servo_loop3_config(defaults.controller_model, T);
   const double limit = servo.current_limit;
@@ -202,10 +202,10 @@ TEST(TwinClosedLoop, VimfcTracksBothExperimentsOnTheTwinWithinTheBoundItsEffects
 /// The largest servo error (any axis) of vimfc on the twin's circle over [t0, t0 + 4 s), one
 /// period of the 0.25 Hz circle.
 double servo_error_over_period(const PlantParams& rig, const twin::TwinEffects& effects, double t0) {
-  SimulationConfig c;
-  c.controller = ControllerKind::vimfc;
+  nodes::SimulationConfig c;
+  c.controller = nodes::ControllerKind::vimfc;
   c.experiment = "periodic";
-  c.plant = PlantKind::tilt4;
+  c.plant = nodes::PlantKind::tilt4;
   c.duration = t0 + 4.0;
   c.tilt4 = rig.tilt4;
   c.twin = effects;
@@ -239,12 +239,12 @@ TEST(TwinClosedLoop, TheServoLoopsStayStableWithTheModes) {
 /// switch-off, tilt4 with rig.yaml's effects, `modes` replacing rig.yaml's), from 20 s of 40 s,
 /// as its Welch spectrum (Hann, 1024 samples, 512 overlap: A.5's, docs/twin.md).
 twin::Spectrum residual_x_spectrum(const PlantParams& rig, const std::array<twin::FlexibleMode, 2>& modes) {
-  SimulationConfig c;
-  c.controller = ControllerKind::chained;
+  nodes::SimulationConfig c;
+  c.controller = nodes::ControllerKind::chained;
   c.experiment = "stabilise";
   c.chained.switch_off = false;
   c.duration = 40.0;
-  c.plant = PlantKind::tilt4;
+  c.plant = nodes::PlantKind::tilt4;
   c.tilt4 = rig.tilt4;
   c.twin = rig.effects;
   c.twin.modes = modes;

@@ -248,7 +248,7 @@ DeploymentConfig load_deployment(const std::string& path) {
     (void)top.section("transport");
     d.transport = transport::parse_transport_section(root["transport"], path);
   }
-  sim::SimulationConfig& c = d.simulation;
+  nodes::SimulationConfig& c = d.simulation;
 
   ConfigSection graph = top.section("graph");
   c.rate = graph.number("rate", 2000.0, 1.0, 10000.0);
@@ -304,11 +304,11 @@ DeploymentConfig load_deployment(const std::string& path) {
   };
 
   ConfigSection sim = services.section("sim");
-  c.plant = sim.choice("plant", "rigid3", {"rigid3", "tilt4"}) == "tilt4" ? sim::PlantKind::tilt4
-                                                                           : sim::PlantKind::rigid3;
+  c.plant = sim.choice("plant", "rigid3", {"rigid3", "tilt4"}) == "tilt4" ? nodes::PlantKind::tilt4
+                                                                           : nodes::PlantKind::rigid3;
   if (const std::string params = sim.text("params", ""); !params.empty()) {
     const PlantParams p = load_plant_params(resolve(path, params));
-    if ((p.model == ModelKind::tilt4) != (c.plant == sim::PlantKind::tilt4)) {
+    if ((p.model == ModelKind::tilt4) != (c.plant == nodes::PlantKind::tilt4)) {
       sim.fail("params", "holds a parameter set for the other model than services.sim.plant");
     }
     c.rigid3 = p.rigid3;
@@ -322,14 +322,14 @@ DeploymentConfig load_deployment(const std::string& path) {
   ConfigSection servo = services.section("servo");
   // A built-in name, or plugin:NAME with the plugin's configuration in controller_config (docs/controllers.md).
   const std::string controller = servo.text("controller", "vimfc");
-  const auto choice = sim::controller_choice(controller);
+  const auto choice = nodes::controller_choice(controller);
   if (!choice) {
-    servo.fail("controller", "unknown controller '" + controller + "' (known: " + sim::controller_choices() + ")");
+    servo.fail("controller", "unknown controller '" + controller + "' (known: " + nodes::controller_choices() + ")");
   }
   c.controller = choice->kind;
   c.controller_plugin = choice->plugin;
   c.controller_config = servo.yaml_text("controller_config", "");
-  if (!c.controller_config.empty() && c.controller != sim::ControllerKind::plugin) {
+  if (!c.controller_config.empty() && c.controller != nodes::ControllerKind::plugin) {
     servo.fail("controller_config", "configures a controller plugin: set controller: plugin:NAME or remove it");
   }
   // The configured values of live parameters keep to their declared bounds (docs/parameters.md);
@@ -375,13 +375,13 @@ DeploymentConfig load_deployment(const std::string& path) {
 
   // The configured tunables and the schedule once the whole file is read (controller, current
   // limit): refused before any process starts, by the rules a live set obeys.
-  if (const auto r = sim::configured_refusal(c, lists_in(d.services, "supervisor"), lists_in(d.services, "servo")))
+  if (const auto r = nodes::configured_refusal(c, lists_in(d.services, "supervisor"), lists_in(d.services, "servo")))
     services.fail(r->service, r->message);
   // A controller plugin is found, loaded and configured as the supervisor will do it (ABI, its
   // configuration, its lead), so a missing or broken one is refused before any process starts.
-  if (c.controller == sim::ControllerKind::plugin && lists_in(d.services, "supervisor")) {
+  if (c.controller == nodes::ControllerKind::plugin && lists_in(d.services, "supervisor")) {
     try {
-      (void)nodes::load_controller_plugin(sim::supervisor_node_config(c));
+      (void)nodes::load_controller_plugin(nodes::supervisor_node_config(c));
     } catch (const ControllerLoadError& e) {
       servo.fail("controller", e.what());
     }
@@ -395,7 +395,7 @@ DeploymentConfig load_deployment(const std::string& path) {
       telemetry.fail("rate", r.message());
   }
   try {
-    sim::validate_schedule(c);
+    nodes::validate_schedule(c);
   } catch (const std::invalid_argument& e) {
     graph.fail("set_at", e.what());
   }

@@ -8,7 +8,7 @@
 
 namespace hdrive::sim {
 
-LoggedRun run_logged(const SimulationConfig& config, const std::string& path, const LoggedRunOptions& options) {
+LoggedRun run_logged(const nodes::SimulationConfig& config, const std::string& path, const LoggedRunOptions& options) {
   ClosedLoop loop(config);
   log::WriterOptions writer_options;
   writer_options.overwrite = options.overwrite;

@@ -48,8 +48,8 @@ int online_cpus() {
 
 }  // namespace
 
-SimulationConfig study_run_config(const StudyConfig& config, int index) {
-  SimulationConfig c = config.base;
+nodes::SimulationConfig study_run_config(const StudyConfig& config, int index) {
+  nodes::SimulationConfig c = config.base;
   const auto e = experiment_by_name(c.experiment, 1.0 / c.rate);
   if (!e) throw std::invalid_argument("unknown experiment '" + c.experiment + "'");
   std::seed_seq seq{static_cast<std::uint32_t>(config.seed), static_cast<std::uint32_t>(config.seed >> 32),
@@ -62,7 +62,7 @@ SimulationConfig study_run_config(const StudyConfig& config, int index) {
   x0(2) += config.sigma_angle * normal(rng);
   c.initial_state = x0;
   for (const auto& [name, sigma] : config.param_sigma) {
-    if (c.plant != PlantKind::rigid3) throw std::invalid_argument("study: parameter perturbations need the rigid3 plant");
+    if (c.plant != nodes::PlantKind::rigid3) throw std::invalid_argument("study: parameter perturbations need the rigid3 plant");
     double* p = rigid3_param(c.rigid3, name);
     if (p == nullptr) {
       throw std::invalid_argument("study: unknown rigid3 parameter '" + name + "' (known: k_m, m_x, m_y, m_3, I, l, c_s, c_v)");
@@ -87,7 +87,7 @@ std::string study_run_path(const std::string& dir, int index) {
 std::vector<std::string> run_study(const StudyConfig& config) {
   if (config.runs < 1) throw std::invalid_argument("study: runs must be >= 1");
   std::filesystem::create_directories(config.dir);
-  std::vector<SimulationConfig> runs;  // every configuration first: bad input fails before any run
+  std::vector<nodes::SimulationConfig> runs;  // every configuration first: bad input fails before any run
   for (int i = 0; i < config.runs; ++i) runs.push_back(study_run_config(config, i));
   std::vector<std::string> paths;
   for (int i = 0; i < config.runs; ++i) paths.push_back(study_run_path(config.dir, i));
@@ -97,12 +97,12 @@ std::vector<std::string> run_study(const StudyConfig& config) {
     try {
       // Run i goes to worker i % workers: which runs share a worker does not depend on timing.
       for (int i = worker; i < config.runs; i += workers) {
-        const SimulationConfig& c = runs[static_cast<std::size_t>(i)];
+        const nodes::SimulationConfig& c = runs[static_cast<std::size_t>(i)];
         LoggedRunOptions options;
         options.log = config.log;
         options.overwrite = true;
         options.meta = config.meta;
-        const Vec3 target = c.controller == ControllerKind::chained ? c.chained.target : Vec3::Zero();
+        const Vec3 target = c.controller == nodes::ControllerKind::chained ? c.chained.target : Vec3::Zero();
         const Rigid3State& x0 = *c.initial_state;
         options.meta.insert(options.meta.end(),
                             {{"study_run", std::to_string(i + 1)},

@@ -30,7 +30,7 @@
 #include <vector>
 
 #include "hdrive/runtime/realtime.h"
-#include "hdrive/sim/closed_loop.h"
+#include "hdrive/nodes/simulation_config.h"
 #include "hdrive/transport/transport_config.h"
 
 namespace hdrive::service {
@@ -80,7 +80,7 @@ struct DeploymentConfig {
   std::string path;                         ///< the file it came from
   transport::TransportConfig transport{};
   Timing timing = Timing::realtime;
-  sim::SimulationConfig simulation{};       ///< experiment, rate, plant, controller, limits, ...
+  nodes::SimulationConfig simulation{};       ///< experiment, rate, plant, controller, limits, ...
   std::vector<std::string> services;        ///< services listed, in file order
   std::map<std::string, ServiceSettings> settings;
   std::vector<HostSettings> hosts;          ///< hosts:, in file order; empty = one machine

@@ -34,6 +34,7 @@ struct LoggedRun {
 
 /// Runs config's closed loop to its end, writing every sample the options keep into the log at
 /// path (throws what ClosedLoop and LogWriter throw).
-LoggedRun run_logged(const SimulationConfig& config, const std::string& path, const LoggedRunOptions& options = {});
+LoggedRun run_logged(const nodes::SimulationConfig& config, const std::string& path,
+                     const LoggedRunOptions& options = {});
 
 }  // namespace hdrive::sim

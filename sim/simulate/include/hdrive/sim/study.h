@@ -14,7 +14,7 @@
 namespace hdrive::sim {
 
 struct StudyConfig {
-  SimulationConfig base;           ///< the experiment every run repeats (its plant is rigid3)
+  nodes::SimulationConfig base;           ///< the experiment every run repeats (its plant is rigid3)
   int runs = 10;                   ///< N
   std::uint64_t seed = 1;
   double sigma_position = 0.01;    ///< [m] std of the normal offset of r_x and r_y at t = 0
@@ -31,7 +31,7 @@ struct StudyConfig {
 /// The configuration of run `index` (0-based): base with the perturbed initial state and plant
 /// parameters drawn from a generator seeded with (seed, index), so a run does not depend on the
 /// others or on the worker that runs it. Throws std::invalid_argument for an unknown parameter.
-[[nodiscard]] SimulationConfig study_run_config(const StudyConfig& config, int index);
+[[nodiscard]] nodes::SimulationConfig study_run_config(const StudyConfig& config, int index);
 /// How many workers run_study uses: min(workers or online CPUs, online CPUs, runs).
 [[nodiscard]] int study_workers(const StudyConfig& config);
 /// dir/run-NNN.db for run index.
