@@ -10,6 +10,8 @@ target_link_libraries(hdrive-graph-injector PRIVATE hdrive_service)
 set_target_properties(hdrive-graph-injector PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
 hdrive_gtest(test_graph_wiring SOURCES test_graph_wiring.cpp LIBS hdrive_service LABELS nodes)
+# Out-of-range enumeration values at the measured-state intake and the plant-selection gate.
+hdrive_gtest(test_hostile_enums SOURCES test_hostile_enums.cpp LIBS hdrive_service LABELS "nodes;memory")
 # The parameter protocol's service side over the in-memory backend (the test is client and loop).
 hdrive_gtest(test_param_server SOURCES test_param_server.cpp LIBS hdrive_service LABELS "nodes;memory")
 # The servo's service loop in-process over the in-memory transport backend (no RouDi, no DDS):

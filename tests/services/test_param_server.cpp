@@ -193,6 +193,33 @@ TEST(ParamServer, RefusalsAnswerAtOnceAndGetAnswersTheValuesInForce) {
   EXPECT_EQ(std::string(bad->rule.view()), "unknown_name");
 }
 
+// An op no IDL enumerator names (a foreign Fast DDS writer's; issue 12): refused, not served as a
+// get, and the next request is answered as before.
+TEST(ParamServer, AnOutOfRangeOpIsRefused) {
+  Rig rig;
+  for (const std::int32_t op : {3, 7, -1}) {
+    signals::ParameterRequest r;
+    r.request_id = 500 + static_cast<std::uint64_t>(op + 1);
+    r.service.assign("servo");
+    r.op = static_cast<signals::ParameterOp>(op);
+    r.names.assign("current_limit");
+    test::send(rig.requests, r);
+    const auto a = test::next<signals::ParameterAnswer>(rig.answers);
+    ASSERT_TRUE(a) << op;
+    EXPECT_EQ(a->request_id, r.request_id);
+    EXPECT_FALSE(a->accepted) << op;
+    EXPECT_EQ(std::string(a->rule.view()), "wrong_type");
+    EXPECT_NE(std::string(a->detail.view()).find("unknown parameter operation " + std::to_string(op)), std::string::npos)
+        << a->detail.view();
+  }
+  (void)rig.get("current_limit", 600);  // answered next: no refused request got a second answer
+  const auto after = test::next<signals::ParameterAnswer>(rig.answers);
+  ASSERT_TRUE(after);
+  EXPECT_TRUE(after->accepted);
+  EXPECT_EQ(after->request_id, 600u);
+  EXPECT_EQ(rig.node.params()[tuning::servo_param::current_limit], 5.0);
+}
+
 // Hostile numbering on the parameter topic (issue 12): before, a set for a far-off sample held the
 // server's thread until the loop got there, so no get or set of that service was ever answered
 // again. Now the thread goes on while a set waits, and a set further ahead than the horizon is

@@ -1,1 +1,1 @@
-hdrive_gtest(test_signals SOURCES test_messages_match_idl.cpp test_all_finite.cpp test_event_codes.cpp test_enum_names.cpp LIBS hdrive_signals LABELS signals)
+hdrive_gtest(test_signals SOURCES test_messages_match_idl.cpp test_all_finite.cpp test_event_codes.cpp test_enum_names.cpp test_valid_enums.cpp LIBS hdrive_signals LABELS signals)

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hdrive/signals/valid_enums.h"
+
 namespace hdrive::nodes {
 
 SourceGate::SourceGate(signals::PlantSource self, double timeout) : self_(self), timeout_(timeout) {
@@ -11,6 +13,10 @@ SourceGate::SourceGate(signals::PlantSource self, double timeout) : self_(self),
 }
 
 void SourceGate::on_selection(const signals::PlantSelection& selection, double now) noexcept {
+  if (!signals::valid_enums(selection)) {
+    ++refused_;
+    return;
+  }
   last_ = selection;
   received_ = now;
 }

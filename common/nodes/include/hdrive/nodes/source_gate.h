@@ -19,8 +19,11 @@ class SourceGate {
   /// `self`: this process's source; `timeout` [s] > 0 (throws std::invalid_argument otherwise).
   SourceGate(signals::PlantSource self, double timeout);
 
-  /// A selection arrived at time `now` [s].
+  /// A selection arrived at time `now` [s]. One whose source no IDL enumerator names (a foreign
+  /// Fast DDS writer's) is refused: counted, and neither selects nor deselects this source.
   void on_selection(const signals::PlantSelection& selection, double now) noexcept;
+  /// Selections refused for an out-of-range enumeration value.
+  [[nodiscard]] std::uint64_t refused() const noexcept { return refused_; }
   /// Whether this source may feed the loop at time `now` [s].
   [[nodiscard]] bool active(double now) const noexcept;
   /// The newest selection received, if any.
@@ -31,6 +34,7 @@ class SourceGate {
   double timeout_;
   std::optional<signals::PlantSelection> last_;
   double received_ = 0.0;
+  std::uint64_t refused_ = 0;
 };
 
 }  // namespace hdrive::nodes

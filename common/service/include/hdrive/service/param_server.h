@@ -27,6 +27,7 @@
 
 #include "hdrive/nodes/tuning_schedule.h"
 #include "hdrive/service/endpoints.h"
+#include "hdrive/signals/valid_enums.h"
 #include "hdrive/tuning/mailbox.h"
 #include "hdrive/tuning/params.h"
 
@@ -284,6 +285,12 @@ class ParamServer {
   }
 
   void handle(const signals::ParameterRequest& r) {
+    if (!signals::valid_enums(r)) {  // a foreign writer's op value no IDL enumerator names: not served as a get
+      refuse(r, tuning::Verdict{tuning::Rule::wrong_type, "",
+                                "unknown parameter operation " + std::to_string(static_cast<int>(r.op)) +
+                                    " (list, get or set)"});
+      return;
+    }
     if (r.op == signals::ParameterOp::set) {
       handle_set(r);
       return;

@@ -33,11 +33,17 @@ template <> struct EnumNames<CommandKind> { static constexpr std::span<const cha
 template <> struct EnumNames<Severity> { static constexpr std::span<const char* const> names{kSeverityNames}; };
 template <> struct EnumNames<ParameterOp> { static constexpr std::span<const char* const> names{kParameterOpNames}; };
 
+/// True when `value` is one of E's enumerators: a foreign writer can put any 32-bit value on the
+/// wire in an enum's place (signals/valid_enums.h).
+template <typename E>
+[[nodiscard]] constexpr bool in_range(E value) noexcept {
+  return static_cast<std::size_t>(value) < EnumNames<E>::names.size();  // negative values wrap far out of range
+}
+
 /// The value's name, "unknown" for a value outside the enumeration (a wire value no IDL names).
 template <typename E>
 [[nodiscard]] constexpr const char* name_of(E value) {
-  const auto i = static_cast<std::size_t>(value);  // negative values wrap far out of range
-  return i < EnumNames<E>::names.size() ? EnumNames<E>::names[i] : "unknown";
+  return in_range(value) ? EnumNames<E>::names[static_cast<std::size_t>(value)] : "unknown";
 }
 
 /// The value named `name`, nullopt for another name.
