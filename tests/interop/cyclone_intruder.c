@@ -15,11 +15,17 @@
  *   nan, inf    every float field NaN, or +-infinity (alternating sign);
  *   back, repeat, jump   seq running backwards, repeating, or jumping by 1e6 per sample;
  *   future, past         t 1000 s ahead of the sniffed sample, or 1000 s behind;
- *   burst       ten samples back to back per 500 us period (20 kHz asked; on a loaded 2-core VM
- *               the reliable writes themselves hold it to 3-5 kHz, printed as sent=N).
- * (Out-of-range enum values cannot be sent from here: Cyclone refuses them when it serializes.)
+ *   burst       the whole SECONDS one burst: samples back to back, no sleep between writes, in
+ *               batches of kBurstBatch (Cyclone's WriteBatch, flushed after each batch; the sniffing
+ *               reader is polled once per batch), at least 10x the loop rate
+ *               RATE (the optional sixth argument, Hz, default 2000): the achieved rate is printed
+ *               as burst_rate=R and the intruder exits 3 when it is below 10 x RATE (the burst
+ *               was not delivered as asked; a slower "burst" would prove nothing).
+ * (Out-of-range enum values cannot be sent from here: Cyclone refuses them when it serializes;
+ * tests/services/injector.cpp --role enums sends them over Fast DDS.)
  * Prints "sent=N answered_from=SEQ" and exits 0 when it published, 1 when no reader matched
- * within 10 s (or, for answer, no sample arrived), 2 on bad usage or DDS errors. */
+ * within 10 s (or, for answer, no sample arrived), 2 on bad usage or DDS errors, 3 for a burst
+ * below 10x. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -28,6 +34,12 @@
 
 #include "dds/dds.h"
 #include "hdrive.h"
+
+/* A burst's writes between two polls of the sniffing reader (its newest sample changes once per
+ * loop period; a take per write would halve the write rate). */
+#define kBurstBatch 16
+/* What "a burst at 10x the rate" means (issue 12): samples at >= 10 times the loop rate. */
+#define kBurstFactor 10.0
 
 enum content { PLAIN, NAN_ALL, INF_ALL, SEQ_BACK, SEQ_REPEAT, SEQ_JUMP, T_FUTURE, T_PAST, BURST };
 
@@ -66,16 +78,27 @@ static int wait_for_match(dds_entity_t writer) {
 int main(int argc, char** argv) {
   const char* mode = argc >= 4 ? argv[3] : "";
   const int answer = strcmp(mode, "answer") == 0, plant = strcmp(mode, "plant") == 0, setpoint = strcmp(mode, "setpoint") == 0;
-  const enum content how = argc == 5 ? content_of(argv[4]) : PLAIN;
-  if (argc < 4 || argc > 5 || !(answer || plant || setpoint || strcmp(mode, "ahead") == 0) || (int)how < 0 ||
+  const enum content how = argc >= 5 ? content_of(argv[4]) : PLAIN;
+  const double loop_rate = argc == 6 ? strtod(argv[5], NULL) : 2000.0;
+  if (argc < 4 || argc > 6 || (argc == 6 && (how != BURST || !(loop_rate > 0.0))) || !(answer || plant || setpoint || strcmp(mode, "ahead") == 0) || (int)how < 0 ||
       (how != PLAIN && !(plant || setpoint))) {
-    fprintf(stderr, "usage: %s DOMAIN SECONDS ahead|answer|plant|setpoint [plain|nan|inf|back|repeat|jump|future|past|burst]\n"
-                    "       (contents other than plain: plant and setpoint only)\n", argv[0]);
+    fprintf(stderr, "usage: %s DOMAIN SECONDS ahead|answer|plant|setpoint [plain|nan|inf|back|repeat|jump|future|past|burst [RATE]]\n"
+                    "       (contents other than plain: plant and setpoint only; RATE: the loop's, Hz, burst only)\n", argv[0]);
     return 2;
   }
   const dds_domainid_t domain = (dds_domainid_t)strtoul(argv[1], NULL, 10);
   const double seconds = strtod(argv[2], NULL);
   const int sniff = answer || plant || setpoint;
+  if (how == BURST) {
+    /* Batched writes (several samples per datagram, sent on dds_write_flush or a full packet):
+     * one sendmsg per sample to every reader holds a loaded 2-core VM to 3-6 kHz. The user's
+     * CYCLONEDDS_URI, if any, still applies (a later fragment wins). */
+    const char* env = getenv("CYCLONEDDS_URI");
+    char config[4096];
+    snprintf(config, sizeof config, "%s%s<Internal><WriteBatch>true</WriteBatch></Internal>", env ? env : "",
+             env && *env ? "," : "");
+    if (dds_create_domain(domain, config) < 0) return 2;
+  }
   const dds_entity_t participant = dds_create_participant(domain, NULL, NULL);
   if (participant < 0) return 2;
   const dds_entity_t ctopic =
@@ -106,12 +129,13 @@ int main(int argc, char** argv) {
   hdrive_msg_ServoSetpoint sp;
   memset(&newest, 0, sizeof newest);
   memset(&sp, 0, sizeof sp);
-  unsigned long long first_answered = 0, sent = 0;
+  unsigned long long first_answered = 0, sent = 0, burst_sent = 0;
   int seen = 0;
+  dds_time_t burst_first = 0, burst_last = 0;
   const dds_time_t end = dds_time() + (dds_duration_t)(seconds * 1e9);
   while (dds_time() < end) {
     c.seq = 1000000000ull + sent;
-    if (sniff) {
+    if (sniff && (how != BURST || !seen || sent % kBurstBatch == 0)) {
       void* ptrs[8] = {NULL};
       dds_sample_info_t infos[8];
       const dds_return_t n = dds_take(reader, ptrs, infos, 8, 8);
@@ -165,10 +189,28 @@ int main(int argc, char** argv) {
       }
       if (rc != DDS_RETCODE_OK) return 2;
       ++sent;
+      if (how == BURST) {
+        if (sent % kBurstBatch == 0) dds_write_flush(writer);
+        burst_last = dds_time();
+        if (burst_sent++ == 0) burst_first = burst_last;
+      }
     }
-    if (how != BURST || sent % 10 == 0) dds_sleepfor(DDS_USECS(500));  /* burst: ten back to back per period */
+    if (how != BURST || !seen) dds_sleepfor(DDS_USECS(500)); /* the loop rate (2 kHz); a burst never sleeps */
   }
+  if (how == BURST) dds_write_flush(writer);
   printf("sent=%llu answered_from=%llu\n", sent, first_answered);
+  if (how == BURST) {
+    /* samples per second from the first write to the last (sent - 1 intervals) */
+    const double span = (double)(burst_last - burst_first) * 1e-9;
+    const double achieved = burst_sent > 1 && span > 0.0 ? (double)(burst_sent - 1) / span : 0.0;
+    printf("burst_rate=%.0f Hz over %.3f s (%llu samples; asked >= %.0f x %.0f Hz)\n", achieved, span, burst_sent,
+           kBurstFactor, loop_rate);
+    if (!(achieved >= kBurstFactor * loop_rate)) {
+      fprintf(stderr, "intruder: burst at %.0f Hz, below %.0f x the loop rate %.0f Hz\n", achieved, kBurstFactor, loop_rate);
+      dds_delete(participant);
+      return 3;
+    }
+  }
   dds_sleepfor(DDS_MSECS(200)); /* reliable delivery before the participant goes */
   dds_delete(participant);
   return sniff && !seen ? 1 : 0;

@@ -395,6 +395,7 @@ class Realtime:
 
     def __init__(self, g, name="rt", duration=600.0, services=("logger", "sim", "supervisor", "servo"), rate=2000, args=None):
         self.g = g
+        self.rate = rate
         self.db = os.path.join(g.work, name + ".db")
         self.cfg = write_config(os.path.join(g.work, name + ".yaml"), g.domain, "realtime", "periodic", duration, self.db,
                                 rate=rate, extra=REALTIME)
@@ -814,7 +815,8 @@ def impostor_inputs(g, c):
     impostor sample or set-point is ever served, control goes on, the log keeps every good sample.
     Each impostor writes plain samples first, then hostile ones (cyclone_intruder.c): every float
     field NaN or infinite, seq running backwards, repeating or jumping, t 1000 s in the future or
-    the past, and a burst at 10x the rate."""
+    the past, and a burst of back-to-back samples for 0.3 s, at least 10x the loop rate (the
+    intruder measures it and fails below)."""
     rt = Realtime(g)
     rt.start_experiment()
     time.sleep(1.0)
@@ -822,9 +824,11 @@ def impostor_inputs(g, c):
     for mode in ("plant", "setpoint"):
         for content in contents:
             name = "intruder-%s-%s" % (mode, content)
-            p = g.start(name, [g.intruder, str(g.domain), "1.0" if content == "plain" else "0.3", mode, content])
+            rate = [str(rt.rate)] if content == "burst" else []  # the graph's loop rate: the burst must reach 10x it
+            p = g.start(name, [g.intruder, str(g.domain), "1.0" if content == "plain" else "0.3", mode, content, *rate])
             code = p.wait(timeout=30)
-            c.check(code == 0, "%s %s: the impostor published (exit %s): %s" % (mode, content, code, g.output(name).strip()))
+            c.check(code == 0, "%s %s: the impostor published (exit %s; 3: a burst below 10x the loop rate): %s"
+                    % (mode, content, code, g.output(name).strip()))
         time.sleep(0.3)
     log = rt.finish()
     # The impostor's samples: t >= 1e5 as its marker (future and past shift it by 1000 s), or NaN
