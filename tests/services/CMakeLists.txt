@@ -43,6 +43,7 @@ set(_tests
     "bad_commands_and_config 38 90"
     "intruder_commands 41 120"
     "impostor_inputs 42 150"
+    "hostile_enums 59 150"
     "hostile_parameters 54 120"
     "logger_disk_full 43 120"
     "roudi_killed 44 150"

@@ -6,6 +6,12 @@
 //                     kCaseSamples samples between valid stretches. Set-point seq stays gap-free.
 //   --role commands   sends hdrive/operator_command samples the supervisor must refuse (unknown
 //                     kind value, unknown or empty experiment, start before enable, select-plant).
+//   --role enums      (over Fast DDS, which neither checks nor refuses an enum value out of range)
+//                     sends every topic that carries an enumeration samples with values no IDL
+//                     enumerator names (kBadEnums): measured state numbered as the real source's
+//                     next sample, supervisor telemetry, telemetry, plant selection, a status of
+//                     its own, events and command acks, then operator commands and parameter
+//                     requests (get, to servo and supervisor), each of which must be refused.
 // Writes what it did to --cases FILE (one line per case: name first_measured_seq last_measured_seq,
 // or name command_id) for the test to check against the log. Exit 0 when it ran to the end.
 #include <chrono>
@@ -13,13 +19,16 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "hdrive/service/endpoints.h"
+#include "hdrive/service/status_reporter.h"
 #include "hdrive/signals/reflect.h"
+#include "hdrive/signals/valid_enums.h"
 #include "hdrive/transport/transport_config.h"
 
 namespace {
@@ -61,6 +70,18 @@ std::vector<SetpointCase> setpoint_cases() {
   return cases;
 }
 
+/// Waits up to 100 ms for measured samples: 1 when some are pending (`last_data` renewed), 0 when
+/// none yet, -1 (reported) when none came for `timeout` s since `last_data`.
+int await_measured(service::Subscriber<signals::MeasuredState>& measured, steady_clock::time_point& last_data, double timeout) {
+  if (measured.wait(milliseconds(100))) {
+    last_data = steady_clock::now();
+    return 1;
+  }
+  if (steady_clock::now() - last_data <= duration<double>(timeout)) return 0;
+  std::fprintf(stderr, "injector: no measured sample for %.0f s\n", timeout);
+  return -1;
+}
+
 int run_setpoints(transport::Participant& p, std::ofstream& out, double timeout) {
   service::Subscriber<signals::MeasuredState> measured(p);
   service::Publisher<signals::ServoSetpoint> setpoints(p);
@@ -72,14 +93,9 @@ int run_setpoints(transport::Participant& p, std::ofstream& out, double timeout)
   std::uint64_t first_seq = 0;
   auto last_data = steady_clock::now();
   while (answered < total) {
-    if (!measured.wait(milliseconds(100))) {
-      if (steady_clock::now() - last_data > duration<double>(timeout)) {
-        std::fprintf(stderr, "injector: no measured sample for %.0f s\n", timeout);
-        return 1;
-      }
-      continue;
-    }
-    last_data = steady_clock::now();
+    const int got = await_measured(measured, last_data, timeout);
+    if (got < 0) return 1;
+    if (got == 0) continue;
     measured.take_each([&](const signals::MeasuredState& m) {
       // One take can hold several samples: never answer past the last case (cases[c] would be
       // out of range).
@@ -175,6 +191,176 @@ int run_commands(transport::Participant& p, std::ofstream& out, double timeout) 
   return 0;
 }
 
+/// Wire values no enumerator of any enumeration in idl/hdrive.idl names.
+constexpr std::int32_t kBadEnums[] = {8, 42, -1, std::numeric_limits<std::int32_t>::max(), std::numeric_limits<std::int32_t>::min()};
+constexpr std::uint64_t kBadSamples = 250;  // per topic
+constexpr std::uint64_t kBadEvery = 16;     // real measured samples per bad one: 2 s at 2 kHz, for hdrive status to see
+
+template <typename E>
+E bad_enum(std::uint64_t k) {
+  return static_cast<E>(kBadEnums[k % std::size(kBadEnums)]);
+}
+
+/// The broadcast topics: one bad sample each per kBadEvery real measured samples, the fake measured state
+/// numbered as the real source's next sample (it is seen by the servo and the supervisor first).
+int send_bad_broadcasts(transport::Participant& p, std::ofstream& out, double timeout, int measured_readers,
+                        service::Publisher<signals::ServiceStatus>& fake_status) {
+  service::Subscriber<signals::MeasuredState> measured(p);
+  service::Publisher<signals::MeasuredState> fake_measured(p);
+  service::Publisher<signals::SupervisorTelemetry> fake_supervisor(p);
+  service::Publisher<signals::Telemetry> fake_telemetry(p);
+  service::Publisher<signals::PlantSelection> fake_selection(p);
+  service::Publisher<signals::Event> fake_events(p);
+  service::Publisher<signals::CommandAck> fake_acks(p);
+  // The logger (one of the readers of each) must have matched: its file is the evidence.
+  const auto deadline = steady_clock::now() + duration<double>(timeout);
+  while (fake_measured.writer().status().matched_readers < measured_readers || fake_events.writer().status().matched_readers < 1) {
+    if (steady_clock::now() > deadline) {
+      std::fprintf(stderr, "injector: no reader of hdrive/measured_state within %.0f s\n", timeout);
+      return 1;
+    }
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  std::this_thread::sleep_for(milliseconds(500));  // matched on the readers' side too
+  out << "broadcasting" << std::endl;
+  std::uint64_t k = 0, first = 0, real_seen = 0;
+  auto last_data = steady_clock::now();
+  while (k < kBadSamples) {
+    const int got = await_measured(measured, last_data, timeout);
+    if (got < 0) return 1;
+    if (got == 0) continue;
+    signals::MeasuredState newest{};
+    bool real = false;
+    measured.take_each([&](const signals::MeasuredState& m) {
+      if (signals::valid_enums(m)) {  // our own fakes come back over the topic
+        newest = m;
+        real = true;
+      }
+    });
+    if (!real || real_seen++ % kBadEvery != 0) continue;
+    if (k == 0) first = newest.seq;
+    signals::MeasuredState m = newest;
+    m.seq = newest.seq + 1;
+    m.x += 0.05;
+    m.source = bad_enum<signals::PlantSource>(k);
+    (void)fake_measured.publish(m);
+    signals::SupervisorTelemetry st{};
+    st.seq = st.measured_seq = m.seq;
+    st.t = m.t;
+    st.state = bad_enum<signals::SupervisorState>(k);
+    (void)fake_supervisor.publish(st);
+    signals::Telemetry tm{};
+    tm.seq = tm.measured_seq = m.seq;
+    tm.t = m.t;
+    tm.source = bad_enum<signals::PlantSource>(k);
+    tm.state = bad_enum<signals::SupervisorState>(k + 1);
+    (void)fake_telemetry.publish(tm);
+    signals::PlantSelection sel{};
+    sel.selection = 1;
+    sel.heartbeat = k;
+    sel.source = bad_enum<signals::PlantSource>(k);
+    (void)fake_selection.publish(sel);
+    signals::ServiceStatus ss{};
+    ss.service_id = service::service_id("enum-intruder");
+    ss.name.assign("enum-intruder");
+    ss.host.assign("nowhere");
+    ss.lifecycle = bad_enum<signals::Lifecycle>(k);
+    ss.heartbeat = k;
+    (void)fake_status.publish(ss);
+    signals::Event ev{};
+    ev.seq = k + 1;
+    ev.t = m.t;
+    ev.service_id = ss.service_id;
+    ev.severity = bad_enum<signals::Severity>(k);
+    ev.code = 999;
+    ev.message.assign("enum-intruder: an event of no severity");
+    (void)fake_events.publish(ev);
+    signals::CommandAck ack{};
+    ack.command_id = 9000 + k;
+    ack.client_id = 4343;
+    ack.state = bad_enum<signals::SupervisorState>(k);
+    ack.reason.assign("enum-intruder");
+    (void)fake_acks.publish(ack);
+    ++k;
+  }
+  out << "broadcasts " << kBadSamples << " " << first << "\n" << std::flush;
+  return 0;
+}
+
+int run_enums(transport::Participant& p, std::ofstream& out, double timeout, int measured_readers) {
+  // Its newest status (transient local) stays readable by a late `hdrive status` until the end.
+  service::Publisher<signals::ServiceStatus> fake_status(p);
+  if (const int rc = send_bad_broadcasts(p, out, timeout, measured_readers, fake_status); rc != 0) return rc;
+  service::Publisher<signals::OperatorCommand> commands(p);
+  service::Subscriber<signals::CommandAck> acks(p);
+  service::Publisher<signals::ParameterRequest> requests(p);
+  service::Subscriber<signals::ParameterAnswer> answers(p);
+  const auto deadline = steady_clock::now() + duration<double>(timeout);
+  while (acks.reader().status().matched_writers < 1 || requests.writer().status().matched_readers < 2 ||
+         answers.reader().status().matched_writers < 2) {
+    if (steady_clock::now() > deadline) {
+      std::fprintf(stderr, "injector: no supervisor or servo within %.0f s\n", timeout);
+      return 1;
+    }
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  std::this_thread::sleep_for(milliseconds(500));
+  // One answer (ack or parameter answer) per request, each written down with what it said.
+  std::uint64_t id = 8000;
+  for (const std::int32_t kind : kBadEnums) {
+    signals::OperatorCommand cmd{};
+    cmd.command_id = ++id;
+    cmd.client_id = 4343;
+    cmd.kind = static_cast<signals::CommandKind>(kind);
+    if (!commands.publish(cmd)) return 2;
+    bool acked = false;
+    const auto until = steady_clock::now() + seconds(5);
+    while (!acked && steady_clock::now() < until) {
+      if (!acks.wait(milliseconds(100))) continue;
+      acks.take_each([&](const signals::CommandAck& a) {
+        if (a.command_id != cmd.command_id) return;
+        acked = true;
+        out << "command " << cmd.command_id << " " << kind << " " << (a.accepted ? 1 : 0) << " " << a.reason.view() << "\n";
+      });
+    }
+    if (!acked) {
+      std::fprintf(stderr, "injector: no ack for command kind %d\n", kind);
+      return 1;
+    }
+  }
+  for (const char* target : {"servo", "supervisor"}) {
+    for (const std::int32_t op : kBadEnums) {
+      signals::ParameterRequest r{};
+      r.request_id = ++id;
+      r.client_id = 4343;
+      r.client.assign("enum-intruder");
+      r.service.assign(target);
+      r.op = static_cast<signals::ParameterOp>(op);
+      if (!requests.publish(r)) return 2;
+      bool answered = false;
+      const auto until = steady_clock::now() + seconds(5);
+      while (!answered && steady_clock::now() < until) {
+        if (!answers.wait(milliseconds(100))) continue;
+        answers.take_each([&](const signals::ParameterAnswer& a) {
+          if (a.request_id != r.request_id) return;
+          if (!answered) {
+            out << "param " << r.request_id << " " << target << " " << op << " " << (a.accepted ? 1 : 0) << " "
+                << a.rule.view() << "\n";
+          }
+          answered = true;
+        });
+      }
+      if (!answered) {
+        std::fprintf(stderr, "injector: no answer from %s for op %d\n", target, op);
+        return 1;
+      }
+    }
+  }
+  out << "done" << std::endl;
+  std::this_thread::sleep_for(seconds(8));  // for the test's `hdrive status` (the status writer lives on)
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -182,10 +368,12 @@ int main(int argc, char** argv) {
   transport::TransportConfig tc = transport::transport_config_from_args(argc, argv, &rest);
   std::string role, cases_path = "cases.txt";
   double timeout = 20.0;
+  int measured_readers = 3;  // --role enums: servo, supervisor, logger (and any witness)
   for (std::size_t i = 0; i + 1 < rest.size(); i += 2) {
     if (rest[i] == "--role") role = rest[i + 1];
     else if (rest[i] == "--cases") cases_path = rest[i + 1];
     else if (rest[i] == "--timeout") timeout = std::stod(rest[i + 1]);
+    else if (rest[i] == "--measured-readers") measured_readers = std::stoi(rest[i + 1]);
     else {
       std::fprintf(stderr, "injector: unknown option %s\n", rest[i].c_str());
       return 2;
@@ -195,6 +383,7 @@ int main(int argc, char** argv) {
   transport::Participant participant(tc);
   if (role == "setpoints") return run_setpoints(participant, out, timeout);
   if (role == "commands") return run_commands(participant, out, timeout);
-  std::fprintf(stderr, "usage: hdrive-graph-injector --role setpoints|commands [--cases FILE] [--timeout S] [transport flags]\n");
+  if (role == "enums") return run_enums(participant, out, timeout, measured_readers);
+  std::fprintf(stderr, "usage: hdrive-graph-injector --role setpoints|commands|enums [--cases FILE] [--timeout S] [--measured-readers N] [transport flags]\n");
   return 2;
 }

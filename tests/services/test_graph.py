@@ -866,6 +866,119 @@ def impostor_inputs(g, c):
     c.check(n == hi - lo + 1, "every real sample logged once (%d of %d)" % (n, hi - lo + 1))
 
 
+# The enumeration fields of idl/hdrive.idl in logged tables (signals/valid_enums.h; the values
+# the IDL names are 0 .. count-1). Not logged: plant_selection and parameter_request (the
+# injector's parameter requests are checked by their answers, the selection by SourceGate.*).
+FAST_PATH_ENUMS = (("measured_state", "source", 3), ("supervisor_telemetry", "state", 4))  # raw iceoryx on one host
+DDS_ENUMS = (("telemetry", "source", 3), ("telemetry", "state", 4), ("status", "lifecycle", 5),
+             ("operator_command", "kind", 8), ("command_ack", "state", 4), ("event", "severity", 4))
+
+
+def out_of_range(log, table, field, count):
+    return log.one("SELECT COUNT(*) FROM %s WHERE %s < 0 OR %s >= ?" % (table, field, field), count)
+
+
+def hostile_enums(g, c):
+    """Issue 12: out-of-range enumeration values from a foreign writer. Cyclone refuses to write
+    them, Fast DDS does not: the injector (tests/services/injector.cpp --role enums, Fast DDS) sends
+    values no enumerator names on every topic with an enum, during the real-time experiment of a
+    graph whose servo, supervisor and logger run on Fast DDS (whose readers deliver such values
+    unchecked), with a Cyclone witness logger beside it. The servo and the supervisor refuse every bad measured sample
+    (none served, counted, an event naming the value), the supervisor refuses the commands and
+    servo and supervisor the parameter requests, `hdrive status` shows the bad lifecycle as
+    unknown, the Fast DDS log records the bad samples beside every good one and stays readable.
+    The Cyclone witness, whose readers matched the injector, received none of the DDS topics' bad
+    samples (Cyclone drops them when it deserializes) but every fast-path one: on one host the fast
+    path is raw iceoryx for both vendors (docs/transport.md), and nothing checks an enum there."""
+    # The sim stays on Cyclone: on Fast DDS its in-loop take of hdrive/operator_command blocks up
+    # to command_max_blocking (100 ms, Fast DDS uses a reader's max_blocking_time as its lock
+    # timeout) while a new writer of the topic is matched, and the graph faults on a missing
+    # sample (docs/status.md, issue 12). Its only enum, OperatorCommand.kind, it compares with reset.
+    fast = ("--dds", "fastdds")
+    rt = Realtime(g, args={s: fast for s in ("logger", "supervisor", "servo")})
+    witness_db = start_witness(g)
+    rt.start_experiment()
+    time.sleep(1.0)
+    cases_path = os.path.join(g.work, "enum-cases.txt")
+    inj = g.start("injector", [g.injector, "--role", "enums", "--cases", cases_path, "--domain", str(g.domain), "--dds", "fastdds",
+                               "--measured-readers", "4", "--timeout", "30"])
+    # The injector's status (transient local) stays readable from its first bad broadcast until
+    # it exits, 8 s after writing "done". A Fast DDS tool over UDP can take seconds to discover
+    # every participant: asked again (while the injector lives) until it lists the injector.
+    wait_until("the injector's bad broadcasts", lambda: os.path.exists(cases_path) and "broadcasting" in open(cases_path).read(),
+               40, poll=0.1)
+    wait_until("the injector's requests", lambda: "done" in open(cases_path).read(), 60, poll=0.1)
+    code, cyc_status = g.hdrive("status")
+    c.check(code == 0 and "enum-intruder" not in cyc_status and "servo" in cyc_status,
+            "hdrive status (Cyclone) lists the services, not the bad status it dropped: %s" % cyc_status.strip()[-300:])
+    g.stop("witness")
+    log = rt.finish()  # the real-time part ends here: what follows needs only the injector
+    line, fast_status = [], ""
+    while not line and inj.poll() is None:
+        code, fast_status = g.hdrive("status", "--dds", "fastdds", "--listen", "2")
+        line = [ln for ln in fast_status.splitlines() if ln.startswith("enum-intruder")]
+    c.check(code == 0 and line and line[0].split()[2] == "unknown",
+            "hdrive status (Fast DDS) shows the bad lifecycle as unknown: %s" % (line or fast_status.strip()[-300:]))
+    code = inj.wait(timeout=90)
+    c.check(code == 0, "the injector sent every bad sample and got an answer to every request (exit %s): %s"
+            % (code, g.output("injector").strip()[-300:]))
+    cases = read_cases(cases_path)
+    commands = [r for r in cases if r[0] == "command"]
+    c.check(len(commands) == 5 and all(r[3] == "0" and "unknown command kind %s" % r[2] in " ".join(r[4:]) for r in commands),
+            "the supervisor refused every out-of-range command kind, naming it: %s" % commands)
+    params = [r for r in cases if r[0] == "param"]
+    c.check(len(params) == 10 and {r[2] for r in params} == {"servo", "supervisor"} and all(r[4] == "0" and r[5] == "wrong_type" for r in params),
+            "servo and supervisor refused every out-of-range parameter op: %s" % params)
+    # The Fast DDS logger recorded the bad samples (the test is not vacuous) ...
+    for table, field, count in FAST_PATH_ENUMS + DDS_ENUMS:
+        n = out_of_range(log, table, field, count)
+        c.check(n > 0, "Fast DDS log: %s.%s out of range in %d rows" % (table, field, n))
+    # ... beside every good one.
+    lo, hi, n = log.one("SELECT MIN(seq), MAX(seq), COUNT(*) FROM measured_state WHERE source = 1")
+    c.check(n == hi - lo + 1, "every real sample logged once (%d of %d)" % (n, hi - lo + 1))
+    # A fake served would show as its seq answered twice (it is numbered as the next real sample)
+    # or as the real sample then refused out of order. (A stale cycle, a late real sample on a
+    # loaded machine, repeats the last measured_seq: not an answer.)
+    served = log.one("SELECT COUNT(*) FROM (SELECT measured_seq FROM servo_telemetry WHERE (status & ?) = 0 "
+                     "GROUP BY measured_seq HAVING COUNT(*) > 1)", STALE)
+    c.check(served == 0, "the servo answered each measured seq once: no fake served (%d answered twice)" % served)
+    invalid = log.one("SELECT COUNT(*) FROM servo_telemetry WHERE (status & 2) != 0")
+    c.check(invalid == 0, "the servo never saw an invalid or out-of-order sample (%d cycles)" % invalid)
+    faults = log.one("SELECT COUNT(*) FROM supervisor_telemetry WHERE state = 3")
+    c.check(faults == 0, "the supervisor never faulted (%d fault rows)" % faults)
+    running = log.one("SELECT COUNT(*) FROM supervisor_telemetry WHERE state = ?", RUNNING)
+    c.check(running > 4000, "the experiment ran on (%d running rows)" % running)
+    events = [m for (m,) in log.rows("SELECT message FROM event")]
+    for who in ("servo", "supervisor"):
+        c.check(any(m.startswith(who + ":") and "source 8 is no plant source" in m for m in events),
+                "%s reported the out-of-range source: %s" % (who, [m for m in events if "no plant source" in m][:2]))
+    # The Cyclone witness matched the injector's writers (--measured-readers 4) and got none of it.
+    w = Log(witness_db)
+    for table, field, count in DDS_ENUMS:
+        n = out_of_range(w, table, field, count)
+        c.check(n == 0, "Cyclone witness: no %s.%s out of range (%d rows): Cyclone drops them" % (table, field, n))
+    for table, field, count in FAST_PATH_ENUMS:
+        n, fast_n = out_of_range(w, table, field, count), out_of_range(log, table, field, count)
+        c.check(n == fast_n, "Cyclone witness: %s.%s out of range in %d rows, as in the Fast DDS log (%d): raw iceoryx "
+                "checks no enum" % (table, field, n, fast_n))
+    dropped = g.output("witness").count("deserialization hdrive/operator_command/hdrive::msg::OperatorCommand failed")
+    c.check(dropped == 5, "Cyclone said it dropped the 5 bad commands on deserialization (%d)" % dropped)
+    lo, hi, n = w.one("SELECT MIN(seq), MAX(seq), COUNT(*) FROM measured_state WHERE source = 1")
+    c.check(n > 4000 and n == hi - lo + 1, "the witness logged every real sample once (%d of %d)" % (n, hi - lo + 1))
+    c.check(w.one("SELECT COUNT(*) FROM event WHERE message LIKE '%no plant source%'") > 0,
+            "the witness has the services' refusal events (Fast DDS to Cyclone works)")
+    # The log with the bad rows stays readable by the tools.
+    def log_tool(*args):
+        r = subprocess.run([os.path.join(g.bin, "hdrive"), "log", *args], capture_output=True, text=True, timeout=60)
+        return r.returncode, r.stdout + r.stderr
+    code, out = log_tool("topics", rt.db)
+    c.check(code == 0 and "measured_state" in out, "hdrive log topics reads the log (exit %d): %s" % (code, out.strip()[-200:]))
+    csv = os.path.join(g.work, "status.csv")
+    code, out = log_tool("export", rt.db, "--topic", "status", "--out", csv)
+    c.check(code == 0 and os.path.exists(csv) and "enum-intruder" in open(csv).read(),
+            "hdrive log export writes the status table with the bad row (exit %d): %s" % (code, out.strip()[-200:]))
+
+
 def hostile_parameters(g, c):
     """Issue 12: a foreign writer of hdrive/parameter_request (plain Cyclone C,
     tests/interop/cyclone_param_intruder.c) sends the servo and the supervisor NaN, infinite,
@@ -1075,7 +1188,7 @@ def secured_graph(g, c):
 
 
 GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, controller_plugin_lockstep, tuning_schedule_lockstep, live_tuning, constant_lockstep, chained_lockstep, twin_lockstep, repeatable_under_load, kill_supervisor_and_restart,
-                                  kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs, hostile_parameters, logger_disk_full, roudi_killed, roudi_stuck, secured_graph,
+                                  kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs, hostile_enums, hostile_parameters, logger_disk_full, roudi_killed, roudi_stuck, secured_graph,
                                   realtime_2min_no_gaps)}
 
 
