@@ -890,9 +890,8 @@ def hostile_enums(g, c):
     The Cyclone witness, whose readers matched the injector, received none of the DDS topics' bad
     samples (Cyclone drops them when it deserializes) but every fast-path one: on one host the fast
     path is raw iceoryx for both vendors (docs/transport.md), and nothing checks an enum there."""
-    # The sim stays on Cyclone: on Fast DDS its in-loop take of hdrive/operator_command blocks up
-    # to command_max_blocking (100 ms, Fast DDS uses a reader's max_blocking_time as its lock
-    # timeout) while a new writer of the topic is matched, and the graph faults on a missing
+    # The sim stays on Cyclone: on Fast DDS its loop stalls up to command_max_blocking (100 ms)
+    # when a new writer of hdrive/operator_command appears, and the graph faults on a missing
     # sample (docs/status.md, issue 12). Its only enum, OperatorCommand.kind, it compares with reset.
     fast = ("--dds", "fastdds")
     rt = Realtime(g, args={s: fast for s in ("logger", "supervisor", "servo")})
