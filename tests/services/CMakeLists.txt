@@ -12,6 +12,8 @@ set_target_properties(hdrive-graph-injector PROPERTIES RUNTIME_OUTPUT_DIRECTORY 
 # The loop runner (service/loop_runner.h) on fakes: pacing order, timeouts, fault edges.
 hdrive_gtest(test_loop_runner SOURCES test_loop_runner.cpp LIBS hdrive_service LABELS nodes)
 hdrive_gtest(test_graph_wiring SOURCES test_graph_wiring.cpp LIBS hdrive_service LABELS nodes)
+# Out-of-range enumeration values at the measured-state intake and the plant-selection gate.
+hdrive_gtest(test_hostile_enums SOURCES test_hostile_enums.cpp LIBS hdrive_service LABELS "nodes;memory")
 # The parameter protocol's service side over the in-memory backend (the test is client and loop).
 hdrive_gtest(test_param_server SOURCES test_param_server.cpp LIBS hdrive_service LABELS "nodes;memory")
 # The servo's service loop in-process over the in-memory transport backend (no RouDi, no DDS):
@@ -45,6 +47,7 @@ set(_tests
     "bad_commands_and_config 38 90"
     "intruder_commands 41 120"
     "impostor_inputs 42 150"
+    "hostile_enums 59 150"
     "hostile_parameters 54 120"
     "logger_disk_full 43 120"
     "roudi_killed 44 150"
