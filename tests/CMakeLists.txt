@@ -3,7 +3,7 @@ add_compile_definitions(HDRIVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # One folder per component. HDRIVE_TEST_COMPONENTS limits the test folders configured
 # (e.g. -DHDRIVE_TEST_COMPONENTS="model;control"); empty means all.
 set(HDRIVE_TEST_COMPONENTS "" CACHE STRING "Test folders to configure (empty: all)")
-set(all_components cli runtime model twin control tuning params log signals transport nodes sim services tools bridge multihost vendor swap fuzz security package)
+set(all_components config cli runtime model twin control tuning params log signals transport nodes sim services tools bridge multihost vendor swap fuzz security package)
 if(HDRIVE_TEST_COMPONENTS)
   set(all_components ${HDRIVE_TEST_COMPONENTS})
 endif()
