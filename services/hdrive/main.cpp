@@ -27,6 +27,7 @@ constexpr Subcommand kSubcommands[] = {
     {"param", hdrive::tool::param, "list, get and set the services' live parameters; doc: their table"},
     {"events", hdrive::tool::events, "the event and fault codes the services send: number, name, meaning"},
     {"topics", hdrive::tool::topics, "every topic: type, QoS profile, logged or not, who may publish; --doc: fields"},
+    {"config-keys", hdrive::tool::config_keys, "the keys of a configuration section (transport, bridge); --doc: its docs table"},
     {"dashboard", hdrive::tool::dashboard, "a web page: live plots, services, events, operator commands"},
     {"demo", hdrive::tool::demo, "the main job: the graph on the simulator runs the periodic experiment"},
     {"security", hdrive::tool::security, "init: the lab's DDS Security CAs, identities and signed documents"},
@@ -35,8 +36,8 @@ constexpr Subcommand kSubcommands[] = {
 int usage(std::FILE* out) {
   std::fprintf(out, "usage: hdrive SUBCOMMAND [options]   (hdrive SUBCOMMAND --help for its options)\n\n"
                     "hdrive: control stack for the underactuated H-drive.\n\nsubcommands:\n");
-  for (const auto& s : kSubcommands) std::fprintf(out, "  %-10s %s\n", s.name, s.summary);
-  std::fprintf(out, "  %-10s %s\n", "version", "print the version");
+  for (const auto& s : kSubcommands) std::fprintf(out, "  %-11s %s\n", s.name, s.summary);
+  std::fprintf(out, "  %-11s %s\n", "version", "print the version");
   return out == stdout ? 0 : 2;
 }
 

@@ -32,6 +32,8 @@ int play(int argc, const char* const* argv);
 int param(int argc, const char* const* argv);
 int events(int argc, const char* const* argv);
 int topics(int argc, const char* const* argv);
+/// `hdrive config-keys` (config_keys_tool.cpp).
+int config_keys(int argc, const char* const* argv);
 
 /// "hdrive" and argv joined by spaces, for _meta command_line (simulate.cpp).
 [[nodiscard]] std::string command_line(int argc, const char* const* argv);

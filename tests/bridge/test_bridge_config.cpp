@@ -83,7 +83,9 @@ TEST(BridgeConfig, ErrorsNameFileKeyAndProblem) {
   expect_error(edited("device: emulated", "device: serial"), {"'bridge.device'", "comedi or emulated", "serial"});
   expect_error(edited("period: 0.0005", "period: -1"), {"'bridge.period'", "> 0", "-1"});
   expect_error(edited("period: 0.0005", "period: fast"), {"'bridge.period'", "expected a number", "fast"});
-  expect_error(edited("period: 0.0005", "perod: 0.0005"), {"'bridge.perod'", "unknown key"});
+  expect_error(edited("period: 0.0005", "perod: 0.0005"), {"'bridge.perod'", "unknown key", "did you mean 'period'?"});
+  expect_error(edited("max_skew: 0.005", "max_skwe: 0.005"),
+               {"key 'bridge.safety.max_skwe': unknown key (line ", "did you mean 'max_skew'?"});
   expect_error(edited("velocity_cutoff: 200.0", "velocity_cutoff: 1500.0"), {"'bridge.velocity_cutoff'", "Nyquist"});
   expect_error(edited("x:    {counts_per_unit: 1.0e6, sign: 1, home: 0.3}", "x:    {counts_per_unit: 0, sign: 1, home: 0.3}"),
                {"'bridge.encoders.x.counts_per_unit'", "> 0"});

@@ -146,6 +146,51 @@ TEST(TransportConfig, VendorFromFileEnvironmentAndFlags) {
   EXPECT_THROW(Participant p(cyclone_with_server), TransportError);  // Cyclone cannot be a client
 }
 
+/// Every field a `transport:` section can set, as text (for comparing two configurations).
+std::string fields(const TransportConfig& c) {
+  std::string peers;
+  for (const auto& p : c.peers) peers += p + ",";
+  return std::to_string(c.domain) + "|" + c.partition + "|" + c.network_interface + "|" + std::to_string(c.multicast) + "|" +
+         peers + "|" + std::string(shm_mode_name(c.shm)) + "|" + c.roudi_socket + "|" + c.roudi_config + "|" +
+         c.shm_log_level + "|" + std::to_string(c.qos.fast_path_depth) + "|" + std::to_string(c.qos.telemetry_depth) + "|" +
+         std::to_string(c.qos.supervision_deadline) + "|" + std::to_string(c.qos.supervision_lease) + "|" +
+         std::to_string(c.qos.command_max_blocking) + "|" + std::string(vendor_name(c.vendor)) + "|" + c.discovery_server +
+         "|" + c.security.dir + "|" + c.security.identity;
+}
+
+TEST(TransportConfig, EveryDefaultOfTheKeyTableReadsBackAsTheDefault) {
+  const std::string defaults = fields(TransportConfig{});
+  int checked = 0;
+  for (const config::Key& k : transport_keys()) {
+    if (k.type == config::Type::map || k.fallback.empty()) continue;
+    if (k.name.starts_with("security.")) continue;  // a security: map needs its dir (no default)
+    // "qos.telemetry_depth" -> "transport:\n  qos:\n    telemetry_depth: 8\n"
+    std::string yaml = "transport:\n", indent = "  ", name(k.name);
+    for (std::size_t dot; (dot = name.find('.')) != std::string::npos; indent += "  ") {
+      yaml += indent + name.substr(0, dot) + ":\n";
+      name = name.substr(dot + 1);
+    }
+    yaml += indent + name + ": " + std::string(k.fallback) + "\n";
+    EXPECT_EQ(fields(parse(yaml)), defaults) << yaml;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 16);  // all keys but security and its two
+}
+
+TEST(TransportConfig, UnknownKeysSayDidYouMean) {
+  EXPECT_EQ(error_of("transport:\n  domian: 1\n"), "test.yaml: transport.domian: unknown key (line 2); did you mean 'domain'?");
+  EXPECT_EQ(error_of("transport:\n  roudi: {sockte: /r}\n"),
+            "test.yaml: transport.roudi.sockte: unknown key (line 2); did you mean 'socket'?");
+  EXPECT_EQ(error_of("transport:\n  security: {dir: d, identiy: x}\n"),
+            "test.yaml: transport.security.identiy: unknown key (line 2); did you mean 'identity'?");
+  EXPECT_EQ(error_of("transport:\n  qos: {zz: 1}\n"),
+            "test.yaml: transport.qos.zz: unknown key (line 2); known keys: command_max_blocking, fast_path_depth, "
+            "supervision_deadline, supervision_lease, telemetry_depth");
+  EXPECT_EQ(error_of("transport:\n  security: {identity: x}\n"),
+            "test.yaml: transport.security.dir: missing: the folder `hdrive security init` wrote (line 2)");
+  EXPECT_EQ(error_of("transport:\n  roudi: /tmp/roudi\n"), "test.yaml: transport.roudi: expected a map, got '/tmp/roudi' (line 2)");
+}
+
 }  // namespace
 }  // namespace hdrive::transport
 

@@ -1,12 +1,13 @@
-// YAML -> BridgeConfig. A Section is one YAML map with its dotted key path, so every error can
-// say where it is; validate() holds every bound in one place.
+// YAML -> BridgeConfig through the key table (config::Reader: unknown keys, types, presence);
+// validate() holds every bound in one place.
 #include "hdrive/bridge/bridge_config.h"
 
 #include <yaml-cpp/yaml.h>
 
+#include "hdrive/config/reader.h"
+
 #include <cmath>
 #include <fstream>
-#include <initializer_list>
 #include <sstream>
 
 namespace hdrive::bridge {
@@ -24,135 +25,121 @@ std::string number(double v) {
 }
 
 [[noreturn]] void fail(const std::string& source, const std::string& key, const std::string& what) {
-  throw BridgeConfigError(source + ": key '" + key + "': " + what);
+  throw BridgeConfigError(source, key, what, 0, {}, config::KeyForm::quoted);
 }
 
-class Section {
- public:
-  Section(YAML::Node node, std::string path, const std::string& source)
-      : node_(std::move(node)), path_(std::move(path)), source_(source) {
-    if (!node_.IsMap()) fail(source_, path_, "expected a map");
-  }
-
-  /// Throws for a key not in `known`.
-  void only(std::initializer_list<const char*> known) const {
-    for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
-      bool found = false;
-      for (const char* k : known) found = found || key == k;
-      if (!found) fail(source_, key_path(key.c_str()), "unknown key");
-    }
-  }
-
-  [[nodiscard]] bool has(const char* key) const { return static_cast<bool>(node_[key]); }
-
-  [[nodiscard]] Section child(const char* key) const { return Section(required(key), key_path(key), source_); }
-
-  [[nodiscard]] double real(const char* key) const { return value<double>(key, "a number"); }
-  [[nodiscard]] int integer(const char* key) const { return value<int>(key, "an integer"); }
-  [[nodiscard]] std::int64_t integer64(const char* key) const { return value<std::int64_t>(key, "an integer"); }
-  [[nodiscard]] bool boolean(const char* key) const { return value<bool>(key, "true or false"); }
-
-  [[nodiscard]] std::string text(const char* key) const { return scalar(key).Scalar(); }
-
-  /// A list of exactly N integers.
-  template <std::size_t N>
-  [[nodiscard]] std::array<int, N> integers(const char* key) const {
-    const YAML::Node n = required(key);
-    if (!n.IsSequence() || n.size() != N) {
-      fail(source_, key_path(key), "expected a list of " + std::to_string(N) + " integers");
-    }
-    std::array<int, N> out{};
-    for (std::size_t i = 0; i < N; ++i) {
-      try {
-        out[i] = n[i].as<int>();
-      } catch (const YAML::Exception&) {
-        fail(source_, key_path(key), "expected a list of " + std::to_string(N) + " integers");
-      }
-    }
-    return out;
-  }
-
-  [[nodiscard]] std::string key_path(const char* key) const { return path_ + "." + key; }
-
- private:
-  [[nodiscard]] YAML::Node required(const char* key) const {
-    const YAML::Node n = node_[key];
-    if (!n) fail(source_, key_path(key), "missing");
-    return n;
-  }
-  template <typename T>
-  [[nodiscard]] T value(const char* key, const char* expected) const {
-    const YAML::Node n = scalar(key);
-    try {
-      return n.as<T>();
-    } catch (const YAML::Exception&) {
-      fail(source_, key_path(key), std::string("expected ") + expected + ", got '" + n.Scalar() + "'");
-    }
-  }
-  [[nodiscard]] YAML::Node scalar(const char* key) const {
-    const YAML::Node n = required(key);
-    if (!n.IsScalar()) fail(source_, key_path(key), "expected a single value");
-    return n;
-  }
-
-  YAML::Node node_;
-  std::string path_;
-  const std::string& source_;
+using config::Type;
+#define HDRIVE_ENC "{x,y1,y2,link}"
+#define HDRIVE_AXIS "{x,y1,y2}"
+// The `bridge:` keys, every one required unless marked optional. Bounds are validate()'s (it also
+// checks configurations built in code).
+constexpr config::Key kBridgeKeys[] = {
+    {"device", Type::choice, "", "comedi or emulated", "", "which driver; its section below is required", true},
+    {"period", Type::number, "s", "> 0", "", "sample period", true},
+    {"velocity_cutoff", Type::number, "Hz", "> 0, < 1/(2 period)", "", "velocity filter corner", true},
+    {"encoders", Type::map, "", "", "", "", true},
+    {"encoders." HDRIVE_ENC, Type::map, "", "", "", "", true},
+    {"encoders." HDRIVE_ENC ".counts_per_unit", Type::number, "counts/m, counts/rad", "> 0", "", "resolution", true},
+    {"encoders." HDRIVE_ENC ".sign", Type::integer, "", "1 or -1", "", "counting direction versus the machine axis", true},
+    {"encoders." HDRIVE_ENC ".home", Type::number, "m, rad", "finite", "", "position reported at homing", true},
+    {"amplifiers", Type::map, "", "", "", "", true},
+    {"amplifiers." HDRIVE_AXIS, Type::map, "", "", "", "", true},
+    {"amplifiers." HDRIVE_AXIS ".gain", Type::number, "A/V", "> 0", "", "current-mode amplifier gain", true},
+    {"amplifiers." HDRIVE_AXIS ".sign", Type::integer, "", "1 or -1", "", "wiring polarity", true},
+    {"dac", Type::map, "", "", "", "", true},
+    {"dac.bits", Type::integer, "", "1..31", "", "DAC resolution", true},
+    {"dac.v_min", Type::number, "V", "v_min < 0 < v_max", "", "DAC range, low end", true},
+    {"dac.v_max", Type::number, "V", "v_min < 0 < v_max", "", "DAC range, high end", true},
+    {"safety", Type::map, "", "", "", "", true},
+    {"safety.current_limit", Type::number, "A", "> 0, needs at most the DAC range", "", "commands clamped to it", true},
+    {"safety.trip_current", Type::number, "A", ">= current_limit", "", "a command beyond it trips", true},
+    {"safety.command_timeout_periods", Type::integer, "samples", ">= 1", "", "command timeout", true},
+    {"safety.max_command_age_periods", Type::integer, "samples", ">= 0", "", "oldest sample a command may answer", true},
+    {"safety.position_min", Type::map, "", "", "", "", true},
+    {"safety.position_min." HDRIVE_AXIS, Type::number, "m", "finite, < position_max", "", "soft limit, low", true},
+    {"safety.position_max", Type::map, "", "", "", "", true},
+    {"safety.position_max." HDRIVE_AXIS, Type::number, "m", "finite, > position_min", "", "soft limit, high", true},
+    {"safety.max_skew", Type::number, "m", "> 0", "", "largest |Y1 - Y2|", true},
+    {"comedi", Type::map, "", "", "", "the card's signals; required when device is comedi", true},
+    {"comedi.file", Type::path, "", "non-empty", "", "device file, e.g. `/dev/comedi0`", true},
+    {"comedi.encoder_subdevice", Type::integer, "", ">= 0", "", "counter subdevice", true},
+    {"comedi.encoder_channels", Type::integers, "", "4 of them, >= 0", "", "counter channels of X, Y1, Y2, link", true},
+    {"comedi.counter_bits", Type::integer, "", "1..32", "", "counter width (checked against maxdata)", true},
+    {"comedi.dac_subdevice", Type::integer, "", ">= 0", "", "analogue output subdevice", true},
+    {"comedi.dac_channels", Type::integers, "", "3 of them, >= 0", "", "analogue outputs X, Y1, Y2", true},
+    {"comedi.dac_range", Type::integer, "", ">= 0", "", "range index of dac.v_min..v_max", true},
+    {"comedi.input_subdevice", Type::integer, "", ">= 0", "", "digital input (or DIO) subdevice", true},
+    {"comedi.limit_channels", Type::integers, "", "6 of them, >= 0", "", "limit switches X-, X+, Y1-, Y1+, Y2-, Y2+", true},
+    {"comedi.fault_channels", Type::integers, "", "3 of them, >= 0", "", "amplifier faults X, Y1, Y2", true},
+    {"comedi.inputs_active_low", Type::boolean, "", "", "", "tripped reads 0 (normally-closed wiring)", true},
+    {"comedi.enable_subdevice", Type::integer, "", ">= 0", "", "digital output (or DIO) subdevice of the amplifier enable", true},
+    {"comedi.enable_channel", Type::integer, "", ">= 0", "", "amplifier enable channel", true},
+    {"comedi.enable_active_low", Type::boolean, "", "", "", "enable is a low output", true},
+    {"emulated", Type::map, "", "", "", "the emulated rig; required when device is emulated", true},
+    {"emulated.plant", Type::choice, "", "rigid3 or tilt4", "", "model the service builds", true},
+    {"emulated.params", Type::path, "", "", "", "optional plant parameter file (sim/params/*.yaml) for the service"},
+    {"emulated.counts_at_zero", Type::map, "", "", "", "", true},
+    {"emulated.counts_at_zero." HDRIVE_ENC, Type::integer, "counts", "", "", "counts at machine position 0 (homing removes them)", true},
+    {"emulated.amplifier_current_limit", Type::number, "A", "> 0", "", "the emulated amplifiers' own saturation", true},
+    {"emulated.substeps", Type::integer, "", ">= 1", "", "RK4 sub-steps per period for the service's plant", true},
 };
+#undef HDRIVE_ENC
+#undef HDRIVE_AXIS
 
-ComediConfig parse_comedi(const Section& s) {
-  s.only({"file", "encoder_subdevice", "encoder_channels", "counter_bits", "dac_subdevice", "dac_channels",
-          "dac_range", "input_subdevice", "limit_channels", "fault_channels", "inputs_active_low",
-          "enable_subdevice", "enable_channel", "enable_active_low"});
+template <class T>
+T get(const config::Reader& r, const std::string& key) {
+  T v{};
+  (void)r.read(key, v);  // every key read here is required
+  return v;
+}
+
+ComediConfig parse_comedi(const config::Reader& r) {
+  r.require("comedi");
   ComediConfig c;
-  c.file = s.text("file");
-  c.encoder_subdevice = s.integer("encoder_subdevice");
-  c.encoder_channels = s.integers<kEncoders>("encoder_channels");
-  c.counter_bits = s.integer("counter_bits");
-  c.dac_subdevice = s.integer("dac_subdevice");
-  c.dac_channels = s.integers<kAmplifiers>("dac_channels");
-  c.dac_range = s.integer("dac_range");
-  c.input_subdevice = s.integer("input_subdevice");
-  c.limit_channels = s.integers<kLimitSwitches>("limit_channels");
-  c.fault_channels = s.integers<kAmplifiers>("fault_channels");
-  c.inputs_active_low = s.boolean("inputs_active_low");
-  c.enable_subdevice = s.integer("enable_subdevice");
-  c.enable_channel = s.integer("enable_channel");
-  c.enable_active_low = s.boolean("enable_active_low");
+  c.file = get<std::string>(r, "comedi.file");
+  c.encoder_subdevice = get<int>(r, "comedi.encoder_subdevice");
+  c.encoder_channels = r.integers<kEncoders>("comedi.encoder_channels");
+  c.counter_bits = get<int>(r, "comedi.counter_bits");
+  c.dac_subdevice = get<int>(r, "comedi.dac_subdevice");
+  c.dac_channels = r.integers<kAmplifiers>("comedi.dac_channels");
+  c.dac_range = get<int>(r, "comedi.dac_range");
+  c.input_subdevice = get<int>(r, "comedi.input_subdevice");
+  c.limit_channels = r.integers<kLimitSwitches>("comedi.limit_channels");
+  c.fault_channels = r.integers<kAmplifiers>("comedi.fault_channels");
+  c.inputs_active_low = get<bool>(r, "comedi.inputs_active_low");
+  c.enable_subdevice = get<int>(r, "comedi.enable_subdevice");
+  c.enable_channel = get<int>(r, "comedi.enable_channel");
+  c.enable_active_low = get<bool>(r, "comedi.enable_active_low");
   return c;
 }
 
-EmulatedConfig parse_emulated(const Section& s) {
-  s.only({"plant", "params", "counts_at_zero", "amplifier_current_limit", "substeps"});
+EmulatedConfig parse_emulated(const config::Reader& r) {
+  r.require("emulated");
   EmulatedConfig e;
-  e.plant = s.text("plant");
-  if (s.has("params")) e.params = s.text("params");
-  const Section z = s.child("counts_at_zero");
-  z.only({"x", "y1", "y2", "link"});
-  for (int i = 0; i < kEncoders; ++i) e.counts_at_zero[i] = z.integer64(kEncoderKeys[i]);
-  e.amplifier_current_limit = s.real("amplifier_current_limit");
-  e.substeps = s.integer("substeps");
+  e.plant = get<std::string>(r, "emulated.plant");
+  (void)r.read("emulated.params", e.params);
+  r.require("emulated.counts_at_zero");
+  for (int i = 0; i < kEncoders; ++i)
+    e.counts_at_zero[i] = get<std::int64_t>(r, std::string("emulated.counts_at_zero.") + kEncoderKeys[i]);
+  e.amplifier_current_limit = get<double>(r, "emulated.amplifier_current_limit");
+  e.substeps = get<int>(r, "emulated.substeps");
   return e;
 }
 
-SafetyConfig parse_safety(const Section& s) {
-  s.only({"current_limit", "trip_current", "command_timeout_periods", "max_command_age_periods", "position_min",
-          "position_max", "max_skew"});
+SafetyConfig parse_safety(const config::Reader& r) {
+  r.require("safety");
   SafetyConfig c;
-  c.current_limit = s.real("current_limit");
-  c.trip_current = s.real("trip_current");
-  c.command_timeout_periods = s.integer("command_timeout_periods");
-  c.max_command_age_periods = s.integer("max_command_age_periods");
-  const Section lo = s.child("position_min");
-  const Section hi = s.child("position_max");
-  lo.only({"x", "y1", "y2"});
-  hi.only({"x", "y1", "y2"});
+  c.current_limit = get<double>(r, "safety.current_limit");
+  c.trip_current = get<double>(r, "safety.trip_current");
+  c.command_timeout_periods = get<int>(r, "safety.command_timeout_periods");
+  c.max_command_age_periods = get<int>(r, "safety.max_command_age_periods");
+  r.require("safety.position_min");
+  r.require("safety.position_max");
   for (int i = 0; i < kAmplifiers; ++i) {
-    c.position_min[i] = lo.real(kAxisKeys[i]);
-    c.position_max[i] = hi.real(kAxisKeys[i]);
+    c.position_min[i] = get<double>(r, std::string("safety.position_min.") + kAxisKeys[i]);
+    c.position_max[i] = get<double>(r, std::string("safety.position_max.") + kAxisKeys[i]);
   }
-  c.max_skew = s.real("max_skew");
+  c.max_skew = get<double>(r, "safety.max_skew");
   return c;
 }
 
@@ -254,6 +241,8 @@ void validate(const BridgeConfig& c, const std::string& source) {
   }
 }
 
+config::Table bridge_keys() noexcept { return kBridgeKeys; }
+
 BridgeConfig parse_bridge_config(const std::string& yaml, const std::string& source) {
   YAML::Node root;
   try {
@@ -262,11 +251,10 @@ BridgeConfig parse_bridge_config(const std::string& yaml, const std::string& sou
     throw BridgeConfigError(source + ": not valid YAML: " + e.what());
   }
   if (!root.IsMap() || !root["bridge"]) fail(source, "bridge", "missing (the file needs a bridge: section)");
-  const Section s(root["bridge"], "bridge", source);
-  s.only({"device", "period", "velocity_cutoff", "encoders", "amplifiers", "dac", "safety", "comedi", "emulated"});
+  const config::Reader r(root["bridge"], kBridgeKeys, source, "bridge", config::KeyForm::quoted);
 
   BridgeConfig c;
-  const std::string device = s.text("device");
+  const std::string device = get<std::string>(r, "device");
   if (device == "comedi") {
     c.device = DeviceKind::comedi;
   } else if (device == "emulated") {
@@ -274,32 +262,29 @@ BridgeConfig parse_bridge_config(const std::string& yaml, const std::string& sou
   } else {
     fail(source, "bridge.device", "must be comedi or emulated, got '" + device + "'");
   }
-  c.period = s.real("period");
-  c.velocity_cutoff = s.real("velocity_cutoff");
+  c.period = get<double>(r, "period");
+  c.velocity_cutoff = get<double>(r, "velocity_cutoff");
 
-  const Section enc = s.child("encoders");
-  enc.only({"x", "y1", "y2", "link"});
+  r.require("encoders");
   for (int i = 0; i < kEncoders; ++i) {
-    const Section e = enc.child(kEncoderKeys[i]);
-    e.only({"counts_per_unit", "sign", "home"});
-    c.encoders[i] = {e.real("counts_per_unit"), e.integer("sign"), e.real("home")};
+    const std::string e = std::string("encoders.") + kEncoderKeys[i];
+    r.require(e);
+    c.encoders[i] = {get<double>(r, e + ".counts_per_unit"), get<int>(r, e + ".sign"), get<double>(r, e + ".home")};
   }
-  const Section amp = s.child("amplifiers");
-  amp.only({"x", "y1", "y2"});
+  r.require("amplifiers");
   for (int i = 0; i < kAmplifiers; ++i) {
-    const Section a = amp.child(kAxisKeys[i]);
-    a.only({"gain", "sign"});
-    c.amplifiers[i] = {a.real("gain"), a.integer("sign")};
+    const std::string a = std::string("amplifiers.") + kAxisKeys[i];
+    r.require(a);
+    c.amplifiers[i] = {get<double>(r, a + ".gain"), get<int>(r, a + ".sign")};
   }
-  const Section dac = s.child("dac");
-  dac.only({"bits", "v_min", "v_max"});
-  c.dac = {dac.integer("bits"), dac.real("v_min"), dac.real("v_max")};
-  c.safety = parse_safety(s.child("safety"));
+  r.require("dac");
+  c.dac = {get<int>(r, "dac.bits"), get<double>(r, "dac.v_min"), get<double>(r, "dac.v_max")};
+  c.safety = parse_safety(r);
 
   if (c.device == DeviceKind::comedi) {
-    c.comedi = parse_comedi(s.child("comedi"));
+    c.comedi = parse_comedi(r);
   } else {
-    c.emulated = parse_emulated(s.child("emulated"));
+    c.emulated = parse_emulated(r);
   }
   validate(c, source);
   return c;

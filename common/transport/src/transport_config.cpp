@@ -12,9 +12,6 @@
 
 namespace hdrive::transport {
 
-ConfigError::ConfigError(std::string source, std::string key, const std::string& problem)
-    : std::runtime_error(source + ": " + key + ": " + problem), source_(std::move(source)), key_(std::move(key)) {}
-
 std::string_view shm_mode_name(ShmMode m) noexcept {
   switch (m) {
     case ShmMode::off: return "off";
@@ -37,28 +34,30 @@ namespace {
 
 constexpr std::uint32_t kMaxDomain = 232;  // highest id whose RTPS ports fit in 16 bits
 
-std::string at_line(const YAML::Node& n) {
-  const YAML::Mark m = n.Mark();
-  return m.line >= 0 ? " (line " + std::to_string(m.line + 1) + ")" : "";
-}
-
-std::string scalar_text(const YAML::Node& n) {
-  if (n.IsScalar()) return "'" + n.Scalar() + "'";
-  if (n.IsSequence()) return "a list";
-  if (n.IsMap()) return "a map";
-  return "nothing";
-}
-
-// Typed reads of YAML scalars with errors naming source and key.
-template <class V>
-V read_as(const YAML::Node& n, const std::string& source, const std::string& key, const char* expected) {
-  if (!n.IsScalar()) throw ConfigError(source, key, std::string("expected ") + expected + ", got " + scalar_text(n) + at_line(n));
-  try {
-    return n.as<V>();
-  } catch (const YAML::Exception&) {
-    throw ConfigError(source, key, std::string("expected ") + expected + ", got " + scalar_text(n) + at_line(n));
-  }
-}
+using config::Type;
+// The `transport:` keys. Bounds are validate()'s (it checks files, environment and flags alike);
+// defaults are TransportConfig's (tests/transport checks that each one reads back as the default).
+constexpr config::Key kTransportKeys[] = {
+    {"domain", Type::integer, "", "0..232 (0..230 with security)", "0", "DDS domain id (UDP port block 7400 + 250 d)", false, "a domain id"},
+    {"partition", Type::text, "", "no <>&\"'", "\"\"", "DDS partition of every reader and writer; \"\" = the default partition", false, "a string"},
+    {"interface", Type::text, "", "no <>&\"'", "\"\"", "network interface name (lo, eth0) or address; \"\" = the vendor's choice", false, "a string"},
+    {"multicast", Type::boolean, "", "", "true", "SPDP and data multicast; false: unicast discovery through peers", false, "true|false"},
+    {"peers", Type::texts, "", "no <>&\"'", "[]", "unicast discovery peers (host names or addresses); with peers, participant indices are automatic", false, "a list of addresses"},
+    {"shm", Type::choice, "", "on|off|auto", "auto", "iceoryx shared memory: on (RouDi required), off, auto (when RouDi runs)", false, "on|off|auto"},
+    {"shm_log_level", Type::choice, "", "off|fatal|error|warn|info|debug|verbose", "warn", "iceoryx log level inside Cyclone DDS", false, "a string"},
+    {"roudi.socket", Type::path, "", "non-empty", "/tmp/roudi", "RouDi's unix socket (iceoryx 2.0)"},
+    {"roudi.config", Type::path, "", "", "deploy/roudi.toml", "named in the \"start RouDi\" message only"},
+    {"dds", Type::choice, "", "cyclonedds|fastdds|memory", "cyclonedds", "the DDS vendor (memory: in-process, unit tests only)", false, "cyclonedds|fastdds|memory"},
+    {"discovery_server", Type::text, "", "ADDR:PORT", "\"\"", "Fast DDS only: the Discovery Server this participant is a client of; \"\" = none", false, "ADDR:PORT"},
+    {"security", Type::map, "", "", "", "DDS Security (docs/security.md); absent = off", false, "a map {dir: DIR, identity: NAME}"},
+    {"security.dir", Type::path, "", "no <>&\"'", "", "the folder `hdrive security init` wrote (relative: to this file's folder when it exists there)", true},
+    {"security.identity", Type::text, "", "letters, digits, _ and -", "\"\"", "subfolder of dir; services default to their own name, tools name theirs", false, "a name"},
+    {"qos.fast_path_depth", Type::integer, "samples", "1..1024 (<= 256 with shared memory)", "8", "history depth of the fast_path profile"},
+    {"qos.telemetry_depth", Type::integer, "samples", "1..1024 (<= 256 with shared memory)", "8", "history depth of the telemetry profile"},
+    {"qos.supervision_deadline", Type::number, "s", "(0, 3600)", "0.5", "deadline of the supervision profile", false, "seconds"},
+    {"qos.supervision_lease", Type::number, "s", "(0, 3600)", "1.0", "liveliness lease of the supervision profile", false, "seconds"},
+    {"qos.command_max_blocking", Type::number, "s", "[0, 60)", "0.1", "reliable max blocking of the command profile", false, "seconds"},
+};
 
 std::uint32_t parse_domain_text(const std::string& text, const std::string& source, const std::string& key) {
   char* end = nullptr;
@@ -97,32 +96,6 @@ std::vector<std::string> split_commas(const std::string& text) {
   return out;
 }
 
-void check_keys(const YAML::Node& map, const std::set<std::string>& known, const std::string& source,
-                const std::string& prefix) {
-  for (const auto& kv : map) {
-    // A list or map as a key would escape as YAML::BadConversion, without the source's name.
-    if (!kv.first.IsScalar()) throw ConfigError(source, prefix + "?", "a key is not a name (a list or map)" + at_line(kv.first));
-    const std::string k = kv.first.as<std::string>();
-    if (known.count(k) == 0) {
-      std::string list;
-      for (const auto& s : known) list += (list.empty() ? "" : ", ") + s;
-      throw ConfigError(source, prefix + k, "unknown key" + at_line(kv.first) + "; known keys: " + list);
-    }
-  }
-}
-
-void parse_qos(const YAML::Node& q, const std::string& source, QosSettings& s) {
-  const std::string p = "transport.qos.";
-  if (!q.IsMap()) throw ConfigError(source, "transport.qos", "expected a map, got " + scalar_text(q) + at_line(q));
-  check_keys(q, {"fast_path_depth", "telemetry_depth", "supervision_deadline", "supervision_lease", "command_max_blocking"},
-             source, p);
-  if (q["fast_path_depth"]) s.fast_path_depth = read_as<std::int32_t>(q["fast_path_depth"], source, p + "fast_path_depth", "an integer");
-  if (q["telemetry_depth"]) s.telemetry_depth = read_as<std::int32_t>(q["telemetry_depth"], source, p + "telemetry_depth", "an integer");
-  if (q["supervision_deadline"]) s.supervision_deadline = read_as<double>(q["supervision_deadline"], source, p + "supervision_deadline", "seconds");
-  if (q["supervision_lease"]) s.supervision_lease = read_as<double>(q["supervision_lease"], source, p + "supervision_lease", "seconds");
-  if (q["command_max_blocking"]) s.command_max_blocking = read_as<double>(q["command_max_blocking"], source, p + "command_max_blocking", "seconds");
-}
-
 bool safe_xml_text(const std::string& s) {
   return s.find_first_of("<>&\"'") == std::string::npos;
 }
@@ -133,14 +106,6 @@ std::string beside_file(const std::string& file, const std::string& p) {
   if (p.empty() || std::filesystem::path(p).is_absolute()) return p;
   const auto beside = std::filesystem::path(file).parent_path() / p;
   return std::filesystem::exists(beside) ? beside.string() : p;
-}
-
-void parse_security(const YAML::Node& n, const std::string& source, SecurityConfig& s) {
-  if (!n.IsMap()) throw ConfigError(source, "transport.security", "expected a map {dir: DIR, identity: NAME}, got " + scalar_text(n) + at_line(n));
-  check_keys(n, {"dir", "identity"}, source, "transport.security.");
-  if (!n["dir"]) throw ConfigError(source, "transport.security.dir", "missing: the folder `hdrive security init` wrote" + at_line(n));
-  s.dir = beside_file(source, read_as<std::string>(n["dir"], source, "transport.security.dir", "a path"));
-  if (n["identity"]) s.identity = read_as<std::string>(n["identity"], source, "transport.security.identity", "a name");
 }
 
 void validate_security(const TransportConfig& c, const std::string& source) {
@@ -169,6 +134,8 @@ void validate_security(const TransportConfig& c, const std::string& source) {
 }
 
 }  // namespace
+
+config::Table transport_keys() noexcept { return kTransportKeys; }
 
 void validate(const TransportConfig& c, const std::string& source) {
   if (c.domain > kMaxDomain) throw ConfigError(source, "transport.domain", "must be 0.." + std::to_string(kMaxDomain));
@@ -210,31 +177,30 @@ void validate(const TransportConfig& c, const std::string& source) {
 }
 
 TransportConfig parse_transport_section(const YAML::Node& t, const std::string& source, TransportConfig c) {
-  if (!t.IsMap()) throw ConfigError(source, "transport", "expected a map, got " + scalar_text(t) + at_line(t));
-  check_keys(t, {"domain", "partition", "interface", "multicast", "peers", "shm", "shm_log_level", "roudi", "qos", "dds",
-                  "discovery_server", "security"}, source,
-             "transport.");
-  if (t["domain"]) c.domain = parse_domain_text(read_as<std::string>(t["domain"], source, "transport.domain", "a domain id"), source, "transport.domain");
-  if (t["partition"]) c.partition = read_as<std::string>(t["partition"], source, "transport.partition", "a string");
-  if (t["interface"]) c.network_interface = read_as<std::string>(t["interface"], source, "transport.interface", "a string");
-  if (t["multicast"]) c.multicast = read_as<bool>(t["multicast"], source, "transport.multicast", "true|false");
-  if (t["shm"]) c.shm = parse_shm(read_as<std::string>(t["shm"], source, "transport.shm", "on|off|auto"), source, "transport.shm");
-  if (t["dds"]) c.vendor = parse_vendor(read_as<std::string>(t["dds"], source, "transport.dds", "cyclonedds|fastdds|memory"), source, "transport.dds");
-  if (t["discovery_server"]) c.discovery_server = read_as<std::string>(t["discovery_server"], source, "transport.discovery_server", "ADDR:PORT");
-  if (t["shm_log_level"]) c.shm_log_level = read_as<std::string>(t["shm_log_level"], source, "transport.shm_log_level", "a string");
-  if (const YAML::Node peers = t["peers"]) {
-    if (!peers.IsSequence()) throw ConfigError(source, "transport.peers", "expected a list of addresses, got " + scalar_text(peers) + at_line(peers));
-    c.peers.clear();
-    for (const auto& p : peers) c.peers.push_back(read_as<std::string>(p, source, "transport.peers", "an address"));
+  const config::Reader r(t, transport_keys(), source, "transport");
+  if (const auto v = r.scalar("domain")) c.domain = parse_domain_text(*v, source, "transport.domain");
+  (void)r.read("partition", c.partition);
+  (void)r.read("interface", c.network_interface);
+  (void)r.read("multicast", c.multicast);
+  if (const auto v = r.scalar("shm")) c.shm = parse_shm(*v, source, "transport.shm");
+  if (const auto v = r.scalar("dds")) c.vendor = parse_vendor(*v, source, "transport.dds");
+  (void)r.read("discovery_server", c.discovery_server);
+  (void)r.read("shm_log_level", c.shm_log_level);
+  if (auto peers = r.texts("peers")) c.peers = std::move(*peers);
+  (void)r.read("roudi.socket", c.roudi_socket);
+  (void)r.read("roudi.config", c.roudi_config);
+  (void)r.read("qos.fast_path_depth", c.qos.fast_path_depth);
+  (void)r.read("qos.telemetry_depth", c.qos.telemetry_depth);
+  (void)r.read("qos.supervision_deadline", c.qos.supervision_deadline);
+  (void)r.read("qos.supervision_lease", c.qos.supervision_lease);
+  (void)r.read("qos.command_max_blocking", c.qos.command_max_blocking);
+  if (r.has("security")) {
+    if (!r.has("security.dir")) r.fail("security.dir", "missing: the folder `hdrive security init` wrote");
+    std::string dir;
+    (void)r.read("security.dir", dir);
+    c.security.dir = beside_file(source, dir);
+    (void)r.read("security.identity", c.security.identity);
   }
-  if (const YAML::Node r = t["roudi"]) {
-    if (!r.IsMap()) throw ConfigError(source, "transport.roudi", "expected a map, got " + scalar_text(r) + at_line(r));
-    check_keys(r, {"socket", "config"}, source, "transport.roudi.");
-    if (r["socket"]) c.roudi_socket = read_as<std::string>(r["socket"], source, "transport.roudi.socket", "a path");
-    if (r["config"]) c.roudi_config = read_as<std::string>(r["config"], source, "transport.roudi.config", "a path");
-  }
-  if (t["qos"]) parse_qos(t["qos"], source, c.qos);
-  if (t["security"]) parse_security(t["security"], source, c.security);
   validate(c, source);
   return c;
 }

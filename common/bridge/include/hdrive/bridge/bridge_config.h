@@ -11,14 +11,14 @@
 #include <string>
 
 #include "hdrive/bridge/calibration.h"
+#include "hdrive/config/error.h"
+#include "hdrive/config/reader.h"
 #include "hdrive/bridge/device.h"
 
 namespace hdrive::bridge {
 
-class BridgeConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+/// hdrive's one configuration error, its key quoted ("<file>: key 'bridge.period': ...").
+using BridgeConfigError = config::Error;
 
 enum class DeviceKind { comedi, emulated };
 
@@ -70,6 +70,9 @@ struct BridgeConfig {
   ComediConfig comedi{};               ///< required when device is comedi
   EmulatedConfig emulated{};           ///< required when device is emulated
 };
+
+/// The keys of the `bridge:` section (the reader's table; docs/bridge.md prints it).
+[[nodiscard]] config::Table bridge_keys() noexcept;
 
 /// Read and check the `bridge:` section of a YAML file.
 [[nodiscard]] BridgeConfig load_bridge_config(const std::string& path);

@@ -12,6 +12,8 @@
 #include <string_view>
 #include <vector>
 
+#include "hdrive/config/error.h"
+#include "hdrive/config/reader.h"
 #include "hdrive/transport/qos_profile.h"
 
 namespace YAML {
@@ -20,17 +22,8 @@ class Node;
 
 namespace hdrive::transport {
 
-/// A configuration error: "<source>: <key>: <problem>".
-class ConfigError : public std::runtime_error {
- public:
-  ConfigError(std::string source, std::string key, const std::string& problem);
-  const std::string& source() const noexcept { return source_; }
-  const std::string& key() const noexcept { return key_; }
-
- private:
-  std::string source_;
-  std::string key_;
-};
+/// A configuration error: "<source>: <key>: <problem>" (hdrive's one configuration error).
+using ConfigError = config::Error;
 
 /// Whether to use iceoryx shared memory: on (RouDi required, fail fast without it), off, or
 /// auto (use it when RouDi runs, otherwise say so on stderr and use UDP only).
@@ -84,6 +77,9 @@ struct TransportConfig {
   std::string discovery_server;
   SecurityConfig security;              ///< `security: {dir, identity}`; off by default
 };
+
+/// The keys of the `transport:` section (the reader's table; docs/transport.md prints it).
+[[nodiscard]] config::Table transport_keys() noexcept;
 
 /// Reads the `transport:` section of YAML file `path`. Throws ConfigError on a missing or
 /// unparsable file, a missing section, unknown keys, wrong types or out-of-range values.
