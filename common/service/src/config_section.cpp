@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "hdrive/config/reader.h"
+
 namespace hdrive::service {
 
 ConfigSection::ConfigSection(YAML::Node node, std::string source, std::string path)
@@ -11,16 +13,14 @@ ConfigSection::ConfigSection(YAML::Node node, std::string source, std::string pa
   if (node_ && !node_.IsNull() && !node_.IsMap()) fail("", "must be a mapping of key: value");
 }
 
-void ConfigSection::fail(const std::string& key, const std::string& problem) const {
-  std::ostringstream msg;
-  msg << source_ << ": " << path_ << (key.empty() || path_.empty() ? "" : ".") << key << ": " << problem;
+void ConfigSection::fail(const std::string& key, const std::string& problem, const std::string& hint) const {
   YAML::Node at = node_;
   if (!key.empty() && has(key)) {
     const YAML::Node& map = node_;
     at = map[key];
   }
-  if (at && at.Mark().line >= 0) msg << " (line " << at.Mark().line + 1 << ")";
-  throw ConfigError(msg.str());
+  const int line = at && at.Mark().line >= 0 ? at.Mark().line + 1 : 0;
+  throw ConfigError(source_, path_ + (key.empty() || path_.empty() ? "" : ".") + key, problem, line, hint);
 }
 
 std::optional<YAML::Node> ConfigSection::get(const std::string& key) {
@@ -143,7 +143,9 @@ std::vector<std::string> ConfigSection::keys() const {
 
 void ConfigSection::finish() const {
   for (const auto& k : keys()) {
-    if (!read_.count(k)) fail(k, "unknown key (check its spelling against docs/deployment.md)");
+    if (read_.count(k)) continue;
+    const auto near = config::near_miss(k, std::vector<std::string>(read_.begin(), read_.end()));
+    fail(k, "unknown key (check its spelling against docs/deployment.md)", near ? "did you mean '" + *near + "'?" : "");
   }
 }
 

@@ -11,12 +11,15 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "hdrive/config/error.h"
+
 namespace hdrive::service {
 
-/// A configuration error naming the file and key.
-class ConfigError : public std::runtime_error {
+/// A configuration error naming the file and key: hdrive's one configuration error
+/// (config::Error; a subclass so that code telling deployment errors apart still can).
+class ConfigError : public config::Error {
  public:
-  using std::runtime_error::runtime_error;
+  using config::Error::Error;
 };
 
 class ConfigSection {
@@ -43,12 +46,12 @@ class ConfigSection {
   [[nodiscard]] ConfigSection section(const std::string& key);
   /// The keys of this mapping, in file order.
   [[nodiscard]] std::vector<std::string> keys() const;
-  /// Throws ConfigError for every key present but never read.
+  /// Throws ConfigError for a key present but never read, with "did you mean" the read key nearest it.
   void finish() const;
 
   [[nodiscard]] const std::string& source() const { return source_; }
   [[nodiscard]] const std::string& path() const { return path_; }
-  [[noreturn]] void fail(const std::string& key, const std::string& problem) const;
+  [[noreturn]] void fail(const std::string& key, const std::string& problem, const std::string& hint = {}) const;
 
  private:
   /// The value of key, or nullopt when absent (or explicitly null).
