@@ -74,8 +74,10 @@ ParamOutcome ParamClient::call(const ParamCall& c, milliseconds timeout) {
     out.error = "the request could not be sent";
     return out;
   }
-  const std::size_t expected = c.op == signals::ParameterOp::set || !c.names.empty() ? c.names.size()
-                                                                                     : tuning::table_for(c.service)->params.size();
+  // A list (or a get of all) is answered with every parameter the service has, a controller
+  // plugin's tunables included: each answer says how many (count).
+  const bool all = c.op != signals::ParameterOp::set && (c.op == signals::ParameterOp::list || c.names.empty());
+  std::size_t expected = all ? tuning::table_for(c.service)->params.size() : c.names.size();
   // list, get and set with wait: the answers whose value is in force; set: the validated ones.
   const bool want_in_force = c.op != signals::ParameterOp::set || c.wait;
   std::map<std::uint32_t, signals::ParameterAnswer> got;
@@ -89,6 +91,7 @@ ParamOutcome ParamClient::call(const ParamCall& c, milliseconds timeout) {
         out.refusal = a;
       } else if (a.in_force == want_in_force) {
         got[a.index] = a;
+        if (all) expected = a.count;
       }
     });
     if (refused) {

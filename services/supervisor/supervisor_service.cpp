@@ -108,17 +108,18 @@ int run_supervisor(service::ServiceContext& ctx) {
   nodes::SupervisorNode node(config);
   // Scheduled changes (graph.set_at), applied before the sample they name as sim::ClosedLoop does.
   nodes::ScheduleCursor<nodes::SupervisorTuning> schedule(
-      nodes::prepare_supervisor_schedule(config, tuning::group_schedule(d.simulation.schedule)));
+      nodes::prepare_supervisor_schedule(node.param_table(), period, tuning::group_schedule(d.simulation.schedule)));
   // Live tuning from the wire (hdrive param): prepared on the server's thread, taken below at a
-  // cycle boundary.
+  // cycle boundary. The table is the node's: a controller plugin's tunables included (read-only).
+  const nodes::SupervisorParams& table = node.param_table();
   service::ParamServer<nodes::SupervisorTuning> param_server(
-      *ctx.participant, tuning::supervisor_table(), node.params(),
-      [period](const tuning::ParamValues& in_force, std::span<const tuning::NamedValue> request, bool running,
-               nodes::SupervisorTuning& out) {
+      *ctx.participant, table.table(), node.params(),
+      [period, &table](const tuning::ParamValues& in_force, std::span<const tuning::NamedValue> request, bool running,
+                       nodes::SupervisorTuning& out) {
         tuning::Context c;
         c.running = running;
         c.sample_period = period;
-        return nodes::prepare_supervisor_tuning(in_force, request, c, out);
+        return nodes::prepare_supervisor_tuning(table, in_force, request, c, out);
       },
       service::schedule_horizon(d.simulation.rate));
   auto apply_tuning = [&](const nodes::SupervisorTuning& t, std::uint64_t seq, double time) {

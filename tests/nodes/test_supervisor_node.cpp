@@ -622,7 +622,7 @@ tuning::Context supervisor_context(bool running) {
 
 SupervisorTuning prepared(const SupervisorNode& node, std::vector<tuning::NamedValue> request, bool running) {
   SupervisorTuning t;
-  const tuning::Verdict v = prepare_supervisor_tuning(node.params(), request, supervisor_context(running), t);
+  const tuning::Verdict v = prepare_supervisor_tuning(node.param_table(), node.params(), request, supervisor_context(running), t);
   EXPECT_TRUE(v.ok()) << v.message();
   return t;
 }
@@ -671,6 +671,101 @@ TEST_F(Supervisor, TrackingErrorBeyondTheLimitIsAFault) {
   (void)step();
   EXPECT_EQ(node.state(), SupervisorState::fault);
   EXPECT_NE(node.fault_reason().find("tracking_error_limit"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hdrive::nodes
+
+// The supervisor's parameter table with a controller plugin's tunables (SupervisorParams): named
+// controller.NAME with the plugin's unit, bounds and default, starting from the plugin's get();
+// the supervisor's own k0, k1 refused as not_in_use while a plugin runs; a plugin whose get()
+// lies outside its bounds refused when the supervisor is built. (The closed loop with the example
+// plugin: tests/sim/test_controller_plugin.cpp.)
+namespace hdrive::nodes {
+namespace {
+
+class TunableStub final : public Controller {
+ public:
+  explicit TunableStub(double gain) : gain_(gain) {}
+  const char* name() const noexcept override { return "stub"; }
+  std::uint64_t setpoint_lead() const noexcept override { return 1; }
+  Vec2 start(const ControllerInput&) noexcept override { return Vec2::Zero(); }
+  ControllerOutput step(const ControllerInput&) noexcept override { return {}; }
+  std::span<const ControllerTunable> tunables() const noexcept override { return kTunables; }
+  double get(std::string_view n) const noexcept override { return n == "gain" ? gain_ : n == "mode" ? 1.0 : Controller::get(n); }
+
+ private:
+  static constexpr std::array<ControllerTunable, 2> kTunables{{{"gain", "1/s", 2.0, 50.0, 10.0}, {"mode", "", 0.0, 3.0, 0.0}}};
+  double gain_;
+};
+
+TEST(SupervisorParams, APluginsTunablesAreControllerDotName) {
+  const TunableStub stub(20.0);
+  const SupervisorParams p(SupervisorNodeConfig{}, &stub, true);
+  EXPECT_TRUE(p.plugin_runs());
+  ASSERT_EQ(p.size(), tuning::supervisor_param::count + 2);
+  EXPECT_EQ(p.first_tunable(), tuning::supervisor_param::count);
+  const tuning::ParamDecl& gain = p.table().params[p.first_tunable()];
+  EXPECT_EQ(gain.name, "controller.gain");
+  EXPECT_EQ(gain.unit, "1/s");
+  EXPECT_EQ(gain.min, 2.0);
+  EXPECT_EQ(gain.max, 50.0);
+  EXPECT_EQ(gain.default_value, 10.0);
+  EXPECT_EQ(gain.when, tuning::When::live);
+  EXPECT_NE(gain.meaning.find("stub"), std::string_view::npos);
+  EXPECT_EQ(p.tunable(p.first_tunable()), "gain");
+  EXPECT_EQ(p.tunable(p.first_tunable() + 1), "mode");
+  // The values it starts with are the plugin's (its configuration's), not the declared defaults.
+  EXPECT_EQ(p.initial()[p.first_tunable()], 20.0);
+  EXPECT_EQ(p.initial()[p.first_tunable() + 1], 1.0);
+  EXPECT_EQ(p.initial()[tuning::supervisor_param::k0], SupervisorNodeConfig{}.controller.gains.k0());
+  // The built-in law: the supervisor's table alone.
+  const SupervisorParams builtin(SupervisorNodeConfig{}, nullptr, false);
+  EXPECT_FALSE(builtin.plugin_runs());
+  EXPECT_EQ(builtin.size(), tuning::supervisor_param::count);
+}
+
+TEST(SupervisorParams, UnderAPluginK0K1AreRefusedAndItsTunablesKeepTheirBounds) {
+  const TunableStub stub(20.0);
+  const SupervisorParams p(SupervisorNodeConfig{}, &stub, true);
+  tuning::Context running;
+  running.running = true;
+  SupervisorTuning out;
+  out.values.v.fill(-7.0);
+  auto refused = [&](std::vector<tuning::NamedValue> request, tuning::Rule rule, const std::string& name) {
+    const tuning::Verdict v = prepare_supervisor_tuning(p, p.initial(), request, running, out);
+    EXPECT_EQ(v.rule, rule) << v.message();
+    EXPECT_EQ(v.name, name) << v.message();
+    EXPECT_EQ(out.values[0], -7.0) << "a refusal wrote values";
+    return v;
+  };
+  const tuning::Verdict k0 = refused({{"k0", 80.0}}, tuning::Rule::not_in_use, "k0");
+  EXPECT_NE(k0.detail.find("controller.gain, controller.mode"), std::string::npos) << k0.detail;
+  refused({{"controller.gain", 30.0}, {"k1", 1600.0}}, tuning::Rule::not_in_use, "k1");  // all or nothing
+  refused({{"controller.gain", 1.0}}, tuning::Rule::out_of_bounds, "controller.gain");
+  refused({{"controller.gain", std::numeric_limits<double>::quiet_NaN()}}, tuning::Rule::not_finite, "controller.gain");
+  refused({{"controller.k0", 60.0}}, tuning::Rule::unknown_name, "controller.k0");
+  ASSERT_TRUE(prepare_supervisor_tuning(p, p.initial(), std::vector<tuning::NamedValue>{{"controller.gain", 30.0}}, running, out).ok());
+  EXPECT_EQ(out.values[p.first_tunable()], 30.0);
+  EXPECT_EQ(out.values[p.first_tunable() + 1], 1.0);
+  // A plugin configured but not at hand (a host checking a schedule without loading it): k0, k1
+  // are still refused, and no tunables are known.
+  const SupervisorParams absent(SupervisorNodeConfig{}, nullptr, true);
+  EXPECT_EQ(prepare_supervisor_tuning(absent, absent.initial(), std::vector<tuning::NamedValue>{{"k1", 900.0}}, running, out).rule,
+            tuning::Rule::not_in_use);
+  // The built-in law: k0, k1 are its gains.
+  const SupervisorParams builtin(SupervisorNodeConfig{}, nullptr, false);
+  EXPECT_TRUE(prepare_supervisor_tuning(builtin, builtin.initial(), std::vector<tuning::NamedValue>{{"k0", 80.0}}, running, out).ok());
+}
+
+TEST(SupervisorParams, RefusesAPluginWhoseGetIsOutsideItsBounds) {
+  const TunableStub low(1.0);  // gain below its min 2
+  try {
+    const SupervisorParams p(SupervisorNodeConfig{}, &low, true);
+    ADD_FAILURE() << "accepted";
+  } catch (const ControllerLoadError& e) {
+    EXPECT_NE(std::string(e.what()).find("get(\"gain\") gives 1, not within its declared [2, 50]"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

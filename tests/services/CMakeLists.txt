@@ -37,6 +37,7 @@ set(_tests
     "twin_lockstep 46 180"
     "tuning_schedule_lockstep 47 180"
     "controller_plugin_lockstep 55 180"
+    "controller_plugin_live 53 300"
     "live_tuning 48 300"
     "repeatable_under_load 32 150"
     "kill_supervisor_and_restart 33 90"

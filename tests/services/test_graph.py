@@ -199,6 +199,8 @@ def twin_lockstep(g, c):
 
 
 PLUGIN_GAINS = "{k0: 80, k1: 1600}"
+# The plugin's own tunable, scheduled (graph.set_at): supervisor.controller.k0 (docs/controllers.md).
+PLUGIN_SET_AT = "2000:supervisor.controller.k0=60"
 
 
 def controller_plugin_lockstep(g, c):
@@ -207,19 +209,32 @@ def controller_plugin_lockstep(g, c):
     lockstep: the graph's supervisor loads it (from bin/../lib/hdrive/controllers) and logs what
     `hdrive simulate --controller plugin:vimfc_example --controller-config ...` computes, which is
     what the built-in vimfc computes with the same gains set before the first sample; other gains
-    give other commands. A deployment naming a missing plugin is refused before anything starts."""
+    give other commands. The plugin's tunable k0 is scheduled in the file (graph.set_at
+    2000:supervisor.controller.k0=60): logged once at sample 2000 as `simulate --set-at` logs it,
+    the run equals the built-in's with supervisor.k0=60 at 2000, and leaves the unscheduled plugin
+    run at command 2001. A deployment naming a missing plugin is refused before anything starts."""
     duration = 4.0
     plugin = {"servo": {"controller": "plugin:vimfc_example", "controller_config": PLUGIN_GAINS}}
-    log = launch_lockstep(g, "plugin", "periodic", duration, extra=plugin)
+    log = launch_lockstep(g, "plugin", "periodic", duration, extra=plugin, graph={"set_at": [PLUGIN_SET_AT]})
     common_lockstep_checks(c, log, duration)
     c.check(log.meta("controller") == "plugin:vimfc_example" and log.meta("controller_config") == PLUGIN_GAINS,
             "the log names the plugin and its configuration (%s, %s)" % (log.meta("controller"), log.meta("controller_config")))
-    sim = simulate(g, "plugin-simulate", "periodic", duration,
-                   ("--controller", "plugin:vimfc_example", "--controller-config", PLUGIN_GAINS))
-    same_tables(c, log, sim, "graph vs hdrive simulate --controller plugin:vimfc_example")
+    plugin_args = ("--controller", "plugin:vimfc_example", "--controller-config", PLUGIN_GAINS)
+    sim = simulate(g, "plugin-simulate", "periodic", duration, plugin_args + ("--set-at", PLUGIN_SET_AT))
+    same_tables(c, log, sim, "graph vs hdrive simulate --controller plugin:vimfc_example --set-at " + PLUGIN_SET_AT)
+    sql = "SELECT t, sample, service, name, old_value, new_value, who FROM parameter_change ORDER BY rowid"
+    rows = log.rows(sql)
+    c.check(rows == sim.rows(sql) and [r[1:] for r in rows] == [(2000, "supervisor", "controller.k0", 80.0, 60.0, "schedule")]
+            and abs(rows[0][0] - 2000 / 2000.0) < 1e-9,
+            "the plugin's k0 change logged once at sample 2000, as hdrive simulate logs it (%s)" % rows)
     builtin = simulate(g, "builtin-simulate", "periodic", duration,
-                       ("--set-at", "0:supervisor.k0=80", "--set-at", "0:supervisor.k1=1600"))
-    same_tables(c, sim, builtin, "plugin vs the built-in vimfc with the same gains")
+                       ("--set-at", "0:supervisor.k0=80", "--set-at", "0:supervisor.k1=1600", "--set-at", "2000:supervisor.k0=60"))
+    same_tables(c, sim, builtin, "plugin vs the built-in vimfc with the same gains and the same change at 2000")
+    untuned = simulate(g, "plugin-untuned-simulate", "periodic", duration, plugin_args)
+    sql = "SELECT measured_seq, i_x, i_y1, i_y2 FROM current_command ORDER BY rowid"
+    first = next((x[0] for x, y in zip(log.rows(sql), untuned.rows(sql)) if x != y), None)
+    c.check(first == 2001, "the scheduled controller.k0 acts from command 2001 on (first difference from the "
+            "unscheduled plugin run: %s)" % first)
     plain = simulate(g, "default-gains-simulate", "periodic", duration)
     # Other gains give another nu from the start sample on, so other set-points and feed-forward for
     # every sample from 1 (lead 1); only the start's clamp at the 5 A limit on all three axes can hide it.
@@ -240,6 +255,68 @@ def controller_plugin_lockstep(g, c):
             and "HDRIVE_CONTROLLER_PATH" in out, "a missing plugin: launch exits 2 naming the file and the search (exit %d: %s)"
             % (r.returncode, out.strip()[-300:]))
     c.check(not os.path.exists(db), "a missing plugin: nothing started (no log written)")
+
+
+def controller_plugin_live(g, c):
+    """hdrive param against a running lockstep graph whose supervisor runs the example controller
+    plugin (its gains {k0: 80, k1: 1600} from controller_config). `param list supervisor` shows
+    the plugin's tunables as controller.k0, controller.k1 with the plugin's unit, bounds, default
+    and the configured value in force; the supervisor's own k0 is refused as not_in_use, the
+    plugin's tunable outside its bounds, NaN and an unknown one by their rules, each changing
+    nothing; then controller.k0 = 60 is set and acknowledged in force from sample S. The log has
+    exactly that change at S (who: hdrive param), and the run equals `hdrive simulate --controller
+    plugin:vimfc_example --set-at S:supervisor.controller.k0=60` byte for byte."""
+    duration = 300.0  # lockstep runs 5-12x real time: leaves the eight calls 25 s or more
+    hdrive = os.path.join(g.bin, "hdrive")
+    db = os.path.join(g.work, "plugin-live.db")
+    cfg = write_config(os.path.join(g.work, "plugin-live.yaml"), g.domain, "lockstep", "periodic", duration, db,
+                       extra={"servo": {"controller": "plugin:vimfc_example", "controller_config": PLUGIN_GAINS}})
+    launch = g.start("launch-plugin-live", [hdrive, "launch", cfg, "--domain", str(g.domain)])
+
+    def param(*args):
+        return subprocess.run([hdrive, "param", *args, "--domain", str(g.domain), "--timeout", "20"],
+                              capture_output=True, text=True, timeout=120)
+
+    wait_until("1 s of the run logged", lambda: logged_samples(db) > 2000, 120)
+    r = param("list", "supervisor")
+    lines = {line.split()[0]: line for line in r.stdout.splitlines() if line.strip()}
+    k0 = lines.get("controller.k0", "").split()
+    c.check(r.returncode == 0 and len(lines) == 16 and list(lines)[14:] == ["controller.k0", "controller.k1"]
+            and k0[1:6] == ["80", "1/s", "[1,", "1000]", "default"] and k0[6] == "100," and k0[7] == "live:",
+            "list supervisor: its 14 and the plugin's two, controller.k0 = 80 1/s [1, 1000] default 100, live (%s)"
+            % r.stdout.strip().replace("\n", "; "))
+    c.check("controller.k1" in lines and lines["controller.k1"].split()[1:3] == ["1600", "1/s^2"],
+            "list supervisor: controller.k1 = 1600 1/s^2 (%s)" % lines.get("controller.k1"))
+    refusals = [(("k0", "60"), "not_in_use"),
+                (("controller.k0", "60", "k1", "900"), "not_in_use"),
+                (("controller.k0", "2000"), "out_of_bounds"),
+                (("controller.k1", "0.5"), "out_of_bounds"),
+                (("controller.k0", "nan"), "not_finite"),
+                (("controller.kp", "1"), "unknown_name"),
+                (("controller.k0", "60", "controller.k0", "70"), "repeated_name")]
+    for args, rule in refusals:
+        r = param("set", "supervisor", *args, "--wait")
+        c.check(r.returncode == 1 and ("refused (%s)" % rule) in r.stderr,
+                "set supervisor %s refused by %s (exit %d: %s)" % (" ".join(args), rule, r.returncode, r.stderr.strip()))
+    r = param("get", "supervisor", "controller.k0", "controller.k1", "k0")
+    c.check(r.returncode == 0 and "supervisor.controller.k0 = 80 1/s" in r.stdout and "supervisor.controller.k1 = 1600 1/s^2"
+            in r.stdout and "supervisor.k0 = 100 1/s" in r.stdout,
+            "values unchanged after the refusals (%s)" % r.stdout.strip().replace("\n", "; "))
+    r = param("set", "supervisor", "controller.k0", "60", "--wait")
+    c.check(r.returncode == 0 and "supervisor.controller.k0 = 60 1/s" in r.stdout, "set acknowledged in force: %s" % r.stdout.strip())
+    samples = {int(line.split("from sample ")[1].rstrip(")")) for line in r.stdout.splitlines() if "from sample" in line}
+    c.check(len(samples) == 1, "in force from one sample (%s)" % samples)
+    S = samples.pop() if len(samples) == 1 else 0
+    code = launch.wait(timeout=600)
+    c.check(code == 0, "hdrive launch exited 0 (%d)" % code)
+    log = Log(db)
+    rows = log.rows("SELECT t, sample, service, name, old_value, new_value, who FROM parameter_change ORDER BY rowid")
+    c.check([r[1:6] for r in rows] == [(S, "supervisor", "controller.k0", 80.0, 60.0)] and rows[0][6].startswith("hdrive param"),
+            "the log has the one change at sample %d, who asked, and nothing of the refused sets (%s)" % (S, rows))
+    sim = simulate(g, "plugin-live-set-at", "periodic", duration,
+                   ("--controller", "plugin:vimfc_example", "--controller-config", PLUGIN_GAINS,
+                    "--set-at", "%d:supervisor.controller.k0=60" % S))
+    same_tables(c, log, sim, "graph vs hdrive simulate --set-at %d:supervisor.controller.k0=60" % S)
 
 
 def constant_lockstep(g, c):
@@ -1206,7 +1283,7 @@ def secured_graph(g, c):
     c.check(faults == 0, "no supervisor fault under security (%d fault rows)" % faults)
 
 
-GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, controller_plugin_lockstep, tuning_schedule_lockstep, live_tuning, constant_lockstep, chained_lockstep, twin_lockstep, repeatable_under_load, kill_supervisor_and_restart,
+GROUPS = {f.__name__: f for f in (lockstep_waits_for_logger, periodic_lockstep, controller_plugin_lockstep, controller_plugin_live, tuning_schedule_lockstep, live_tuning, constant_lockstep, chained_lockstep, twin_lockstep, repeatable_under_load, kill_supervisor_and_restart,
                                   kill_servo, kill_sim, kill_logger, bad_setpoints, bad_commands_and_config, intruder_commands, impostor_inputs, hostile_enums, hostile_parameters, logger_disk_full, roudi_killed, roudi_stuck, secured_graph,
                                   realtime_2min_no_gaps)}
 

@@ -102,6 +102,104 @@ TEST(ControllerPlugin, ExampleGainsFromItsConfigurationActAsTheSupervisorGains) 
   EXPECT_GT(differing_samples(periodic(nodes::ControllerKind::vimfc), plugin, false), 1900u);
 }
 
+/// The index of the first sample at which a and b's set-points differ (nullopt: none).
+std::optional<std::size_t> first_difference(const nodes::SimulationConfig& a, const nodes::SimulationConfig& b) {
+  ClosedLoop la(a), lb(b);
+  SampleRecord ra, rb;
+  for (std::size_t k = 0; la.step(ra) && lb.step(rb); ++k) {
+    if (test::message_bits(ra.setpoint) != test::message_bits(rb.setpoint)) return k;
+  }
+  return std::nullopt;
+}
+
+// Live tuning of a plugin's tunables (docs/controllers.md): --set-at K:supervisor.controller.k0=V
+// acts as the built-in's supervisor.k0 at the same sample, sample for sample; before K nothing
+// changed, and the set-point computed from sample K (for K+1, lead 1) is the first to differ.
+TEST(ControllerPlugin, SetAtOfItsTunablesActsAsTheSupervisorGainsOfTheBuiltin) {
+  const ControllerPath none(nullptr);
+  nodes::SimulationConfig builtin = periodic(nodes::ControllerKind::vimfc);
+  builtin.schedule = {tuning::parse_scheduled_set("1000:supervisor.k0=60"), tuning::parse_scheduled_set("1000:supervisor.k1=900")};
+  nodes::SimulationConfig plugin = periodic(nodes::ControllerKind::plugin, "vimfc_example");
+  plugin.schedule = {tuning::parse_scheduled_set("1000:supervisor.controller.k0=60"),
+                     tuning::parse_scheduled_set("1000:supervisor.controller.k1=900")};
+  differing_samples(builtin, plugin, true);
+  EXPECT_EQ(first_difference(plugin, periodic(nodes::ControllerKind::plugin, "vimfc_example")), 1000u);
+  // One gain alone, also from a configured start: {k0: 80, k1: 1600} then k0 = 60 at 1500.
+  nodes::SimulationConfig b2 = periodic(nodes::ControllerKind::vimfc);
+  b2.schedule = {tuning::parse_scheduled_set("0:supervisor.k0=80"), tuning::parse_scheduled_set("0:supervisor.k1=1600"),
+                 tuning::parse_scheduled_set("1500:supervisor.k0=60")};
+  nodes::SimulationConfig p2 = periodic(nodes::ControllerKind::plugin, "vimfc_example", "{k0: 80, k1: 1600}");
+  p2.schedule = {tuning::parse_scheduled_set("1500:supervisor.controller.k0=60")};
+  differing_samples(b2, p2, true);
+}
+
+// The change is logged as the built-in's are (the parameter_change rows of `hdrive simulate`):
+// at its sample, old value the plugin's configured one, who `schedule`.
+TEST(ControllerPlugin, ItsTunablesAreSupervisorParametersLoggedWhenChanged) {
+  const ControllerPath none(nullptr);
+  nodes::SimulationConfig c = periodic(nodes::ControllerKind::plugin, "vimfc_example", "{k0: 80}");
+  c.schedule = {tuning::parse_scheduled_set("700:supervisor.controller.k0=60")};
+  ClosedLoop loop(c);
+  const nodes::SupervisorParams& p = loop.supervisor().param_table();
+  ASSERT_EQ(p.size(), tuning::supervisor_param::count + 2);
+  const tuning::ParamDecl& k0 = p.table().params[p.first_tunable()];
+  const tuning::ParamDecl& k1 = p.table().params[p.first_tunable() + 1];
+  EXPECT_EQ(k0.name, "controller.k0");
+  EXPECT_EQ(k0.unit, "1/s");
+  EXPECT_EQ(k0.min, 1.0);
+  EXPECT_EQ(k0.max, 1000.0);
+  EXPECT_EQ(k0.default_value, 100.0);
+  EXPECT_EQ(k1.name, "controller.k1");
+  EXPECT_EQ(loop.supervisor().params()[p.first_tunable()], 80.0);    // configured
+  EXPECT_EQ(loop.supervisor().params()[p.first_tunable() + 1], 2500.0);  // default
+  SampleRecord r;
+  std::size_t rows = 0;
+  for (std::uint64_t k = 0; loop.step(r); ++k) {
+    for (const signals::ParameterChange& ch : loop.changes()) {
+      ++rows;
+      EXPECT_EQ(k, 700u);
+      EXPECT_EQ(ch.sample, 700u);
+      EXPECT_EQ(ch.service.view(), "supervisor");
+      EXPECT_EQ(ch.name.view(), "controller.k0");
+      EXPECT_EQ(ch.old_value, 80.0);
+      EXPECT_EQ(ch.new_value, 60.0);
+      EXPECT_EQ(ch.who.view(), "schedule");
+    }
+  }
+  EXPECT_EQ(rows, 1u);
+  EXPECT_EQ(loop.supervisor().params()[p.first_tunable()], 60.0);
+}
+
+// Under a plugin the supervisor's own k0, k1 (the built-in law's) are refused, naming the rule and
+// the plugin's tunables; a plugin's tunable outside its bounds by out_of_bounds, before the run.
+TEST(ControllerPlugin, ScheduleRefusesK0UnderAPluginAndItsTunablesOutsideTheirBounds) {
+  const ControllerPath none(nullptr);
+  auto refusal = [](const std::string& set) {
+    nodes::SimulationConfig c = periodic(nodes::ControllerKind::plugin, "vimfc_example");
+    c.schedule = {tuning::parse_scheduled_set(set)};
+    try {
+      nodes::validate_schedule(c);  // the deployment file's check; ClosedLoop prepares the same
+      const ClosedLoop loop(c);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  std::string e = refusal("10:supervisor.k0=60");
+  EXPECT_NE(e.find("refused (not_in_use): k0"), std::string::npos) << e;
+  EXPECT_NE(e.find("controller.k0, controller.k1"), std::string::npos) << e;
+  e = refusal("10:supervisor.controller.k0=0.5");
+  EXPECT_NE(e.find("refused (out_of_bounds): controller.k0"), std::string::npos) << e;
+  e = refusal("10:supervisor.controller.k0=nan");
+  EXPECT_NE(e.find("refused (not_finite): controller.k0"), std::string::npos) << e;
+  e = refusal("10:supervisor.controller.kp=1");
+  EXPECT_NE(e.find("refused (unknown_name): controller.kp"), std::string::npos) << e;
+  // The built-in law has no controller.* parameters.
+  nodes::SimulationConfig b = periodic(nodes::ControllerKind::vimfc);
+  b.schedule = {tuning::parse_scheduled_set("10:supervisor.controller.k0=60")};
+  EXPECT_THROW(nodes::validate_schedule(b), std::invalid_argument);
+}
+
 TEST(ControllerPlugin, DeclaresItsTunablesAndSetTakesOnlyValuesWithinThem) {
   const ControllerPath none(nullptr);
   auto configured = load_controller("vimfc_example", ControllerContext{}, "k0: 60");
@@ -115,7 +213,12 @@ TEST(ControllerPlugin, DeclaresItsTunablesAndSetTakesOnlyValuesWithinThem) {
   EXPECT_FALSE(c.set("k0", 1001.0));  // above its max
   EXPECT_FALSE(c.set("k0", NAN));
   EXPECT_FALSE(c.set("kp", 60.0));
+  EXPECT_EQ(c.get("k0"), 100.0);
   EXPECT_TRUE(c.set("k0", 60.0));
+  EXPECT_EQ(c.get("k0"), 60.0);
+  EXPECT_EQ(configured->controller().get("k0"), 60.0);
+  EXPECT_EQ(c.get("k1"), 2500.0);
+  EXPECT_TRUE(std::isnan(c.get("kp")));
   // From the start on, the tuned and the configured controller compute the same.
   ControllerInput in;
   in.measured << 0.01, -0.02, 0.1, 0.0, 0.0, 0.0;

@@ -234,3 +234,96 @@ TEST(TuningFormat, ShortestTextThatRoundTrips) {
 
 }  // namespace
 }  // namespace hdrive::tuning
+
+// A per-process table (a controller plugin's tunables added to the supervisor's): the added
+// parameters obey every per-pair rule by their own bounds, the base table's set rules still hold
+// on the base's indices, a request is still all-or-nothing, and a parameter that cannot be one is
+// refused when the table is built.
+namespace hdrive::tuning {
+namespace {
+
+std::vector<ExtraParam> plugin_gains() {
+  return {{"controller.k0", "1/s", 1.0, 1000.0, 100.0, "a plugin's k0"},
+          {"controller.k1", "1/s^2", 1.0, 250000.0, 2500.0, "a plugin's k1"}};
+}
+
+TEST(ExtendedTable, AddsLiveRealParametersAfterTheBaseOnes) {
+  const ExtendedTable x(supervisor_table(), plugin_gains());
+  const ServiceTable& t = x.table();
+  EXPECT_EQ(t.service, "supervisor");
+  EXPECT_EQ(x.first_extra(), supervisor_param::count);
+  ASSERT_EQ(t.params.size(), supervisor_param::count + 2);
+  for (std::size_t i = 0; i < supervisor_param::count; ++i) EXPECT_EQ(t.params[i].name, supervisor_table().params[i].name);
+  const ParamDecl& k0 = t.params[*t.find("controller.k0")];
+  EXPECT_EQ(*t.find("controller.k0"), supervisor_param::count);
+  EXPECT_EQ(k0.unit, "1/s");
+  EXPECT_EQ(k0.min, 1.0);
+  EXPECT_EQ(k0.max, 1000.0);
+  EXPECT_EQ(k0.default_value, 100.0);
+  EXPECT_EQ(k0.type, ValueType::real);
+  EXPECT_EQ(k0.when, When::live);
+  EXPECT_EQ(t.defaults()[supervisor_param::count + 1], 2500.0);
+  // Valid while running (live), applied in full with the base's.
+  ParamValues out;
+  const std::vector<NamedValue> both{{"controller.k0", 60.0}, {"travel_limit", 0.3}};
+  ASSERT_TRUE(validate(t, t.defaults(), both, rig_context(true), out).ok());
+  EXPECT_EQ(out[supervisor_param::count], 60.0);
+  EXPECT_EQ(out[supervisor_param::travel_limit], 0.3);
+  const std::vector<Change> c = changes(t, t.defaults(), out);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c[1].index, supervisor_param::count);
+  EXPECT_EQ(c[1].old_value, 100.0);
+  EXPECT_EQ(c[1].new_value, 60.0);
+}
+
+TEST(ExtendedTable, ItsParametersObeyTheRulesAndARefusalChangesNothing) {
+  const ExtendedTable x(supervisor_table(), plugin_gains());
+  const ServiceTable& t = x.table();
+  expect_refused(t, {{"controller.k0", kNaN}}, Rule::not_finite, "controller.k0");
+  expect_refused(t, {{"controller.k1", kInf}}, Rule::not_finite, "controller.k1");
+  expect_refused(t, {{"controller.k0", 0.5}}, Rule::out_of_bounds, "controller.k0");      // the plugin's min, not 0
+  expect_refused(t, {{"controller.k0", 1000.5}}, Rule::out_of_bounds, "controller.k0");
+  expect_refused(t, {{"controller.kp", 1.0}}, Rule::unknown_name, "controller.kp");
+  expect_refused(t, {{"controller.k0", 60.0}, {"controller.k0", 70.0}}, Rule::repeated_name, "controller.k0");
+  // All or nothing: a good plugin value with a bad base one, and the base's set rule still checked.
+  expect_refused(t, {{"controller.k0", 60.0}, {"k0", 0.0}}, Rule::not_hurwitz, "k0");
+  expect_refused(t, {{"controller.k0", 60.0}, {"circle_radius", 0.1}}, Rule::not_while_running, "circle_radius",
+                 rig_context(true));
+  // An unknown name lists the added ones among the known.
+  ParamValues out;
+  const Verdict v = validate(t, t.defaults(), std::vector<NamedValue>{{"kp", 1.0}}, rig_context(), out);
+  EXPECT_NE(v.detail.find("controller.k1"), std::string::npos) << v.detail;
+}
+
+TEST(ExtendedTable, RefusesParametersThatCannotBeOnes) {
+  auto refused = [](std::vector<ExtraParam> extra, const std::string& why) {
+    try {
+      const ExtendedTable x(supervisor_table(), std::move(extra));
+      ADD_FAILURE() << "accepted: " << why;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  refused({{"k0", "1/s", 1.0, 2.0, 1.0, ""}}, "has a parameter of that name already");
+  refused({{"controller.k0", "", 1.0, 2.0, 1.0, ""}, {"controller.k0", "", 1.0, 2.0, 1.0, ""}}, "already");
+  refused({{"controller.a b", "", 1.0, 2.0, 1.0, ""}}, "letters, digits");
+  refused({{"", "", 1.0, 2.0, 1.0, ""}}, "letters, digits");
+  refused({{"controller." + std::string(21, 'k'), "", 1.0, 2.0, 1.0, ""}}, "1 to 31");  // 32 characters
+  refused({{"controller.k", std::string(32, 'm'), 1.0, 2.0, 1.0, ""}}, "unit");
+  refused({{"controller.k", "", 2.0, 1.0, 1.5, ""}}, "min <= max");
+  refused({{"controller.k", "", kNaN, 1.0, 0.5, ""}}, "not finite");
+  refused({{"controller.k", "", 1.0, 2.0, 3.0, ""}}, "default 3 outside");
+  std::vector<ExtraParam> many;
+  for (std::size_t i = 0; i < kMaxParams - supervisor_param::count + 1; ++i) {
+    many.push_back({"controller.k" + std::to_string(i), "", 0.0, 1.0, 0.0, ""});
+  }
+  refused(many, "more than 32");
+  many.pop_back();  // exactly kMaxParams in all
+  EXPECT_EQ(ExtendedTable(supervisor_table(), many).table().params.size(), kMaxParams);
+  // 31 characters is the longest name the wire holds.
+  EXPECT_EQ(ExtendedTable(supervisor_table(), {{"controller." + std::string(20, 'k'), "", 0.0, 1.0, 0.0, ""}})
+                .table().params.back().name.size(), 31u);
+}
+
+}  // namespace
+}  // namespace hdrive::tuning

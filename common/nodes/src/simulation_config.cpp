@@ -1,5 +1,6 @@
 #include "hdrive/nodes/simulation_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -170,7 +171,13 @@ std::vector<tuning::ScheduledRequest> scheduled_requests(const SimulationConfig&
 
 void validate_schedule(const SimulationConfig& c) {
   const auto g = scheduled_requests(c);
-  (void)prepare_supervisor_schedule(supervisor_node_config(c), g);
+  const SupervisorNodeConfig sup = supervisor_node_config(c);
+  if (std::any_of(g.begin(), g.end(), [](const auto& r) { return r.service == tuning::supervisor_table().service; })) {
+    // The supervisor's table as its process will have it: a controller plugin's tunables included.
+    const auto plugin = load_controller_plugin(sup);
+    const SupervisorParams params(sup, plugin ? &plugin->controller() : nullptr, plugin != nullptr);
+    (void)prepare_supervisor_schedule(params, sup.controller.sample_period, g);
+  }
   (void)prepare_servo_schedule(servo_node_config(c), sim_node_config(c).current_limit, g);
 }
 

@@ -81,12 +81,61 @@ tuning::ParamValues supervisor_params(const SupervisorNodeConfig& c) {
   return v;
 }
 
-tuning::Verdict prepare_supervisor_tuning(const tuning::ParamValues& in_force,
+namespace {
+
+std::vector<tuning::ExtraParam> controller_params(const Controller* plugin) {
+  std::vector<tuning::ExtraParam> out;
+  if (plugin == nullptr) return out;
+  for (const ControllerTunable& t : plugin->tunables()) {
+    const std::string name = t.name != nullptr ? t.name : "";
+    out.push_back({std::string(kControllerParamPrefix) + name, t.unit != nullptr ? t.unit : "", t.min, t.max,
+                   t.default_value, std::string("controller plugin ") + plugin->name() + "'s tunable " + name});
+  }
+  return out;
+}
+
+}  // namespace
+
+SupervisorParams::SupervisorParams(const SupervisorNodeConfig& config, const Controller* plugin, bool plugin_runs)
+    : initial_(supervisor_params(config)), plugin_runs_(plugin_runs || plugin != nullptr) {
+  const std::string who = plugin != nullptr ? std::string("controller plugin ") + plugin->name() + ": " : "";
+  try {
+    table_ = std::make_unique<tuning::ExtendedTable>(tuning::supervisor_table(), controller_params(plugin));
+  } catch (const std::invalid_argument& e) {
+    throw ControllerLoadError(who + "its tunables cannot be the supervisor's parameters: " + e.what());
+  }
+  for (std::size_t i = first_tunable(); i < size(); ++i) {
+    const tuning::ParamDecl& d = table().params[i];
+    tunables_.emplace_back(d.name.substr(kControllerParamPrefix.size()));
+    const double v = plugin->get(tunables_.back());
+    if (!(v >= d.min && v <= d.max)) {
+      throw ControllerLoadError(who + "get(\"" + tunables_.back() + "\") gives " + tuning::format_value(v) +
+                                ", not within its declared [" + tuning::format_value(d.min) + ", " +
+                                tuning::format_value(d.max) + "]: a controller declaring tunables implements get() "
+                                "(docs/controllers.md)");
+    }
+    initial_[i] = v;
+  }
+}
+
+tuning::Verdict prepare_supervisor_tuning(const SupervisorParams& params, const tuning::ParamValues& in_force,
                                           std::span<const tuning::NamedValue> request, const tuning::Context& context,
                                           SupervisorTuning& out) {
   namespace p = tuning::supervisor_param;
+  if (params.plugin_runs()) {
+    for (const tuning::NamedValue& item : request) {
+      if (item.name != "k0" && item.name != "k1") continue;
+      std::string own;
+      for (std::size_t i = params.first_tunable(); i < params.size(); ++i) {
+        own += (own.empty() ? "" : ", ") + std::string(params.table().params[i].name);
+      }
+      return tuning::Verdict{tuning::Rule::not_in_use, item.name,
+                             "k0, k1 tune the built-in law; a controller plugin runs (its tunables: " +
+                                 (own.empty() ? std::string("none") : own) + ")"};
+    }
+  }
   tuning::ParamValues values;
-  tuning::Verdict v = tuning::validate(tuning::supervisor_table(), in_force, request, context, values);
+  tuning::Verdict v = tuning::validate(params.table(), in_force, request, context, values);
   if (!v.ok()) return v;
   out = SupervisorTuning{values, OuterLoopGains(values[p::k0], values[p::k1])};  // Hurwitz: validated
   return v;
@@ -98,11 +147,24 @@ tuning::Applied SupervisorNode::apply(const SupervisorTuning& t, std::uint64_t s
   a.sample = sample;
   a.t = time;
   a.before = a.after = params_;
-  if (running() && tuning::changes_idle_only(tuning::supervisor_table(), params_, t.values)) {
+  const SupervisorParams& table = *param_table_;
+  if (running() && tuning::changes_idle_only(table.table(), params_, t.values)) {
     a.rule = tuning::Rule::not_while_running;
     return a;
   }
   const tuning::ParamValues& v = t.values;
+  // The plugin's tunables first: should it refuse one (it may not, within the declared bounds),
+  // the ones it took are set back and nothing of the request is applied.
+  for (std::size_t i = table.first_tunable(); i < table.size(); ++i) {
+    if (v[i] == params_[i]) continue;
+    if (!plugin_->controller().set(table.tunable(i), v[i])) {
+      for (std::size_t j = table.first_tunable(); j < i; ++j) {
+        if (v[j] != params_[j]) (void)plugin_->controller().set(table.tunable(j), params_[j]);
+      }
+      a.rule = tuning::Rule::out_of_bounds;
+      return a;
+    }
+  }
   config_.controller.gains = t.gains;
   builtin_.set_gains(t.gains);
   if (tilt_) tilt_->set_gains(t.gains);
@@ -138,6 +200,8 @@ SupervisorNode::SupervisorNode(const SupervisorNodeConfig& config)
       lead_(supervisor_lead(config)),
       source_(config.source) {
   plugin_ = load_controller_plugin(config);
+  param_table_ = std::make_unique<SupervisorParams>(config, plugin_ ? &plugin_->controller() : nullptr, plugin_ != nullptr);
+  params_ = param_table_->initial();
   if (config.law == HighLevelLaw::chained_form) chained_.emplace(config.chained);
   if (config.law == HighLevelLaw::tilt_io) {
     TiltHighLevelConfig tilt = config.tilt;  // gains, period and geometry are the supervisor's

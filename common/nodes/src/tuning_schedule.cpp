@@ -29,16 +29,16 @@ std::vector<ScheduledTuning<ServoTuning>> prepare_servo_schedule(const ServoNode
 }
 
 std::vector<ScheduledTuning<SupervisorTuning>> prepare_supervisor_schedule(
-    const SupervisorNodeConfig& config, std::span<const tuning::ScheduledRequest> schedule) {
+    const SupervisorParams& params, double sample_period, std::span<const tuning::ScheduledRequest> schedule) {
   std::vector<ScheduledTuning<SupervisorTuning>> out;
-  tuning::ParamValues in_force = supervisor_params(config);
+  tuning::ParamValues in_force = params.initial();
   tuning::Context context;
   context.running = true;
-  context.sample_period = config.controller.sample_period;
+  context.sample_period = sample_period;
   for (const tuning::ScheduledRequest& r : schedule) {
     if (r.service != tuning::supervisor_table().service) continue;
     ScheduledTuning<SupervisorTuning> s{r.sample, {}};
-    if (const tuning::Verdict v = prepare_supervisor_tuning(in_force, r.items, context, s.tuning); !v.ok()) refuse(r, v);
+    if (const tuning::Verdict v = prepare_supervisor_tuning(params, in_force, r.items, context, s.tuning); !v.ok()) refuse(r, v);
     in_force = s.tuning.values;
     out.push_back(s);
   }

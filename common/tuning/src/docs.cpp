@@ -49,6 +49,25 @@ list, in a deployment file): the changes of one service at one sample form one r
 schedule is validated before the run as for a running experiment (idle-only parameters are
 refused) and applied by the same node code in `hdrive simulate` and in a lockstep graph, so both
 logs are identical (services.tuning_schedule_lockstep).
+
+**A controller plugin's tunables** (docs/controllers.md). When the supervisor runs a controller
+plugin (`plugin:NAME`), each tunable the plugin declares (`Controller::tunables()`) is the
+supervisor's live parameter `controller.TUNABLE`: real, the plugin's unit, [min, max] and default,
+appended to the table below in the plugin's order when the supervisor starts (a table of that
+process: `hdrive param list supervisor` shows them; they are not on this page, which lists what
+hdrive declares). Its value at the start is the plugin's own (`Controller::get()`, after its
+`controller_config`). The same rules hold (`unknown_name`, `repeated_name`, `not_finite`,
+`out_of_bounds` against the plugin's bounds), in the same all-or-nothing requests, schedules and
+`parameter_change` rows; at the cycle boundary the supervisor calls the plugin's `set()` between
+two `step()`s, so the change acts from the set-point computed from that sample on, and what it
+does beyond that is the plugin's (the example's gains act as the built-in's `k0`, `k1` do). The
+prefix keeps them apart from the supervisor's own names. While a plugin runs, the supervisor's
+`k0`, `k1` (the built-in law's gains) are refused as `not_in_use`; a plugin's gains are its own.
+
+```sh
+hdrive param set supervisor controller.k0 80 controller.k1 1600 --wait
+hdrive simulate --controller plugin:vimfc_example --set-at 4000:supervisor.controller.k0=80
+```
 )";
 
 constexpr const char* kRules = R"(
@@ -61,7 +80,7 @@ constexpr const char* kRules = R"(
 | `repeated_name` | one request names a parameter twice |
 | `not_finite` | the value is NaN or infinite |
 | `wrong_type` | an integer parameter given a fraction (or a value that is not a number) |
-| `out_of_bounds` | outside the table's [min, max] |
+| `out_of_bounds` | outside the table's [min, max] (a plugin's tunable: its declared bounds; also a plugin's `set()` refusing it at the boundary) |
 | `not_while_running` | an idle-only parameter while the service runs (the supervisor: an experiment runs) |
 | `not_hurwitz` | k0, k1 leave the error dynamics e'' + k0 e' + k1 e = 0 of (3.11) non-Hurwitz (k0 <= 0 or k1 <= 0) |
 | `outside_travel` | the circle (centre + radius) or the profile target beyond `travel_limit` |
@@ -71,6 +90,7 @@ constexpr const char* kRules = R"(
 | `too_late` | `at_sample` names a sample already served |
 | `busy` | another set of this service is pending, or the values changed since it was validated |
 | `too_far_ahead` | `at_sample` more than an hour of samples after the last one served |
+| `not_in_use` | the supervisor's `k0`, `k1` while a controller plugin runs (its tunables are `controller.NAME`) |
 )";
 
 std::string cell(std::string_view s) {

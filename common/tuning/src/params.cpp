@@ -114,11 +114,11 @@ Verdict check_telemetry(const ParamValues& c, const Context& ctx) {
   return {};
 }
 
-constexpr std::array<const char*, 16> kRuleNames{
+constexpr std::array<const char*, 17> kRuleNames{
     "ok",           "unknown_service", "unknown_name",   "repeated_name",        "not_finite",
     "wrong_type",   "out_of_bounds",   "not_while_running", "not_hurwitz",       "outside_travel",
     "above_hardware_limit", "no_servo_design", "above_loop_rate", "too_late",    "busy",
-    "too_far_ahead"};
+    "too_far_ahead", "not_in_use"};
 
 }  // namespace
 
@@ -166,6 +166,36 @@ ParamValues ServiceTable::defaults() const {
   ParamValues v;
   for (std::size_t i = 0; i < params.size(); ++i) v[i] = params[i].default_value;
   return v;
+}
+
+ExtendedTable::ExtendedTable(const ServiceTable& base, std::vector<ExtraParam> extra)
+    : extra_(std::move(extra)), decls_(base.params.begin(), base.params.end()), first_extra_(base.params.size()),
+      table_{base.service, {}, base.check} {
+  if (decls_.size() + extra_.size() > kMaxParams) {
+    throw std::invalid_argument(std::string(base.service) + " would have " + std::to_string(decls_.size() + extra_.size()) +
+                                " parameters, more than " + std::to_string(kMaxParams) + " (" +
+                                std::to_string(kMaxParams - decls_.size()) + " may be added)");
+  }
+  decls_.reserve(decls_.size() + extra_.size());  // the views below stay where they are
+  for (const ExtraParam& e : extra_) {
+    auto bad = [&](const std::string& why) { return std::invalid_argument("parameter '" + e.name + "': " + why); };
+    if (e.name.empty() || e.name.size() > 31 ||
+        e.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.") != std::string::npos) {
+      throw bad("a name is 1 to 31 letters, digits, '_' or '.'");
+    }
+    for (const ParamDecl& d : decls_) {
+      if (d.name == e.name) throw bad(std::string(base.service) + " has a parameter of that name already");
+    }
+    if (e.unit.size() > 31) throw bad("the unit is longer than 31 characters");
+    if (!std::isfinite(e.min) || !std::isfinite(e.max) || e.min > e.max) {
+      throw bad("bounds [" + format_value(e.min) + ", " + format_value(e.max) + "] are not finite with min <= max");
+    }
+    if (!(e.default_value >= e.min && e.default_value <= e.max)) {
+      throw bad("default " + format_value(e.default_value) + " outside [" + format_value(e.min) + ", " + format_value(e.max) + "]");
+    }
+    decls_.push_back(ParamDecl{e.name, e.unit, ValueType::real, e.min, e.max, e.default_value, When::live, e.meaning});
+  }
+  table_.params = decls_;
 }
 
 const ServiceTable& supervisor_table() {

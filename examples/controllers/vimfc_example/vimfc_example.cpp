@@ -5,7 +5,8 @@
 // Set-point lead 1 (two hops per cycle, docs/control.md). With the same gains it computes what
 // hdrive's built-in vimfc computes, bit for bit (tests/sim/test_controller_plugin.cpp).
 //
-// Configuration (YAML, every key optional): {k0: 100, k1: 2500} [1/s, 1/s^2], Table 4.1's.
+// Configuration (YAML, every key optional): {k0: 100, k1: 2500} [1/s, 1/s^2], Table 4.1's. Its
+// tunables k0, k1 are live: hdrive param set supervisor controller.k0 80 (docs/controllers.md).
 #include <array>
 #include <cstdio>
 #include <memory>
@@ -73,6 +74,12 @@ class VimfcExample final : public Controller {
     // Within the bounds both gains stay positive: the constructor does not throw.
     gains_ = name == "k0" ? OuterLoopGains(value, gains_.k1()) : OuterLoopGains(gains_.k0(), value);
     return true;
+  }
+
+  double get(std::string_view name) const noexcept override {
+    if (name == "k0") return gains_.k0();
+    if (name == "k1") return gains_.k1();
+    return Controller::get(name);
   }
 
  private:

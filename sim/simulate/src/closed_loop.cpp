@@ -25,7 +25,7 @@ ClosedLoop::ClosedLoop(const nodes::SimulationConfig& c)
       supervisor_(nodes::supervisor_node_config(c)),
       servo_(nodes::servo_node_config(c)),
       supervisor_schedule_(
-          nodes::prepare_supervisor_schedule(nodes::supervisor_node_config(c), nodes::scheduled_requests(c))),
+          nodes::prepare_supervisor_schedule(supervisor_.param_table(), period_, nodes::scheduled_requests(c))),
       servo_schedule_(nodes::prepare_servo_schedule(nodes::servo_node_config(c), nodes::sim_node_config(c).current_limit,
                                                     nodes::scheduled_requests(c))) {
   const Experiment e = find_experiment(c);
@@ -49,7 +49,7 @@ bool ClosedLoop::step(SampleRecord& out) {
       for (std::size_t i = 0; i < n && changes_n_ < changes_.size(); ++i) changes_[changes_n_++] = rows[i];
     };
   };
-  supervisor_schedule_.apply_due(supervisor_, out.measured.seq, out.measured.t, record(tuning::supervisor_table()));
+  supervisor_schedule_.apply_due(supervisor_, out.measured.seq, out.measured.t, record(supervisor_.param_table().table()));
   servo_schedule_.apply_due(servo_, out.measured.seq, out.measured.t, record(tuning::servo_table()));
   const auto sup = supervisor_.on_sample(out.measured);
   out.setpoint = sup.setpoint;

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string_view>
 
@@ -96,10 +97,20 @@ class Controller {
   [[nodiscard]] virtual std::span<const ControllerTunable> tunables() const noexcept { return {}; }
   /// Sets the tunable `name` to `value` at a cycle boundary (between two step()s); false, and
   /// nothing changes, for an unknown name or a value outside [min, max]. No allocation or throw.
+  /// The supervisor calls it (live tuning: supervisor.controller.NAME, docs/parameters.md) only
+  /// with values within [min, max], between two step()s; what the change does to the next output
+  /// (bumpless or not) is the controller's to say.
   virtual bool set(std::string_view name, double value) noexcept {
     (void)name;
     (void)value;
     return false;
+  }
+  /// The value in force of the tunable `name` (after the configuration and any set()); NaN for an
+  /// unknown name. A controller that declares tunables implements it: the supervisor reads the
+  /// values it starts with from it (and refuses a plugin whose get() gives one outside [min, max]).
+  [[nodiscard]] virtual double get(std::string_view name) const noexcept {
+    (void)name;
+    return std::numeric_limits<double>::quiet_NaN();
   }
 
  protected:

@@ -22,8 +22,9 @@
 
 namespace hdrive {
 
-/// The ABI version of controller_interface.h and this header.
-inline constexpr std::uint32_t kControllerAbiVersion = 1;
+/// The ABI version of controller_interface.h and this header. 2: Controller::get() (a virtual
+/// function more: a version-1 plugin's vtable has no slot for it).
+inline constexpr std::uint32_t kControllerAbiVersion = 2;
 
 /// The exported symbols' names (the loader looks them up).
 inline constexpr const char* kControllerAbiVersionSymbol = "hdrive_controller_abi_version";

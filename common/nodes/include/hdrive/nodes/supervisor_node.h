@@ -13,7 +13,8 @@
 // limit_switch, watchdog) while enabled.
 // Live tuning (issue 13, docs/parameters.md): apply() takes a parameter set prepared off the loop
 // at a cycle boundary; gains and limits act from the next sample, the experiment parameters at
-// the next start.
+// the next start, a controller plugin's tunables (controller.NAME) through its set() between two
+// step()s, from the set-point computed from that sample on.
 //
 // Timing (docs/control.md, "Two hops per cycle"): the set-point computed from sample k is for
 // sample k + setpoint_lead(feedback) and says so in measured_seq: k+1 with virtual_model
@@ -31,7 +32,8 @@
 // the controller interface (controller_interface.h): the built-in IoLinearizingController (vimfc or
 // ideal by controller.feedback) or, when controller_plugin names one, a controller plugin loaded
 // at construction (controller_loader.h; docs/controllers.md). A plugin runs as vimfc does: lead 1,
-// its set-points through the servo loops; the supervisor's k0, k1 tune only the built-in law;
+// its set-points through the servo loops; its tunables are the supervisor's controller.NAME, and
+// the supervisor's own k0, k1 (the built-in law's) are refused as not_in_use while it runs;
 // chained_form runs Appendix A's chained-form stabilisation (chained_form_controller.h) towards
 // its configured target from the state at the start, closed on the measured state (lead 0), its
 // IO-law currents as the servo's feed-forward (use the servo's ideal mode: the servo loops have no
@@ -64,6 +66,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "hdrive/control/axis_compensation.h"
 #include "hdrive/control/chained_form_controller.h"
@@ -135,8 +138,42 @@ struct SupervisorTuning {
 
 /// The supervisor's parameters (tuning::supervisor_table) as `config` sets them.
 [[nodiscard]] tuning::ParamValues supervisor_params(const SupervisorNodeConfig& config);
-/// Validates `request` against the values in force (off the loop). On a refusal `out` is untouched.
-[[nodiscard]] tuning::Verdict prepare_supervisor_tuning(const tuning::ParamValues& in_force,
+
+/// A controller plugin's tunable NAME is the supervisor's parameter "controller.NAME".
+inline constexpr std::string_view kControllerParamPrefix = "controller.";
+
+/// The supervisor's parameters in one process (docs/parameters.md, "A controller plugin's
+/// tunables"): tuning::supervisor_table() and, when a controller plugin runs, each of its
+/// tunables as controller.NAME (real, live, its unit, [min, max] and default), appended in its
+/// table's order. Built off the loop when the supervisor is; read-only afterwards.
+class SupervisorParams {
+ public:
+  /// `config` gives the built-in values, `plugin` (nullptr: the built-in law runs) its tunables
+  /// and, from its get(), their values at the start. `plugin_runs`: a plugin is the law (then k0,
+  /// k1 are refused as not_in_use), also when it is not at hand (`plugin` nullptr: no tunables).
+  /// Throws ControllerLoadError for a tunable the table cannot hold (tuning::ExtendedTable's
+  /// rules) or whose get() is not within its bounds.
+  SupervisorParams(const SupervisorNodeConfig& config, const Controller* plugin, bool plugin_runs);
+  [[nodiscard]] const tuning::ServiceTable& table() const noexcept { return table_->table(); }
+  /// The values at the start (the configuration's, the plugin's get()).
+  [[nodiscard]] const tuning::ParamValues& initial() const noexcept { return initial_; }
+  /// A controller plugin is the law: the supervisor's own k0, k1 tune nothing (not_in_use).
+  [[nodiscard]] bool plugin_runs() const noexcept { return plugin_runs_; }
+  /// The plugin's name (Controller::set) of table index i >= first_tunable().
+  [[nodiscard]] std::string_view tunable(std::size_t i) const noexcept { return tunables_[i - first_tunable()]; }
+  [[nodiscard]] std::size_t first_tunable() const noexcept { return table_->first_extra(); }
+  [[nodiscard]] std::size_t size() const noexcept { return table().params.size(); }
+
+ private:
+  std::unique_ptr<tuning::ExtendedTable> table_;
+  std::vector<std::string> tunables_;
+  tuning::ParamValues initial_{};
+  bool plugin_runs_ = false;
+};
+
+/// Validates `request` against the values in force (off the loop): `params`' table and its rules,
+/// and k0 or k1 refused as not_in_use when a controller plugin runs. On a refusal `out` is untouched.
+[[nodiscard]] tuning::Verdict prepare_supervisor_tuning(const SupervisorParams& params, const tuning::ParamValues& in_force,
                                                         std::span<const tuning::NamedValue> request,
                                                         const tuning::Context& context, SupervisorTuning& out);
 
@@ -159,8 +196,10 @@ class SupervisorNode {
   /// experiment runs: validation may have seen the service idle. No allocation, lock or throw.
   /// `sample` and `t` stamp the answer.
   tuning::Applied apply(const SupervisorTuning& tuning, std::uint64_t sample, double t) noexcept;
-  /// The values in force.
+  /// The values in force (param_table() order).
   [[nodiscard]] const tuning::ParamValues& params() const { return params_; }
+  /// Its parameter table: the supervisor's and the controller plugin's tunables.
+  [[nodiscard]] const SupervisorParams& param_table() const { return *param_table_; }
   /// An experiment runs (idle-only parameters are refused).
   [[nodiscard]] bool running() const { return state_ == signals::SupervisorState::running; }
 
@@ -205,6 +244,7 @@ class SupervisorNode {
   SupervisorNodeConfig config_;
   IoLinearizingController builtin_;
   std::unique_ptr<LoadedController> plugin_;  // config.controller_plugin only
+  std::unique_ptr<SupervisorParams> param_table_;
   tuning::ParamValues params_;
   std::optional<ChainedFormController> chained_;  // law = chained_form only
   std::optional<TiltHighLevelController> tilt_;   // law = tilt_io only

@@ -32,10 +32,11 @@ struct ScheduledTuning {
 /// refusal (tuning::Verdict::message()) of the first request refused.
 [[nodiscard]] std::vector<ScheduledTuning<ServoTuning>> prepare_servo_schedule(
     const ServoNodeConfig& config, double hardware_current_limit, std::span<const tuning::ScheduledRequest> schedule);
-/// The supervisor's part, validated as for a running experiment (a lockstep graph and `hdrive
-/// simulate` start theirs at sample 0): idle-only parameters are refused.
+/// The supervisor's part against `params` (the node's param_table(): a controller plugin's
+/// tunables included) from its initial values, validated as for a running experiment (a lockstep
+/// graph and `hdrive simulate` start theirs at sample 0): idle-only parameters are refused.
 [[nodiscard]] std::vector<ScheduledTuning<SupervisorTuning>> prepare_supervisor_schedule(
-    const SupervisorNodeConfig& config, std::span<const tuning::ScheduledRequest> schedule);
+    const SupervisorParams& params, double sample_period, std::span<const tuning::ScheduledRequest> schedule);
 
 /// Applies the scheduled entries due before sample `seq` (at time t) to `node`, in order; calls
 /// `on_applied(const tuning::Applied&)` for each. No allocation.

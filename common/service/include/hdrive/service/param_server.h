@@ -269,7 +269,9 @@ class ParamServer {
                                     ? "sample " + std::to_string(r.at_sample) + " was served already (now " +
                                           std::to_string(a->sample) + ")"
                                 : a->rule == tuning::Rule::busy ? "the values changed meanwhile (a scheduled change); ask again"
-                                                                : "an idle-only parameter while the service runs"});
+                                : a->rule == tuning::Rule::out_of_bounds
+                                    ? "the controller plugin refused it at the cycle boundary; nothing changed"
+                                    : "an idle-only parameter while the service runs"});
       return;
     }
     const auto count = static_cast<std::uint32_t>(names.size());

@@ -47,8 +47,9 @@ struct ParamDecl {
   std::string_view meaning;  ///< one line
 };
 
-/// Most parameters one service declares.
-inline constexpr std::size_t kMaxParams = 16;
+/// Most parameters one service has: its own table and, for the supervisor, a controller plugin's
+/// tunables (ExtendedTable; 14 of its own, so a plugin may declare up to 18).
+inline constexpr std::size_t kMaxParams = 32;
 
 /// One value per declaration, in table order (fixed size: copied into a loop without allocating).
 struct ParamValues {
@@ -75,6 +76,7 @@ enum class Rule : std::uint8_t {
   too_late,  ///< "at sample k" with k already served
   busy,      ///< another request is still pending for this service
   too_far_ahead,  ///< "at sample k" more than an hour of samples after the last one served
+  not_in_use,     ///< the parameter tunes a part that does not run (supervisor k0, k1 under a controller plugin)
 };
 
 /// "out_of_bounds", ...: the rule's stable name (wire, CLI, tests).
@@ -114,6 +116,40 @@ struct ServiceTable {
 
   [[nodiscard]] std::optional<std::size_t> find(std::string_view name) const;
   [[nodiscard]] ParamValues defaults() const;
+};
+
+/// A parameter added to a service's table when the process starts (a controller plugin's tunable):
+/// always real and live.
+struct ExtraParam {
+  std::string name;  ///< as the table has it (e.g. "controller.k0")
+  std::string unit;
+  double min = 0.0;
+  double max = 0.0;
+  double default_value = 0.0;
+  std::string meaning;
+};
+
+/// A per-process table: a static `base` table followed by `extra` parameters, validated by the
+/// same validate() (the base's per-set check sees the base's indices unchanged). Built off the
+/// loop; its table() is read-only afterwards, so any thread may use it. Throws
+/// std::invalid_argument for an extra parameter that cannot be one: more than kMaxParams in all,
+/// a name that is empty, longer than 31 characters (the wire's bound), not letters, digits, '_'
+/// and '.', or already in the table; a unit longer than 31; bounds not finite or min > max; a
+/// default outside them.
+class ExtendedTable {
+ public:
+  ExtendedTable(const ServiceTable& base, std::vector<ExtraParam> extra);
+  ExtendedTable(const ExtendedTable&) = delete;
+  ExtendedTable& operator=(const ExtendedTable&) = delete;
+  [[nodiscard]] const ServiceTable& table() const noexcept { return table_; }
+  /// Index of the first extra parameter (the base table's size).
+  [[nodiscard]] std::size_t first_extra() const noexcept { return first_extra_; }
+
+ private:
+  std::vector<ExtraParam> extra_;  // owns the names the declarations view
+  std::vector<ParamDecl> decls_;
+  std::size_t first_extra_;
+  ServiceTable table_;
 };
 
 /// The supervisor's, the servo's and the telemetry service's tables.
