@@ -191,10 +191,6 @@ std::string results_json(const std::vector<Cycle>& rec, double period, bool lock
 }
 
 int run(int argc, char** argv) {
-  // Transport flags apply after the file's transport section: take them out first.
-  const std::vector<std::string> all(argv + 1, argv + argc);
-  transport::TransportConfig probe;
-  const std::vector<std::string> rest = transport::apply_transport_flags(probe, all);
   std::string config;
   int cycles = 20000, warmup = 1000;
   double start_timeout = 60.0;
@@ -211,18 +207,17 @@ int run(int argc, char** argv) {
   p.option("rt-priority", &rt_priority, "N", "SCHED_FIFO priority of the loop thread (0: SCHED_OTHER, default)", 0, 99);
   p.option("rt-cpu", &rt_cpu, "C", "pin the loop thread to CPU C (default: no pinning)", -1, 1023);
   p.flag("lock-memory", &lock_memory, "mlockall before the loop");
-  p.epilog("Transport flags (--domain N, --shm on|off, ...) override the file's transport section.\n"
-           "Realtime: recording starts --warmup cycles after SIGUSR1; lockstep: after --warmup cycles.");
-  std::vector<const char*> args{argv[0]};
-  for (const auto& a : rest) args.push_back(a.c_str());
-  if (const auto r = p.parse(static_cast<int>(args.size()), args.data()); !r.run) return r.exit_code;
+  transport::TransportFlags flags;  // applied after the file's transport section
+  transport::add_transport_flags(p, flags);
+  p.epilog("Realtime: recording starts --warmup cycles after SIGUSR1; lockstep: after --warmup cycles.");
+  if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
   if (config.empty()) {
     std::fprintf(stderr, "hdrive-bench-plant: --config FILE is required\n");
     return 2;
   }
   service::DeploymentConfig d = service::load_deployment(config);
   transport::apply_transport_environment(d.transport);
-  (void)transport::apply_transport_flags(d.transport, all);
+  flags.apply(d.transport);
   const bool lockstep = d.timing == service::Timing::lockstep;
   if (lockstep) service::deepen_histories(d);  // as run_service does for every service
   const double period = 1.0 / d.simulation.rate;

@@ -67,19 +67,16 @@ class TransportLink {
 };
 
 int run(int argc, char** argv) {
-  std::vector<std::string> rest;
-  tr::TransportConfig ping_cfg = tr::transport_config_from_args(argc, argv, &rest);
-
   std::string label = "hdrive";
   hdrive::cli::ArgParser p("hdrive-bench-transport-pingpong",
-                           "Ping-pong latency through the hdrive transport (MeasuredState, fast-path profile).\n"
-                           "Transport flags (--shm, --domain, --interface, ...) select the transport.");
+                           "Ping-pong latency through the hdrive transport (MeasuredState, fast-path profile).");
   hdrive::bench::PingPongOptions o;
   hdrive::bench::add_pingpong_options(p, o);
   p.option("label", &label, "NAME", "transport name in the JSON line (default hdrive)");
-  std::vector<const char*> args{argv[0]};
-  for (const auto& a : rest) args.push_back(a.c_str());
-  if (const auto r = p.parse(static_cast<int>(args.size()), args.data()); !r.run) return r.exit_code;
+  tr::TransportFlags flags;
+  tr::add_transport_flags(p, flags, /*config_file_flag=*/true);
+  if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
+  tr::TransportConfig ping_cfg = flags.resolve();
 
   tr::TransportConfig pong_cfg = ping_cfg;
   pong_cfg.domain = ping_cfg.domain + 1;

@@ -30,8 +30,9 @@ add_library(hdrive_transport STATIC
   src/memory_bus.cpp
   src/memory_backend.cpp)
 target_include_directories(hdrive_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# hdrive_cli is public: add_transport_flags registers the transport flags on a program's parser.
 # hdrive_signals is public: topics.h derives kTopics from its generated message_table.h.
-target_link_libraries(hdrive_transport PUBLIC hdrive_msg_cyclone hdrive_signals hdrive_config PRIVATE hdrive_msg_fastdds fastrtps CycloneDDS::ddsc iceoryx_posh::iceoryx_posh yaml-cpp Threads::Threads)
+target_link_libraries(hdrive_transport PUBLIC hdrive_msg_cyclone hdrive_signals hdrive_config hdrive_cli PRIVATE hdrive_msg_fastdds fastrtps CycloneDDS::ddsc iceoryx_posh::iceoryx_posh yaml-cpp Threads::Threads)
 # The X-macro field lists of hdrive/signals/messages.h drive the Fast DDS converters (header only).
 target_link_libraries(hdrive_transport PRIVATE hdrive_runtime)
 hdrive_warnings(hdrive_transport)

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <deque>
 #include <future>
+#include <optional>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -129,22 +130,17 @@ std::string config_argument(const std::vector<std::string>& args) {
 }  // namespace
 
 int dashboard(int argc, const char* const* argv) {
-  std::vector<std::string> rest;
-  auto tc = tool_transport(argc, argv, rest);
   // --config FILE (as hdrive launch starts it): services.dashboard gives the defaults of the
-  // options below, and the transport is the graph's (transport_for: the file, services.dashboard.dds
-  // and host, then HDRIVE_* and the flags), as every service of the file gets it.
-  std::string config = config_argument(rest);
+  // options below (read before they are declared), and the transport is the graph's
+  // (transport_for: the file, services.dashboard.dds and host, then HDRIVE_* and the flags), as
+  // every service of the file gets it.
+  std::string config = config_argument(std::vector<std::string>(argv + 1, argv + argc));
   service::DashboardSettings ds;
+  std::optional<service::DeploymentConfig> deployment;
   if (!config.empty()) {
     try {
-      const service::DeploymentConfig d = service::load_deployment(config);
-      ds = d.dashboard;
-      tc = service::transport_for(d, "dashboard");
-      transport::apply_transport_environment(tc);
-      std::vector<std::string> args(argv + 1, argv + argc);
-      (void)transport::apply_transport_flags(tc, args);
-      transport::validate(tc, config);
+      deployment = service::load_deployment(config);
+      ds = deployment->dashboard;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "hdrive dashboard: %s\n", e.what());
       return 2;
@@ -175,11 +171,26 @@ int dashboard(int argc, const char* const* argv) {
            "that stops reading fills it, and then its queue, within seconds (tests)", 0, 64 << 20);
   p.option("ack-timeout", &ack_timeout, "S", "how long a command waits for the supervisor's ack (default 5 s)", 0.1, 600.0);
   p.flag("read-only", &read_only, "no operator commands and no parameter sets (page and Foxglove)");
-  p.epilog(
-      "Transport flags: --domain N  --peer ADDR (repeatable)  --multicast on|off  --interface IF\n"
-      "  --partition P  --shm on|off|auto  --transport-config FILE; or HDRIVE_DOMAIN, ... (docs/transport.md).\n"
-      "docs/dashboard.md describes the page and its protocol.");
-  if (const auto r = parse_rest(p, rest); !r.run) return r.exit_code;
+  transport::TransportFlags flags;
+  add_tool_transport(p, flags);
+  p.epilog("docs/dashboard.md describes the page and its protocol.");
+  if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
+  transport::TransportConfig tc;
+  if (deployment) {
+    try {
+      tc = service::transport_for(*deployment, "dashboard");
+      transport::apply_transport_environment(tc);
+      flags.apply(tc);
+      transport::validate(tc, config);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "hdrive dashboard: %s\n", e.what());
+      return 2;
+    }
+  } else if (const auto t = tool_transport(p, flags)) {
+    tc = *t;
+  } else {
+    return 2;
+  }
   if (web.empty()) {
     try {
       web = runtime::data_path("dashboard");

@@ -137,8 +137,6 @@ bool operate(transport::Participant& participant, const std::string& experiment,
 }  // namespace
 
 int demo(int argc, const char* const* argv) {
-  std::vector<std::string> rest;
-  transport::TransportConfig tc = transport::transport_config_from_args(argc, argv, &rest);
   std::string out = "demo-out", experiment = "periodic";
   double duration = 20.0;
   bool lockstep = false, no_realtime = false;
@@ -151,14 +149,19 @@ int demo(int argc, const char* const* argv) {
   p.choice("experiment", &experiment, {"periodic", "constant"}, "experiment (default periodic)");
   p.flag("lockstep", &lockstep, "deterministic, as fast as the processes allow, instead of real time at 2 kHz");
   p.flag("no-realtime", &no_realtime, "every service SCHED_OTHER (drops the realtime: sections of deploy/sim-graph.yaml)");
-  p.epilog("Transport flags (--domain N, --shm on|off|auto, ...) are passed to every service.");
-  std::vector<const char*> v{"hdrive demo"};
-  for (const auto& a : rest) v.push_back(a.c_str());
-  if (const auto r = p.parse(static_cast<int>(v.size()), v.data()); !r.run) return r.exit_code;
-  std::vector<std::string> forwarded;
-  for (int i = 1; i < argc; ++i) {
-    if (std::find(rest.begin(), rest.end(), argv[i]) == rest.end()) forwarded.push_back(argv[i]);
+  // As hdrive launch: the flags go on to every service (the graph file is written here, no --transport-config).
+  transport::TransportFlags flags;
+  transport::add_transport_flags(p, flags);
+  p.epilog("The transport options are passed on to every service.");
+  if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
+  transport::TransportConfig tc;
+  try {
+    tc = flags.resolve();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hdrive demo: %s\n", e.what());
+    return 2;
   }
+  const std::vector<std::string> forwarded = flags.args();
 
   fs::create_directories(out);
   const std::string graph = write_graph_file(out, duration, lockstep, experiment, !no_realtime);

@@ -1,6 +1,7 @@
 // hdrive launch | status | echo | cmd: the graph's operator tools. They work against any graph
 // on the same DDS domain, from any terminal (transport flags select the domain and discovery).
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <iostream>
 #include <thread>
@@ -22,20 +23,38 @@ namespace hdrive::tool {
 
 using namespace std::chrono;
 
-const char* const kTransportHelp =
-    "Transport flags: --domain N  --peer ADDR (repeatable)  --multicast on|off  --interface IF\n"
-    "  --partition P  --shm on|off|auto  --transport-config FILE (its transport: section);\n"
-    "  or HDRIVE_DOMAIN, HDRIVE_PEERS, ... (docs/transport.md).";
+void add_tool_transport(cli::ArgParser& p, transport::TransportFlags& flags) {
+  transport::add_transport_flags(p, flags, /*config_file_flag=*/true);
+}
+
+std::optional<transport::TransportConfig> tool_transport(const cli::ArgParser& p, const transport::TransportFlags& flags) {
+  try {
+    transport::TransportConfig c = flags.resolve();
+    if (std::getenv("HDRIVE_SHM") == nullptr && !flags.has("--shm")) c.shm = transport::ShmMode::off;
+    return c;
+  } catch (const std::exception& e) {
+    std::cerr << p.program() << ": " << e.what() << "\n";
+    return std::nullopt;
+  }
+}
+
+const char* const kTransportHelp = "";
 
 transport::TransportConfig tool_transport(int argc, const char* const* argv, std::vector<std::string>& rest) {
-  transport::TransportConfig c = transport::transport_config_from_args(argc, argv, &rest);
-  bool shm_given = std::getenv("HDRIVE_SHM") != nullptr;
-  for (int i = 0; i < argc; ++i) shm_given = shm_given || std::string_view(argv[i]).rfind("--shm", 0) == 0;
-  if (!shm_given) c.shm = transport::ShmMode::off;
-  return c;
+  transport::TransportFlags flags;
+  cli::ArgParser pre("hdrive " + std::string(argc > 0 ? argv[0] : "tool"), "");
+  add_tool_transport(pre, flags);
+  rest.clear();
+  if (const auto r = pre.parse_known(argc, argv, &rest); !r.run) std::exit(r.exit_code);
+  const auto c = tool_transport(pre, flags);
+  if (!c) std::exit(2);
+  return *c;
 }
 
 cli::ParseOutcome parse_rest(cli::ArgParser& p, const std::vector<std::string>& rest) {
+  // tool_transport took the flags out already: registered again only for --help.
+  static transport::TransportFlags listed_only;
+  add_tool_transport(p, listed_only);
   std::vector<const char*> v{p.program().c_str()};
   for (const auto& a : rest) v.push_back(a.c_str());
   return p.parse(static_cast<int>(v.size()), v.data());
@@ -90,14 +109,8 @@ int echo_topic(transport::Participant& participant, double rate, int count, doub
 }  // namespace
 
 int launch(int argc, const char* const* argv) {
-  std::vector<std::string> forwarded;
-  std::vector<std::string> args(argv + 1, argv + argc);
-  transport::TransportConfig probe;
-  const std::vector<std::string> rest = transport::apply_transport_flags(probe, args);
-  for (const auto& a : args) {
-    if (std::find(rest.begin(), rest.end(), a) == rest.end()) forwarded.push_back(a);
-  }
   std::string file, host;
+  transport::TransportFlags flags;
   cli::ArgParser p("hdrive launch",
                    "Starts RouDi if needed and every service the deployment file lists, as child processes\n"
                    "with their output prefixed by service name. Stops them all on Ctrl-C, or when one fails\n"
@@ -105,20 +118,22 @@ int launch(int argc, const char* const* argv) {
                    "With --host NAME only the services the file places on host NAME start (docs/deployment.md).");
   p.positional("FILE", &file, "deployment file (deploy/*.yaml)");
   p.option("host", &host, "NAME", "start only this host's part (a key of the file's hosts: section)");
-  p.epilog(kTransportHelp);
-  if (const auto r = parse_rest(p, rest); !r.run) return r.exit_code;
+  // The file's transport section is the graph's: no --transport-config. The flags go on to every service.
+  transport::add_transport_flags(p, flags);
+  p.epilog("The transport options are passed on to every service it starts.");
+  if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
   service::DeploymentConfig d;
   try {
     d = service::load_deployment(file);
     transport::apply_transport_environment(d.transport);
-    (void)transport::apply_transport_flags(d.transport, forwarded);
+    flags.apply(d.transport);
     (void)service::services_on(d, host);  // unknown host: a configuration error, before anything starts
   } catch (const std::exception& e) {
     std::cerr << "hdrive launch: " << e.what() << "\n";
     return 2;
   }
   runtime::install_stop_handlers();
-  LaunchOptions options{file, forwarded, runtime::executable_dir(), 5.0, host};
+  LaunchOptions options{file, flags.args(), runtime::executable_dir(), 5.0, host};
   Launcher launcher(d, options);
   try {
     launcher.start();
@@ -130,17 +145,18 @@ int launch(int argc, const char* const* argv) {
 }
 
 int status(int argc, const char* const* argv) {
-  std::vector<std::string> rest;
-  const auto tc = tool_transport(argc, argv, rest);
+  transport::TransportFlags flags;
   double listen = 1.5;
   cli::ArgParser p("hdrive status", "Lists the services running on the domain: lifecycle, loop statistics, faults.");
   p.option("listen", &listen, "S", "how long to listen (default 1.5 s)", 0.1, 60.0);
-  p.epilog(kTransportHelp);
-  if (const auto r = parse_rest(p, rest); !r.run) return r.exit_code;
-  transport::Participant participant(tc);
+  add_tool_transport(p, flags);
+  if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
+  const auto tc = tool_transport(p, flags);
+  if (!tc) return 2;
+  transport::Participant participant(*tc);
   const auto all = collect_status(participant, duration_cast<milliseconds>(duration<double>(listen)));
   if (all.empty()) {
-    std::fprintf(stderr, "hdrive status: no service answered on domain %u within %.1f s\n", tc.domain, listen);
+    std::fprintf(stderr, "hdrive status: no service answered on domain %u within %.1f s\n", tc->domain, listen);
     return 1;
   }
   std::printf("%-11s %-12s %-13s %10s %8s %11s %11s  %-24s %s\n", "service", "host", "lifecycle", "cycles", "overruns",
@@ -159,8 +175,7 @@ int status(int argc, const char* const* argv) {
 }
 
 int echo(int argc, const char* const* argv) {
-  std::vector<std::string> rest;
-  const auto tc = tool_transport(argc, argv, rest);
+  transport::TransportFlags flags;
   std::string topic;
   double rate = 2.0, timeout = 10.0;
   int count = 0;
@@ -169,10 +184,12 @@ int echo(int argc, const char* const* argv) {
   p.option("rate", &rate, "HZ", "samples printed per second (default 2)", 0.01, 100.0);
   p.option("count", &count, "N", "stop after N samples (default: until Ctrl-C)", 0, 1000000);
   p.option("timeout", &timeout, "S", "give up after S seconds without a sample (0: never; default 10)", 0.0, 86400.0);
-  p.epilog(kTransportHelp);
-  if (const auto r = parse_rest(p, rest); !r.run) return r.exit_code;
+  add_tool_transport(p, flags);
+  if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
+  const auto tc = tool_transport(p, flags);
+  if (!tc) return 2;
   runtime::install_stop_handlers();
-  transport::Participant participant(tc);
+  transport::Participant participant(*tc);
   int code = -1;
   signals::for_each_message([&]<typename T>() {
     if (code == -1 && (topic == signals::Reflect<T>::topic || topic == signals::table_name(signals::Reflect<T>::topic))) {
@@ -189,8 +206,7 @@ int echo(int argc, const char* const* argv) {
 }
 
 int cmd(int argc, const char* const* argv) {
-  std::vector<std::string> rest;
-  const auto tc = tool_transport(argc, argv, rest);
+  transport::TransportFlags flags;
   std::string what, argument;
   double timeout = 5.0;
   cli::ArgParser p("hdrive cmd",
@@ -200,8 +216,10 @@ int cmd(int argc, const char* const* argv) {
   p.positional("COMMAND", &what, "the command");
   p.positional("ARGUMENT", &argument, "experiment (periodic, constant) or plant (sim, hardware)", false);
   p.option("timeout", &timeout, "S", "how long to wait for the supervisor and its ack (default 5 s)", 0.1, 600.0);
-  p.epilog(kTransportHelp);
-  if (const auto r = parse_rest(p, rest); !r.run) return r.exit_code;
+  add_tool_transport(p, flags);
+  if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
+  const auto tc = tool_transport(p, flags);
+  if (!tc) return 2;
   const auto kind = command_kind(what);
   if (!kind) {
     std::fprintf(stderr, "hdrive cmd: unknown command '%s' (enable, disable, hold, start, stop, estop, reset, select-plant)\n", what.c_str());
@@ -212,11 +230,11 @@ int cmd(int argc, const char* const* argv) {
     std::fprintf(stderr, "hdrive cmd: '%s' %s\n", what.c_str(), needs_argument ? "needs an argument" : "takes no argument");
     return 2;
   }
-  transport::Participant participant(tc);
+  transport::Participant participant(*tc);
   OperatorClient client(participant);
   const auto wait = duration_cast<milliseconds>(duration<double>(timeout));
   if (!client.wait_for_supervisor(wait)) {
-    std::fprintf(stderr, "hdrive cmd: no supervisor on domain %u answered within %.1f s (is the graph running?)\n", tc.domain, timeout);
+    std::fprintf(stderr, "hdrive cmd: no supervisor on domain %u answered within %.1f s (is the graph running?)\n", tc->domain, timeout);
     return 1;
   }
   const auto ack = client.send(*kind, argument, wait);

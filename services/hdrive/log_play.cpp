@@ -81,8 +81,6 @@ struct Sample {
 }  // namespace
 
 int play(int argc, const char* const* argv) {
-  std::vector<std::string> rest;
-  const transport::TransportConfig tc = tool_transport(argc, argv, rest);
   std::string file, topics;
   double speed = 1.0, match_timeout = 5.0;
   int step = 0;
@@ -102,9 +100,13 @@ int play(int argc, const char* const* argv) {
   p.flag("include-commands", &include_commands, "also the topics that drive the rig (see above)");
   p.flag("force", &force, "play even where services are running");
   p.flag("quiet", &quiet, "no progress line");
-  p.epilog("Example: hdrive log play run.db --speed 4 --topics measured_state,plant_truth --domain 7\n"
-           "Transport flags as for hdrive echo (--domain N, --shm on|off|auto, ...).");
-  if (const auto r = parse_rest(p, rest); !r.run) return r.exit_code;
+  transport::TransportFlags flags;
+  add_tool_transport(p, flags);
+  p.epilog("Example: hdrive log play run.db --speed 4 --topics measured_state,plant_truth --domain 7");
+  if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
+  const auto transport = tool_transport(p, flags);
+  if (!transport) return 2;
+  const transport::TransportConfig& tc = *transport;
 
   const log::LogReader reader(file);
   const std::vector<std::string> wanted = split_list(topics);

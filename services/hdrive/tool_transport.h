@@ -1,7 +1,8 @@
 // The transport settings of the operator tools (graph_tools.cpp): shared by hdrive cmd, status,
-// echo, launch, param and log play.
+// echo, launch, param, dashboard and log play.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,12 +11,19 @@
 
 namespace hdrive::tool {
 
-/// The transport flags and environment, for --help.
+/// Registers the transport flags and --transport-config FILE on a tool's parser (its --help lists them).
+void add_tool_transport(cli::ArgParser& p, transport::TransportFlags& flags);
+/// Transport settings of an operator tool after p parsed: defaults, --transport-config (or
+/// HDRIVE_TRANSPORT_CONFIG), environment, flags. Operator tools never need shared memory: they
+/// default to UDP. On a configuration error prints "<program>: <error>" and returns nothing
+/// (exit code 2).
+std::optional<transport::TransportConfig> tool_transport(const cli::ArgParser& p, const transport::TransportFlags& flags);
+
+// The older two-step form, until hdrive param registers the flags itself (add_tool_transport):
+// tool_transport takes the transport flags out of argv (exit code 2 on a bad one), parse_rest
+// parses the other arguments with p, whose --help then lists the transport flags too.
 extern const char* const kTransportHelp;
-/// Transport settings of an operator tool: defaults, --transport-config, environment, flags;
-/// the other arguments in `rest`. Operator tools never need shared memory: they default to UDP.
 transport::TransportConfig tool_transport(int argc, const char* const* argv, std::vector<std::string>& rest);
-/// p.parse over `rest` (the arguments tool_transport left).
 cli::ParseOutcome parse_rest(cli::ArgParser& p, const std::vector<std::string>& rest);
 
 }  // namespace hdrive::tool

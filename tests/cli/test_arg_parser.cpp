@@ -99,3 +99,56 @@ TEST(ArgParser, RemainingCollectsTheExtraPositionals) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ArgParser, CustomOptionChecksEachValueAndNamesTheOptionInItsError) {
+  std::vector<std::string> seen;
+  hdrive::cli::ArgParser p("prog", "test");
+  p.custom("even", "N", "an even number, repeatable", [&seen](const std::string& v) {
+    if (v.empty() || (v.back() - '0') % 2 != 0) return "'" + v + "' is odd";
+    seen.push_back(v);
+    return std::string();
+  });
+  const char* good[] = {"prog", "--even", "2", "--even=14"};
+  ASSERT_TRUE(p.parse(4, good).run);
+  EXPECT_EQ(seen, (std::vector<std::string>{"2", "14"}));
+  const char* bad[] = {"prog", "--even", "3"};
+  testing::internal::CaptureStderr();
+  const auto r = p.parse(3, bad);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_FALSE(r.run);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(err, "prog: option '--even': '3' is odd (try 'prog --help')\n");
+}
+
+TEST(ArgParser, SectionsFollowTheMainOptionsInHelp) {
+  std::string a, b, c;
+  hdrive::cli::ArgParser p("prog", "test");
+  p.section("group one");
+  p.option("one", &a, "A", "in group one");
+  p.section("");
+  p.option("main", &b, "B", "a main option declared after the group");
+  p.section("group two");
+  p.option("two", &c, "C", "in group two");
+  const std::string h = p.help();
+  const std::size_t main = h.find("--main B"), one = h.find("\ngroup one:\n  --one A"), two = h.find("\ngroup two:\n  --two C");
+  ASSERT_NE(main, std::string::npos) << h;
+  ASSERT_NE(one, std::string::npos) << h;
+  ASSERT_NE(two, std::string::npos) << h;
+  EXPECT_LT(main, one);
+  EXPECT_LT(one, two);
+}
+
+TEST(ArgParser, ParseKnownPassesWhatItDoesNotKnowOnInOrder) {
+  std::string domain;
+  std::vector<std::string> unknown;
+  hdrive::cli::ArgParser p("prog", "test");
+  p.option("domain", &domain, "N", "known");
+  const char* argv[] = {"prog", "set", "--wait", "--domain", "7", "--at=3", "x", "--help"};
+  ASSERT_TRUE(p.parse_known(8, argv, &unknown).run);
+  EXPECT_EQ(domain, "7");
+  EXPECT_EQ(unknown, (std::vector<std::string>{"set", "--wait", "--at=3", "x", "--help"}));
+}
+
+}  // namespace

@@ -1,12 +1,15 @@
 // Fuzz target: transport configuration from the environment and the command line
-// (transport_config_from_args, common/transport transport_config.cpp). Input: one item per line;
+// (add_transport_flags on a cli::ArgParser, then TransportFlags::resolve: file < environment <
+// flags; common/transport transport_config.cpp). Input: one item per line;
 // a line "HDRIVE_NAME=VALUE" (NAME one of the variables the parser reads) sets that variable,
 // every other line is one argument. HDRIVE_TRANSPORT_CONFIG and --transport-config name the
 // scratch file, whose text is everything after a line "---" (a transport: YAML document).
-// Documented error: transport::ConfigError; a configuration returned must pass validate().
+// Documented errors: a refused flag value (the parser's exit code 2) and transport::ConfigError; a
+// configuration returned must pass validate().
 #include <cstdlib>
 
 #include "fuzz_support.h"
+#include "hdrive/cli/arg_parser.h"
 #include "hdrive/transport/transport_config.h"
 
 namespace {
@@ -54,16 +57,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<const char*> argv{"hdrive-fuzz"};
   for (const auto& a : args) argv.push_back(a.c_str());
   std::vector<std::string> rest;
+  hdrive::transport::TransportFlags flags;
+  hdrive::cli::ArgParser parser("hdrive-fuzz", "");
+  hdrive::transport::add_transport_flags(parser, flags, /*config_file_flag=*/true);
+  if (!parser.parse_known(static_cast<int>(argv.size()), argv.data(), &rest).run) return 0;
   hdrive::transport::TransportConfig c;
   try {
-    c = hdrive::transport::transport_config_from_args(static_cast<int>(argv.size()), argv.data(), &rest);
+    c = flags.resolve();
   } catch (const hdrive::transport::ConfigError&) {
     return 0;
   }
   try {
     hdrive::transport::validate(c, "fuzz");
   } catch (const hdrive::transport::ConfigError& e) {
-    hdrive::fuzz::finding(std::string("transport_config_from_args returned an invalid configuration: ") + e.what());
+    hdrive::fuzz::finding(std::string("TransportFlags::resolve returned an invalid configuration: ") + e.what());
   }
   return 0;
 }

@@ -25,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "hdrive/cli/arg_parser.h"
 #include "hdrive/service/endpoints.h"
 #include "hdrive/service/status_reporter.h"
 #include "hdrive/signals/reflect.h"
@@ -364,20 +365,23 @@ int run_enums(transport::Participant& p, std::ofstream& out, double timeout, int
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> rest;
-  transport::TransportConfig tc = transport::transport_config_from_args(argc, argv, &rest);
   std::string role, cases_path = "cases.txt";
   double timeout = 20.0;
   int measured_readers = 3;  // --role enums: servo, supervisor, logger (and any witness)
-  for (std::size_t i = 0; i + 1 < rest.size(); i += 2) {
-    if (rest[i] == "--role") role = rest[i + 1];
-    else if (rest[i] == "--cases") cases_path = rest[i + 1];
-    else if (rest[i] == "--timeout") timeout = std::stod(rest[i + 1]);
-    else if (rest[i] == "--measured-readers") measured_readers = std::stoi(rest[i + 1]);
-    else {
-      std::fprintf(stderr, "injector: unknown option %s\n", rest[i].c_str());
-      return 2;
-    }
+  transport::TransportFlags flags;
+  cli::ArgParser p("hdrive-graph-injector", "Publishes the graph tests' crafted samples and commands (tests/services/test_graph.py).");
+  p.choice("role", &role, {"setpoints", "commands", "enums"}, "what to inject (required)");
+  p.option("cases", &cases_path, "FILE", "where the cases go (default cases.txt)");
+  p.option("timeout", &timeout, "S", "give up after S seconds (default 20)", 0.0);
+  p.option("measured-readers", &measured_readers, "N", "--role enums: readers of measured_state to wait for (default 3)", 0);
+  transport::add_transport_flags(p, flags, /*config_file_flag=*/true);
+  if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
+  transport::TransportConfig tc;
+  try {
+    tc = flags.resolve();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hdrive-graph-injector: %s\n", e.what());
+    return 2;
   }
   std::ofstream out(cases_path);
   transport::Participant participant(tc);

@@ -7,6 +7,7 @@ target_link_libraries(hdrive-transport-probe PRIVATE hdrive_transport)
 set_target_properties(hdrive-transport-probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
 hdrive_gtest(transport_config_tests SOURCES test_transport_config.cpp LIBS hdrive_transport yaml-cpp LABELS transport)
+hdrive_gtest(transport_flags_tests SOURCES test_transport_flags.cpp LIBS hdrive_transport LABELS transport cli)
 hdrive_gtest(transport_domain_ports_tests SOURCES test_domain_ports.cpp LIBS hdrive_transport LABELS transport)
 hdrive_gtest(transport_pubsub_tests SOURCES test_pubsub.cpp LIBS hdrive_transport LABELS transport)
 # The in-memory backend: no middleware, no RouDi (its own executable: it replaces operator new).

@@ -21,6 +21,6 @@ check wrong_qos "$Y/qos.yaml: transport.qos.supervision_deadline: expected secon
 printf 'other: 1\n' > "$Y/nosection.yaml"
 check no_section "$Y/nosection.yaml: transport: missing section 'transport:'" --transport-config "$Y/nosection.yaml"
 check missing_file "$Y/absent.yaml: (file): cannot open file" --transport-config "$Y/absent.yaml"
-check bad_flag "command line: --shm: expected on|off|auto, got 'sometimes'" --shm sometimes
+check bad_flag "hdrive-transport-probe: option '--shm': expected on|off|auto, got 'sometimes'" --shm sometimes
 HDRIVE_DOMAIN=999 check bad_env "environment: HDRIVE_DOMAIN: expected a domain id 0..232, got '999'"
 echo PASS

@@ -13,8 +13,7 @@
 //   probe --role pub --topic status --expect-incompatible          (writer side of the same)
 // Topics: measured_state, current_command (fast_path), supervisor_telemetry (telemetry), status
 // (supervision, with string fields: the subscriber checks name == "probe-<tag>").
-// Transport flags: --transport-config FILE, --domain N, --shm on|off|auto, --interface I,
-// --peer A, --multicast on|off, --dds cyclonedds|fastdds (see hdrive/transport/transport_config.h).
+// Transport flags: --transport-config FILE, --domain N, --shm on|off|auto, ... (--help lists them).
 // Exit codes: 0 success, 1 check failed, 2 configuration/transport error, 3 SHM/loans required
 // but not in use.
 
@@ -29,6 +28,7 @@
 #include <thread>
 #include <vector>
 
+#include "hdrive/cli/arg_parser.h"
 #include "hdrive/transport/messages.h"
 #include "hdrive/transport/participant.h"
 #include "hdrive/transport/reader.h"
@@ -59,46 +59,36 @@ struct Options {
   bool expect_incompatible = false;
 };
 
-double number(const std::vector<std::string>& a, std::size_t& i) {
-  if (i + 1 >= a.size()) throw ConfigError("command line", a[i], "needs a value");
-  const std::string& v = a[++i];
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0') throw ConfigError("command line", a[i - 1], "expected a number, got '" + v + "'");
-  return d;
-}
-
-Options parse(const std::vector<std::string>& a) {
-  Options o;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const std::string& k = a[i];
-    auto text = [&]() -> std::string {
-      if (i + 1 >= a.size()) throw ConfigError("command line", k, "needs a value");
-      return a[++i];
-    };
-    if (k == "--role") o.role = text();
-    else if (k == "--topic") o.topic = text();
-    else if (k == "--count") o.count = static_cast<long>(number(a, i));
-    else if (k == "--rate") o.rate = number(a, i);
-    else if (k == "--timeout") o.timeout = number(a, i);
-    else if (k == "--linger") o.linger = number(a, i);
-    else if (k == "--match-timeout") o.match_timeout = number(a, i);
-    else if (k == "--tag") o.tag = static_cast<long>(number(a, i));
-    else if (k == "--silent-after") o.silent_after = static_cast<long>(number(a, i));
-    else if (k == "--wait-event") o.wait_event = text();
-    else if (k == "--require-shm") o.require_shm = true;
-    else if (k == "--require-loans") o.require_loans = true;
-    else if (k == "--require-zero-copy") o.require_zero_copy = true;
-    else if (k == "--require-iox") o.require_iox = true;
-    else if (k == "--expect-incompatible") o.expect_incompatible = true;
-    else throw ConfigError("command line", k, "unknown flag");
+// Options and transport flags on one parser; the transport settings resolve after it: defaults,
+// --transport-config (or HDRIVE_TRANSPORT_CONFIG), environment, flags.
+hdrive::cli::ParseOutcome parse(int argc, char** argv, Options& o, TransportFlags& flags) {
+  hdrive::cli::ArgParser p("hdrive-transport-probe", "A publisher or subscriber of one hdrive topic for the transport tests.");
+  int count = static_cast<int>(o.count), tag = static_cast<int>(o.tag), silent_after = static_cast<int>(o.silent_after);
+  p.choice("role", &o.role, {"pub", "sub", "check-roudi"}, "what to be (required)");
+  p.choice("topic", &o.topic, {"measured_state", "current_command", "supervisor_telemetry", "status"}, "the topic (default measured_state)");
+  p.option("count", &count, "N", "samples to publish or receive (pub: 0 = until killed)", 0);
+  p.option("rate", &o.rate, "HZ", "publishing rate", 1e-3);
+  p.option("timeout", &o.timeout, "S", "subscriber: give up after S", 0.0);
+  p.option("linger", &o.linger, "S", "publisher: stay alive after the last sample", 0.0);
+  p.option("match-timeout", &o.match_timeout, "S", "how long to wait for a match", 0.0);
+  p.option("tag", &tag, "N", "carried in every sample; the subscriber counts the others as foreign");
+  p.option("silent-after", &silent_after, "N", "publisher: stop writing after N samples, stay alive", -1);
+  p.option("wait-event", &o.wait_event, "EVENT", "subscriber: wait for liveliness|deadline|incompatible");
+  p.flag("require-shm", &o.require_shm, "exit 3 unless shared memory is in use");
+  p.flag("require-loans", &o.require_loans, "exit 3 unless loans are in use");
+  p.flag("require-zero-copy", &o.require_zero_copy, "exit 3 unless Fast DDS data sharing is in use");
+  p.flag("require-iox", &o.require_iox, "exit 3 unless every sample came over iceoryx");
+  p.flag("expect-incompatible", &o.expect_incompatible, "publisher: expect a QoS mismatch");
+  add_transport_flags(p, flags, /*config_file_flag=*/true);
+  const auto r = p.parse(argc, argv);
+  if (r.run && o.role.empty()) {
+    std::fprintf(stderr, "hdrive-transport-probe: --role pub|sub|check-roudi is required\n");
+    return {false, 2};
   }
-  if (o.role != "pub" && o.role != "sub" && o.role != "check-roudi")
-    throw ConfigError("command line", "--role", "expected pub|sub|check-roudi, got '" + o.role + "'");
-  if (o.topic != "measured_state" && o.topic != "current_command" && o.topic != "supervisor_telemetry" && o.topic != "status")
-    throw ConfigError("command line", "--topic", "expected measured_state|current_command|supervisor_telemetry|status, got '" + o.topic + "'");
-  if (!(o.rate > 0.0)) throw ConfigError("command line", "--rate", "must be > 0");
-  return o;
+  o.count = count;
+  o.tag = tag;
+  o.silent_after = silent_after;
+  return r;
 }
 
 std::chrono::nanoseconds seconds(double s) {
@@ -245,9 +235,10 @@ int subscribe_status(Participant& p, const Options& o) {
 }
 
 int run(int argc, char** argv) {
-  std::vector<std::string> rest;
-  const TransportConfig config = transport_config_from_args(argc, argv, &rest);
-  const Options o = parse(rest);
+  Options o;
+  TransportFlags flags;
+  if (const auto r = parse(argc, argv, o, flags); !r.run) return r.exit_code;
+  const TransportConfig config = flags.resolve();
   if (o.role == "check-roudi") {  // 0 answering, 1 absent, 3 stuck
     if (!roudi_reachable(config.roudi_socket)) return 1;
     return roudi_stuck(config.roudi_socket) ? 3 : 0;

@@ -1,4 +1,5 @@
-// Unit tests of the transport configuration: YAML section, environment, flags, generated XML.
+// Unit tests of the transport configuration: YAML section, environment, flags, generated XML
+// (the flags' registration on a parser: test_transport_flags.cpp).
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -79,20 +80,6 @@ TEST(TransportConfig, MissingFileIsNamed) {
   }
 }
 
-TEST(TransportConfig, FlagsOverrideAndPassTheRestThrough) {
-  TransportConfig c;
-  c.peers = {"a"};
-  const auto rest = apply_transport_flags(
-      c, {"--rate", "5", "--domain", "9", "--shm", "off", "--peer", "p1", "--peer", "p2", "--multicast", "off", "x"});
-  EXPECT_EQ(rest, (std::vector<std::string>{"--rate", "5", "x"}));
-  EXPECT_EQ(c.domain, 9u);
-  EXPECT_EQ(c.shm, ShmMode::off);
-  EXPECT_EQ(c.peers, (std::vector<std::string>{"p1", "p2"}));
-  EXPECT_FALSE(c.multicast);
-  TransportConfig d;
-  EXPECT_THROW(apply_transport_flags(d, {"--domain"}), ConfigError);
-}
-
 TEST(TransportConfig, EnvironmentOverrides) {
   ::setenv("HDRIVE_DOMAIN", "33", 1);
   ::setenv("HDRIVE_SHM", "on", 1);
@@ -138,9 +125,10 @@ TEST(TransportConfig, VendorFromFileEnvironmentAndFlags) {
   apply_transport_environment(e);
   ::unsetenv("HDRIVE_DDS");
   EXPECT_EQ(e.vendor, Vendor::fastdds);
-  const std::vector<std::string> rest = apply_transport_flags(e, {"--dds", "cyclonedds", "x"});
+  TransportFlags flags;
+  flags.given = {{"--dds", "cyclonedds"}};  // as add_transport_flags collects them (test_transport_flags.cpp)
+  flags.apply(e);
   EXPECT_EQ(e.vendor, Vendor::cyclonedds);
-  EXPECT_EQ(rest, std::vector<std::string>{"x"});
   TransportConfig cyclone_with_server;
   cyclone_with_server.discovery_server = "127.0.0.1:11811";
   EXPECT_THROW(Participant p(cyclone_with_server), TransportError);  // Cyclone cannot be a client

@@ -1,5 +1,6 @@
 #include "hdrive/cli/arg_parser.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <iostream>
@@ -46,48 +47,48 @@ ArgParser::ArgParser(std::string program, std::string summary)
     : program_(std::move(program)), summary_(std::move(summary)) {}
 
 void ArgParser::flag(const std::string& name, bool* out, const std::string& help) {
-  options_.push_back({name, "", help, nullptr, out});
+  add(name, "", help, nullptr, out);
 }
 
 void ArgParser::option(const std::string& name, std::string* out, const std::string& metavar,
                        const std::string& help) {
-  options_.push_back({name, metavar, help,
+  add(name, metavar, help,
                       [out](const std::string& v) {
                         *out = v;
                         return std::string();
                       },
-                      nullptr});
+                      nullptr);
 }
 
 void ArgParser::repeated(const std::string& name, std::vector<std::string>* out, const std::string& metavar,
                          const std::string& help) {
-  options_.push_back({name, metavar, help,
+  add(name, metavar, help,
                       [out](const std::string& v) {
                         out->push_back(v);
                         return std::string();
                       },
-                      nullptr});
+                      nullptr);
 }
 
 void ArgParser::option(const std::string& name, double* out, const std::string& metavar,
                        const std::string& help, std::optional<double> min,
                        std::optional<double> max) {
-  options_.push_back({name, metavar, help,
+  add(name, metavar, help,
                       [=](const std::string& v) { return parse_number(v, out, min, max); },
-                      nullptr});
+                      nullptr);
 }
 
 void ArgParser::option(const std::string& name, int* out, const std::string& metavar,
                        const std::string& help, std::optional<int> min, std::optional<int> max) {
-  options_.push_back({name, metavar, help,
+  add(name, metavar, help,
                       [=](const std::string& v) { return parse_number(v, out, min, max); },
-                      nullptr});
+                      nullptr);
 }
 
 void ArgParser::choice(const std::string& name, std::string* out, std::vector<std::string> choices,
                        const std::string& help) {
   const std::string metavar = join(choices, "|");
-  options_.push_back({name, metavar, help,
+  add(name, metavar, help,
                       [out, choices](const std::string& v) {
                         for (const auto& c : choices) {
                           if (c == v) {
@@ -97,7 +98,19 @@ void ArgParser::choice(const std::string& name, std::string* out, std::vector<st
                         }
                         return "'" + v + "' is not one of " + join(choices, ", ");
                       },
-                      nullptr});
+                      nullptr);
+}
+
+void ArgParser::custom(const std::string& name, const std::string& metavar, const std::string& help,
+                       std::function<std::string(const std::string&)> set) {
+  add(name, metavar, help, std::move(set), nullptr);
+}
+
+void ArgParser::section(const std::string& title) { section_ = title; }
+
+void ArgParser::add(const std::string& name, const std::string& metavar, const std::string& help,
+                    std::function<std::string(const std::string&)> set, bool* flag) {
+  options_.push_back({name, metavar, help, std::move(set), flag, section_});
 }
 
 void ArgParser::positional(const std::string& name, std::string* out, const std::string& help,
@@ -126,14 +139,27 @@ void ArgParser::remaining(const std::string& name, std::vector<std::string>* out
 }
 
 ParseOutcome ArgParser::parse(int argc, const char* const* argv, int first) {
+  return parse_impl(argc, argv, first, nullptr);
+}
+
+ParseOutcome ArgParser::parse_known(int argc, const char* const* argv, std::vector<std::string>* unknown, int first) {
+  return parse_impl(argc, argv, first, unknown);
+}
+
+ParseOutcome ArgParser::parse_impl(int argc, const char* const* argv, int first, std::vector<std::string>* unknown) {
   std::size_t next_positional = 0;
   for (int i = first; i < argc; ++i) {
     std::string arg = argv[i];
+    const bool is_option = arg.size() > 2 && arg.rfind("--", 0) == 0;
+    if (unknown != nullptr && (arg == "-h" || arg == "--help" || (is_option && find(arg.substr(2, arg.find('=') - 2)) == nullptr))) {
+      unknown->push_back(arg);
+      continue;
+    }
     if (arg == "-h" || arg == "--help") {
       std::cout << help();
       return {false, 0};
     }
-    if (arg.size() > 2 && arg.rfind("--", 0) == 0) {
+    if (is_option) {
       std::string value;
       bool has_value = false;
       if (const auto eq = arg.find('='); eq != std::string::npos) {
@@ -155,6 +181,10 @@ ParseOutcome ArgParser::parse(int argc, const char* const* argv, int first) {
       if (const std::string err = opt->set(value); !err.empty()) {
         return usage_error("option '" + arg + "': " + err);
       }
+      continue;
+    }
+    if (unknown != nullptr && next_positional >= positionals_.size() && remaining_ == nullptr) {
+      unknown->push_back(arg);
       continue;
     }
     if (next_positional >= positionals_.size() && remaining_ != nullptr) {
@@ -183,8 +213,17 @@ std::string ArgParser::help() const {
     if (remaining_ != nullptr) out << "  " << remaining_name_ << " ...\n      " << remaining_help_ << "\n";
   }
   out << "\noptions:\n  -h, --help\n      show this help and exit\n";
+  // The main options first, then each section in the order of its first option.
+  std::vector<std::string> sections{""};
   for (const auto& o : options_) {
-    out << "  --" << o.name << (o.metavar.empty() ? "" : " " + o.metavar) << "\n      " << o.help << "\n";
+    if (std::find(sections.begin(), sections.end(), o.section) == sections.end()) sections.push_back(o.section);
+  }
+  for (const auto& section : sections) {
+    if (!section.empty()) out << "\n" << section << ":\n";
+    for (const auto& o : options_) {
+      if (o.section != section) continue;
+      out << "  --" << o.name << (o.metavar.empty() ? "" : " " + o.metavar) << "\n      " << o.help << "\n";
+    }
   }
   if (!epilog_.empty()) out << "\n" << epilog_ << "\n";
   return out.str();

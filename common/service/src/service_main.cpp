@@ -2,7 +2,6 @@
 
 #include <exception>
 #include <iostream>
-#include <vector>
 
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/runtime/stop_signal.h"
@@ -28,26 +27,14 @@ int run_service(const std::string& name, const std::string& summary, int argc, c
                 const std::function<int(ServiceContext&)>& body,
                 const std::function<void(DeploymentConfig&)>& adjust) {
   const std::string program = "hdrive-" + name;
-  std::vector<std::string> rest;
-  transport::TransportConfig flags_probe;
-  std::vector<std::string> args(argv + 1, argv + argc);
-  try {
-    // Transport flags are applied after the file, so consume them first and keep the rest.
-    rest = transport::apply_transport_flags(flags_probe, args);
-  } catch (const std::exception& e) {
-    std::cerr << program << ": " << e.what() << "\n";
-    return 2;
-  }
   std::string config_path;
+  transport::TransportFlags flags;
   cli::ArgParser p(program, summary);
   p.option("config", &config_path, "FILE", "deployment file (deploy/*.yaml; required)");
-  p.epilog("Transport flags (override the file's transport section and HDRIVE_* variables):\n"
-           "  --domain N  --partition P  --interface IF  --peer ADDR (repeatable)\n"
-           "  --multicast on|off  --shm on|off|auto  --roudi-socket PATH\n"
-           "Stops cleanly on SIGINT/SIGTERM. Exit codes: 0 stopped, 1 failed, 2 bad usage or configuration.");
-  std::vector<const char*> cargv{program.c_str()};
-  for (const auto& a : rest) cargv.push_back(a.c_str());
-  if (const auto r = p.parse(static_cast<int>(cargv.size()), cargv.data()); !r.run) return r.exit_code;
+  // Applied after the file's transport section (below), in any position on the command line.
+  transport::add_transport_flags(p, flags);
+  p.epilog("Stops cleanly on SIGINT/SIGTERM. Exit codes: 0 stopped, 1 failed, 2 bad usage or configuration.");
+  if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
   if (config_path.empty()) {
     std::cerr << program << ": --config FILE is required (e.g. deploy/sim-graph.yaml)\n";
     return 2;
@@ -60,7 +47,7 @@ int run_service(const std::string& name, const std::string& summary, int argc, c
     // Precedence: transport < services.<name>.dds and its host's settings < HDRIVE_* < flags.
     ctx.deployment.transport = transport_for(ctx.deployment, name);
     transport::apply_transport_environment(ctx.deployment.transport);
-    (void)transport::apply_transport_flags(ctx.deployment.transport, args);
+    flags.apply(ctx.deployment.transport);
     if (adjust) adjust(ctx.deployment);
     // Lockstep: every writer keeps as deep a history as the logger's readers, so the plant
     // source may run the whole of it ahead of the logger (lockstep_log_window).

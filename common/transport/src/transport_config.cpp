@@ -4,6 +4,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "hdrive/cli/arg_parser.h"
+
 #include <cctype>
 #include <cstdlib>
 #include <filesystem>
@@ -224,69 +226,140 @@ TransportConfig load_transport_config(const std::string& path) {
   return parse_transport_section(root["transport"], path, TransportConfig{});
 }
 
+namespace {
+
+// The settings a flag and an environment variable can give: one row each, read by
+// apply_transport_environment, add_transport_flags (whose --help text is the key's meaning from
+// kTransportKeys) and TransportFlags::apply.
+struct Setting {
+  const char* flag;     // without "--"
+  const char* key;      // in kTransportKeys
+  const char* env;      // HDRIVE_*
+  const char* metavar;
+  const char* note;     // appended to the key's meaning in --help
+  // Sets the value; `source` and `name` (the flag or variable) for errors. --peer appends.
+  void (*set)(TransportConfig&, const std::string& text, const std::string& source, const std::string& name);
+};
+
+constexpr Setting kSettings[] = {
+    {"domain", "domain", "HDRIVE_DOMAIN", "N", "",
+     [](TransportConfig& c, const std::string& v, const std::string& s, const std::string& n) { c.domain = parse_domain_text(v, s, n); }},
+    {"partition", "partition", "HDRIVE_PARTITION", "P", "",
+     [](TransportConfig& c, const std::string& v, const std::string&, const std::string&) { c.partition = v; }},
+    {"interface", "interface", "HDRIVE_INTERFACE", "IF", "",
+     [](TransportConfig& c, const std::string& v, const std::string&, const std::string&) { c.network_interface = v; }},
+    {"peer", "peers", "HDRIVE_PEERS", "ADDR", "repeatable, replaces the configured list; HDRIVE_PEERS is a comma list",
+     [](TransportConfig& c, const std::string& v, const std::string&, const std::string&) {
+       for (auto& p : split_commas(v)) c.peers.push_back(std::move(p));
+     }},
+    {"multicast", "multicast", "HDRIVE_MULTICAST", "on|off", "",
+     [](TransportConfig& c, const std::string& v, const std::string& s, const std::string& n) { c.multicast = parse_on_off(v, s, n); }},
+    {"shm", "shm", "HDRIVE_SHM", "on|off|auto", "",
+     [](TransportConfig& c, const std::string& v, const std::string& s, const std::string& n) { c.shm = parse_shm(v, s, n); }},
+    {"roudi-socket", "roudi.socket", "HDRIVE_ROUDI_SOCKET", "PATH", "",
+     [](TransportConfig& c, const std::string& v, const std::string&, const std::string&) { c.roudi_socket = v; }},
+    {"dds", "dds", "HDRIVE_DDS", "cyclonedds|fastdds|memory", "",
+     [](TransportConfig& c, const std::string& v, const std::string& s, const std::string& n) { c.vendor = parse_vendor(v, s, n); }},
+    {"discovery-server", "discovery_server", "HDRIVE_DISCOVERY_SERVER", "ADDR:PORT", "",
+     [](TransportConfig& c, const std::string& v, const std::string&, const std::string&) { c.discovery_server = v; }},
+    {"security-dir", "security.dir", "HDRIVE_SECURITY_DIR", "DIR", "",
+     [](TransportConfig& c, const std::string& v, const std::string&, const std::string&) { c.security.dir = v; }},
+    {"identity", "security.identity", "HDRIVE_SECURITY_IDENTITY", "NAME", "",
+     [](TransportConfig& c, const std::string& v, const std::string&, const std::string&) { c.security.identity = v; }},
+};
+
+const Setting* setting_of_flag(std::string_view flag) {
+  for (const auto& s : kSettings) {
+    if (flag.size() > 2 && flag.substr(2) == s.flag) return &s;
+  }
+  return nullptr;
+}
+
+std::string flag_help(const Setting& s) {
+  std::string help;
+  for (const auto& k : kTransportKeys) {
+    if (k.name != s.key) continue;
+    help = k.meaning;
+    if (!k.bounds.empty() && k.bounds != s.metavar) help += std::string("; ") + std::string(k.bounds);
+  }
+  if (*s.note != '\0') help += std::string("; ") + s.note;
+  return help + " (transport." + s.key + ", " + s.env + ")";
+}
+
+}  // namespace
+
 void apply_transport_environment(TransportConfig& c) {
-  auto env = [](const char* name) -> const char* { return std::getenv(name); };
-  if (const char* v = env("HDRIVE_DOMAIN")) c.domain = parse_domain_text(v, "environment", "HDRIVE_DOMAIN");
-  if (const char* v = env("HDRIVE_PARTITION")) c.partition = v;
-  if (const char* v = env("HDRIVE_INTERFACE")) c.network_interface = v;
-  if (const char* v = env("HDRIVE_PEERS")) c.peers = split_commas(v);
-  if (const char* v = env("HDRIVE_MULTICAST")) c.multicast = parse_on_off(v, "environment", "HDRIVE_MULTICAST");
-  if (const char* v = env("HDRIVE_SHM")) c.shm = parse_shm(v, "environment", "HDRIVE_SHM");
-  if (const char* v = env("HDRIVE_ROUDI_SOCKET")) c.roudi_socket = v;
-  if (const char* v = env("HDRIVE_DDS")) c.vendor = parse_vendor(v, "environment", "HDRIVE_DDS");
-  if (const char* v = env("HDRIVE_DISCOVERY_SERVER")) c.discovery_server = v;
-  if (const char* v = env("HDRIVE_SECURITY_DIR")) c.security.dir = v;
-  if (const char* v = env("HDRIVE_SECURITY_IDENTITY")) c.security.identity = v;
+  for (const auto& s : kSettings) {
+    const char* v = std::getenv(s.env);
+    if (v == nullptr) continue;
+    if (std::string_view(s.key) == "peers") c.peers.clear();  // the variable's list replaces the file's
+    s.set(c, v, "environment", s.env);
+  }
   validate(c, "environment");
 }
 
-std::vector<std::string> apply_transport_flags(TransportConfig& c, const std::vector<std::string>& args) {
-  std::vector<std::string> rest;
-  bool peers_from_flags = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw ConfigError("command line", a, "needs a value");
-      return args[++i];
-    };
-    if (a == "--domain") c.domain = parse_domain_text(value(), "command line", a);
-    else if (a == "--partition") c.partition = value();
-    else if (a == "--interface") c.network_interface = value();
-    else if (a == "--multicast") c.multicast = parse_on_off(value(), "command line", a);
-    else if (a == "--shm") c.shm = parse_shm(value(), "command line", a);
-    else if (a == "--roudi-socket") c.roudi_socket = value();
-    else if (a == "--dds") c.vendor = parse_vendor(value(), "command line", a);
-    else if (a == "--discovery-server") c.discovery_server = value();
-    else if (a == "--security-dir") c.security.dir = value();
-    else if (a == "--identity") c.security.identity = value();
-    else if (a == "--peer") {
-      if (!peers_from_flags) c.peers.clear();  // flags replace the configured list
-      peers_from_flags = true;
-      c.peers.push_back(value());
-    } else rest.push_back(a);
+bool TransportFlags::has(std::string_view flag) const noexcept {
+  for (const auto& [f, v] : given) {
+    if (f == flag) return true;
   }
-  validate(c, "command line");
-  return rest;
+  return false;
 }
 
-TransportConfig transport_config_from_args(int argc, const char* const* argv, std::vector<std::string>* rest) {
-  std::vector<std::string> args;
-  std::string file;
-  if (const char* v = std::getenv("HDRIVE_TRANSPORT_CONFIG")) file = v;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--transport-config") {
-      if (i + 1 >= argc) throw ConfigError("command line", a, "needs a file name");
-      file = argv[++i];
-    } else {
-      args.push_back(a);
-    }
+std::vector<std::string> TransportFlags::args() const {
+  std::vector<std::string> out;
+  for (const auto& [f, v] : given) {
+    out.push_back(f);
+    out.push_back(v);
   }
+  return out;
+}
+
+void TransportFlags::apply(TransportConfig& c) const {
+  bool peers_cleared = false;
+  for (const auto& [f, v] : given) {
+    const Setting* s = setting_of_flag(f);
+    if (s == nullptr) continue;  // only add_transport_flags fills `given`
+    if (std::string_view(s->key) == "peers" && !peers_cleared) {
+      c.peers.clear();  // flags replace the configured list
+      peers_cleared = true;
+    }
+    s->set(c, v, "command line", f);
+  }
+  validate(c, "command line");
+}
+
+TransportConfig TransportFlags::resolve() const {
+  std::string file = config_file;
+  if (const char* v = std::getenv("HDRIVE_TRANSPORT_CONFIG"); file.empty() && v != nullptr) file = v;
   TransportConfig c = file.empty() ? TransportConfig{} : load_transport_config(file);
   apply_transport_environment(c);
-  std::vector<std::string> remaining = apply_transport_flags(c, args);
-  if (rest != nullptr) *rest = std::move(remaining);
+  apply(c);
   return c;
+}
+
+void add_transport_flags(cli::ArgParser& p, TransportFlags& flags, bool config_file_flag) {
+  p.section("transport options (over the file's transport section and the HDRIVE_* variables; docs/transport.md)");
+  if (config_file_flag) {
+    p.option("transport-config", &flags.config_file, "FILE",
+             "a file whose transport: section gives the settings the flags and variables do not (HDRIVE_TRANSPORT_CONFIG)");
+  }
+  for (const auto& s : kSettings) {
+    const std::string flag = std::string("--") + s.flag;
+    p.custom(s.flag, s.metavar, flag_help(s), [&flags, &s, flag](const std::string& v) {
+      // Each value alone must make a valid configuration; what several settings must agree on
+      // (security and shm, ...) is checked by apply(), after the file and the environment.
+      try {
+        TransportConfig scratch;
+        s.set(scratch, v, "command line", flag);
+        validate(scratch, "command line");
+      } catch (const ConfigError& e) {
+        return e.problem();
+      }
+      flags.given.emplace_back(flag, v);
+      return std::string();
+    });
+  }
+  p.section("");
 }
 
 }  // namespace hdrive::transport

@@ -1,7 +1,7 @@
 #pragma once
 // Transport configuration: the `transport:` section of a YAML file, environment overrides
-// (HDRIVE_*) and command-line flags (--domain N, --shm on|off|auto, ...). Keys, defaults and
-// precedence (file < environment < flags): docs/transport.md. Errors are ConfigError exceptions
+// (HDRIVE_*) and command-line flags (--domain N, ..., options of the program's cli::ArgParser).
+// Keys, defaults and precedence (file < environment < flags): docs/transport.md. Errors are ConfigError exceptions
 // naming the source (file, variable or flag), the key and what is wrong; they are raised at
 // start-up only.
 
@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "hdrive/config/error.h"
@@ -18,6 +19,9 @@
 
 namespace YAML {
 class Node;
+}
+namespace hdrive::cli {
+class ArgParser;
 }
 
 namespace hdrive::transport {
@@ -95,19 +99,32 @@ TransportConfig parse_transport_section(const YAML::Node& transport, const std::
 /// HDRIVE_SECURITY_IDENTITY when set.
 void apply_transport_environment(TransportConfig& config);
 
-/// Consumes transport flags from args (--domain N, --partition P, --interface I, --peer A
+/// The transport flags of one command line (--domain N, --partition P, --interface I, --peer A
 /// (repeatable), --multicast on|off, --shm on|off|auto, --roudi-socket PATH, --dds
-/// cyclonedds|fastdds|memory, --discovery-server ADDR:PORT, --security-dir DIR, --identity NAME)
-/// and returns the
-/// remaining arguments in order. --transport-config is not handled here (see below).
-std::vector<std::string> apply_transport_flags(TransportConfig& config,
-                                               const std::vector<std::string>& args);
+/// cyclonedds|fastdds|memory, --discovery-server ADDR:PORT, --security-dir DIR, --identity NAME,
+/// and for tools --transport-config FILE): add_transport_flags registers them on the program's
+/// cli::ArgParser, which checks each value as it parses; apply() lays them over a configuration
+/// read from a file and the environment (precedence file < environment < flags).
+struct TransportFlags {
+  /// --transport-config FILE, when registered ("" = HDRIVE_TRANSPORT_CONFIG, or no file).
+  std::string config_file;
+  /// Every transport flag given, ("--domain", "3"), in command-line order.
+  std::vector<std::pair<std::string, std::string>> given;
 
-/// The helper for service mains: defaults, then the file named by --transport-config FILE (or
-/// HDRIVE_TRANSPORT_CONFIG), then the environment, then the flags. Returns the configuration;
-/// `rest` receives the arguments that are not transport flags (argv[0] excluded).
-TransportConfig transport_config_from_args(int argc, const char* const* argv,
-                                           std::vector<std::string>* rest);
+  /// Whether `flag` ("--shm") was given.
+  [[nodiscard]] bool has(std::string_view flag) const noexcept;
+  /// The flags as arguments again, to pass on to child processes (hdrive launch, demo).
+  [[nodiscard]] std::vector<std::string> args() const;
+  /// Sets what the flags name (a --peer list replaces the configured peers), then
+  /// validate(config, "command line").
+  void apply(TransportConfig& config) const;
+  /// Defaults, then the file (config_file or HDRIVE_TRANSPORT_CONFIG), the environment, the flags.
+  [[nodiscard]] TransportConfig resolve() const;
+};
+
+/// Registers the transport flags on `parser` (a section of its --help, generated from the key
+/// table), collecting them into `flags`; with `config_file_flag` also --transport-config FILE.
+void add_transport_flags(cli::ArgParser& parser, TransportFlags& flags, bool config_file_flag = false);
 
 /// Checks ranges and characters; throws ConfigError naming `source`.
 void validate(const TransportConfig& config, const std::string& source);
