@@ -7,6 +7,7 @@
 // Documented errors: a refused flag value (the parser's exit code 2) and transport::ConfigError; a
 // configuration returned must pass validate().
 #include <cstdlib>
+#include <iostream>
 
 #include "fuzz_support.h"
 #include "hdrive/cli/arg_parser.h"
@@ -28,6 +29,12 @@ bool is_variable(const std::string& name) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  // A refused flag's usage error goes to std::cerr (--help is passed through, not printed): silence it.
+  static const bool quiet = [] {
+    std::cerr.rdbuf(nullptr);
+    return true;
+  }();
+  (void)quiet;
   for (const char* v : kVariables) unsetenv(v);
   const std::vector<std::string> items = hdrive::fuzz::lines(data, size);
   std::vector<std::string> args;
