@@ -38,28 +38,6 @@ std::optional<transport::TransportConfig> tool_transport(const cli::ArgParser& p
   }
 }
 
-const char* const kTransportHelp = "";
-
-transport::TransportConfig tool_transport(int argc, const char* const* argv, std::vector<std::string>& rest) {
-  transport::TransportFlags flags;
-  cli::ArgParser pre("hdrive " + std::string(argc > 0 ? argv[0] : "tool"), "");
-  add_tool_transport(pre, flags);
-  rest.clear();
-  if (const auto r = pre.parse_known(argc, argv, &rest); !r.run) std::exit(r.exit_code);
-  const auto c = tool_transport(pre, flags);
-  if (!c) std::exit(2);
-  return *c;
-}
-
-cli::ParseOutcome parse_rest(cli::ArgParser& p, const std::vector<std::string>& rest) {
-  // tool_transport took the flags out already: registered again only for --help.
-  static transport::TransportFlags listed_only;
-  add_tool_transport(p, listed_only);
-  std::vector<const char*> v{p.program().c_str()};
-  for (const auto& a : rest) v.push_back(a.c_str());
-  return p.parse(static_cast<int>(v.size()), v.data());
-}
-
 namespace {
 
 // A fault stands out in the table.

@@ -48,8 +48,7 @@ int doc(const std::vector<std::string>& args) {
 }  // namespace
 
 int param(int argc, const char* const* argv) {
-  std::vector<std::string> rest;
-  const auto tc = tool_transport(argc, argv, rest);
+  transport::TransportFlags flags;
   std::string action, service, at_sample_text = "0";
   std::vector<std::string> args;
   bool wait = false;
@@ -72,8 +71,11 @@ int param(int argc, const char* const* argv) {
            "set: apply before the measured sample with seq K (lockstep and scripted runs; refused as too_late "
            "once K was served); default: the next cycle boundary");
   p.option("timeout", &timeout, "S", "how long to wait for the service and its answer (default 5 s)", 0.1, 600.0);
-  p.epilog(std::string("Example: hdrive param set servo crossover_hz 40 phase_margin_deg 45 --wait\n") + kTransportHelp);
-  if (const auto r = parse_rest(p, rest); !r.run) return r.exit_code;
+  p.epilog("Example: hdrive param set servo crossover_hz 40 phase_margin_deg 45 --wait");
+  add_tool_transport(p, flags);
+  if (const auto r = p.parse(argc, argv); !r.run) return r.exit_code;
+  const auto tc = tool_transport(p, flags);
+  if (!tc) return 2;
   if (action == "doc") return doc(service.empty() ? args : std::vector<std::string>{service});
   if (action != "list" && action != "get" && action != "set") {
     std::fprintf(stderr, "hdrive param: unknown action '%s' (list, get, set, doc)\n", action.c_str());
@@ -124,7 +126,7 @@ int param(int argc, const char* const* argv) {
     }
   }
 
-  transport::Participant participant(tc);
+  transport::Participant participant(*tc);
   ParamClient client(participant, "hdrive param (pid " + std::to_string(getpid()) + ")");
   if (signals::ParameterRequest req; const auto why = client.build(call, req)) {
     std::fprintf(stderr, "hdrive param: %s\n", why->c_str());
@@ -135,7 +137,7 @@ int param(int argc, const char* const* argv) {
     case ParamOutcome::Status::answered: break;
     case ParamOutcome::Status::refused: std::fprintf(stderr, "%s\n", r.error.c_str()); return 1;
     case ParamOutcome::Status::no_service:
-      std::fprintf(stderr, "hdrive param: on domain %u %s\n", tc.domain, r.error.c_str());
+      std::fprintf(stderr, "hdrive param: on domain %u %s\n", tc->domain, r.error.c_str());
       return 1;
     case ParamOutcome::Status::bad_request: std::fprintf(stderr, "hdrive param: %s\n", r.error.c_str()); return 2;
     case ParamOutcome::Status::unanswered: std::fprintf(stderr, "hdrive param: %s\n", r.error.c_str()); return 1;

@@ -3,8 +3,6 @@
 #pragma once
 
 #include <optional>
-#include <string>
-#include <vector>
 
 #include "hdrive/cli/arg_parser.h"
 #include "hdrive/transport/transport_config.h"
@@ -18,12 +16,5 @@ void add_tool_transport(cli::ArgParser& p, transport::TransportFlags& flags);
 /// default to UDP. On a configuration error prints "<program>: <error>" and returns nothing
 /// (exit code 2).
 std::optional<transport::TransportConfig> tool_transport(const cli::ArgParser& p, const transport::TransportFlags& flags);
-
-// The older two-step form, until hdrive param registers the flags itself (add_tool_transport):
-// tool_transport takes the transport flags out of argv (exit code 2 on a bad one), parse_rest
-// parses the other arguments with p, whose --help then lists the transport flags too.
-extern const char* const kTransportHelp;
-transport::TransportConfig tool_transport(int argc, const char* const* argv, std::vector<std::string>& rest);
-cli::ParseOutcome parse_rest(cli::ArgParser& p, const std::vector<std::string>& rest);
 
 }  // namespace hdrive::tool
