@@ -15,6 +15,9 @@ namespace {
 
 std::string str(std::string_view s) { return std::string(s); }
 
+/// "MeasuredState" of "hdrive::msg::MeasuredState".
+std::string short_type(const transport::TopicInfo& t) { return str(t.type_name.substr(t.type_name.rfind(':') + 1)); }
+
 const transport::TopicInfo& info_of(std::string_view topic) {
   for (const auto& t : transport::kTopics)
     if (t.name == topic) return t;
@@ -27,7 +30,7 @@ void print_doc() {
       "| Topic | Type | Profile | Rate | Writers -> readers | Logged |\n|---|---|---|---|---|---|\n");
   for (const auto& t : transport::kTopics) {
     std::printf("| `%s` | `%s` | %s | %s | %s -> %s | %s |\n", str(t.name).c_str(),
-                str(t.type_name.substr(t.type_name.rfind(':') + 1)).c_str(), str(transport::profile_name(t.profile)).c_str(),
+                short_type(t).c_str(), str(transport::profile_name(t.profile)).c_str(),
                 str(t.rate).c_str(), str(t.writers).c_str(), str(t.readers).c_str(),
                 t.logged ? ("table `" + str(signals::table_name(t.name)) + "`").c_str() : "no");
   }
@@ -61,7 +64,7 @@ int topics(int argc, const char* const* argv) {
   std::printf("%-28s %-20s %-12s %-7s %s\n", "TOPIC", "TYPE", "PROFILE", "LOGGED", "WRITERS");
   for (const auto& t : transport::kTopics) {
     std::printf("%-28s %-20s %-12s %-7s %s\n", str(t.name).c_str(),
-                str(t.type_name.substr(t.type_name.rfind(':') + 1)).c_str(), str(transport::profile_name(t.profile)).c_str(),
+                short_type(t).c_str(), str(transport::profile_name(t.profile)).c_str(),
                 t.logged ? "yes" : "no", str(t.writers).c_str());
   }
   return 0;
